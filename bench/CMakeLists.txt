@@ -1,0 +1,9 @@
+add_executable(bim_benchmark bim_benchmark.cc)
+target_link_libraries(bim_benchmark PRIVATE capfit::forward benchmark::benchmark benchmark::benchmark_main)
+
+# Writes the preset and convergence tables of docs/numerics.md; --quick is its CTest smoke run.
+add_executable(numerics_tables numerics_tables.cc)
+target_link_libraries(numerics_tables PRIVATE capfit::forward)
+if(BUILD_TESTING)
+  add_test(NAME numerics_tables_smoke COMMAND numerics_tables --quick)
+endif()

@@ -1,0 +1,74 @@
+// Cost of the tube boundary-integral building blocks at the standard preset (a/R = 0.8).
+// Run: build/bench/bim_benchmark --benchmark_repetitions=3
+#include <benchmark/benchmark.h>
+#include <gsl/gsl_sf_ellint.h>
+
+#include "forward/elliptic.h"
+#include "forward/presets.h"
+#include "forward/rigid_sphere.h"
+#include "forward/ring_kernel.h"
+
+namespace capfit {
+namespace {
+
+RigidSphereOptions Standard() {
+  RigidSphereOptions o;
+  o.size = 0.8;
+  ApplyPreset("standard", &o, nullptr);
+  return o;
+}
+
+void BM_EllipticPair(benchmark::State& state) {
+  double m = 0.3;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(EvaluateCompleteElliptic(m, 1.0 - m));
+    m = m < 0.9 ? m + 1e-3 : 0.3;
+  }
+}
+BENCHMARK(BM_EllipticPair);
+
+void BM_RingStokeslet(benchmark::State& state) {
+  Eigen::Vector2d field(0.1, 0.9), src(0.3, 0.5);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(RingStokeslet(field, src));
+    src.x() += 1e-6;
+  }
+}
+BENCHMARK(BM_RingStokeslet);
+
+// Assembly of the container-container single layer (the block factored once per solve setup).
+void BM_AssembleContainer(benchmark::State& state) {
+  const RigidSphereOptions o = Standard();
+  const TubeContainer c = MakeTubeContainer(-o.size, o.size, o.tube);
+  const std::vector<Target> t = NodeTargets(c.boundary);
+  for (auto _ : state) benchmark::DoNotOptimize(AssembleSingleLayer(t, c.boundary, o.quadrature));
+  state.counters["unknowns"] = 2.0 * c.boundary.num_nodes();
+}
+BENCHMARK(BM_AssembleContainer)->Unit(benchmark::kMillisecond);
+
+// Assembly plus LU factorisation of the bordered container system.
+void BM_FactorContainer(benchmark::State& state) {
+  const RigidSphereOptions o = Standard();
+  const TubeContainer c = MakeTubeContainer(-o.size, o.size, o.tube);
+  for (auto _ : state) ContainerSolver solver(c, o.quadrature);
+}
+BENCHMARK(BM_FactorContainer)->Unit(benchmark::kMillisecond);
+
+// The object operator G through the factored container (what a capsule iteration will redo).
+void BM_ObjectOperator(benchmark::State& state) {
+  const RigidSphereOptions o = Standard();
+  const ContainerSolver solver(MakeTubeContainer(-o.size, o.size, o.tube), o.quadrature);
+  const Boundary sphere = MakeSphere(o.size, 0.0, o.sphere_elements, o.tube.nodes_per_element);
+  for (auto _ : state) benchmark::DoNotOptimize(MakeObjectOperator(solver, sphere));
+}
+BENCHMARK(BM_ObjectOperator)->Unit(benchmark::kMillisecond);
+
+// A whole rigid-sphere solve from scratch.
+void BM_RigidSphereSolve(benchmark::State& state) {
+  const RigidSphereOptions o = Standard();
+  for (auto _ : state) benchmark::DoNotOptimize(SolveRigidSphereInTube(o));
+}
+BENCHMARK(BM_RigidSphereSolve)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace capfit

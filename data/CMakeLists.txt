@@ -1,0 +1,6 @@
+find_package(nlohmann_json 3.10 REQUIRED)
+add_library(capfit_data atomic_file.cc result_io.cc)
+add_library(capfit::data ALIAS capfit_data)
+target_include_directories(capfit_data PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(capfit_data PUBLIC capfit::forward nlohmann_json::nlohmann_json)
+target_compile_features(capfit_data PUBLIC cxx_std_17)

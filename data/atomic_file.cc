@@ -1,0 +1,49 @@
+#include "data/atomic_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+namespace capfit {
+
+bool WriteFileAtomically(const std::string& path, const std::string& content, std::string* error) {
+  std::string tmpl = path + ".tmp.XXXXXX";
+  std::vector<char> name(tmpl.begin(), tmpl.end());
+  name.push_back('\0');
+  const int fd = mkstemp(name.data());
+  auto fail = [&](const char* what) {
+    if (error) *error = path + ": " + what + ": " + std::strerror(errno);
+    return false;
+  };
+  if (fd < 0) return fail("cannot create temporary file");
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      ::close(fd);
+      std::remove(name.data());
+      return fail("write failed");
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    std::remove(name.data());
+    return fail("flush failed");
+  }
+  ::chmod(name.data(), 0644);
+  if (std::rename(name.data(), path.c_str()) != 0) {
+    std::remove(name.data());
+    return fail("rename failed");
+  }
+  return true;
+}
+
+}  // namespace capfit

@@ -1,0 +1,13 @@
+add_library(capfit_forward
+  boundary.cc
+  convergence.cc
+  presets.cc
+  elliptic.cc
+  layer_assembly.cc
+  rigid_sphere.cc
+  ring_kernel.cc
+  tube.cc)
+add_library(capfit::forward ALIAS capfit_forward)
+target_include_directories(capfit_forward PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(capfit_forward PUBLIC Eigen3::Eigen GSL::gsl)
+target_compile_features(capfit_forward PUBLIC cxx_std_17)

@@ -1,0 +1,20 @@
+// Named resolution presets: every setting that trades time for accuracy, under one name. Their
+// measured error and cost are in docs/numerics.md (bench/presets_table).
+#ifndef CAPFIT_FORWARD_PRESETS_H_
+#define CAPFIT_FORWARD_PRESETS_H_
+
+#include <string>
+#include <vector>
+
+#include "forward/rigid_sphere.h"
+
+namespace capfit {
+
+const std::vector<std::string>& PresetNames();  // fast, standard, fine
+
+// Sets the resolution fields of *options; false (with *error) for an unknown name.
+bool ApplyPreset(const std::string& name, RigidSphereOptions* options, std::string* error);
+
+}  // namespace capfit
+
+#endif  // CAPFIT_FORWARD_PRESETS_H_

@@ -1,0 +1,52 @@
+#include "forward/ring_kernel.h"
+
+#include <cmath>
+
+#include "forward/elliptic.h"
+
+namespace capfit {
+
+Eigen::Matrix2d RingStokeslet(const Eigen::Vector2d& field, const Eigen::Vector2d& source) {
+  const double xh = source.x() - field.x();
+  const double s = source.y();
+  const double s0 = field.y();
+  const double ds = s - s0;
+  const double dd = xh * xh + ds * ds;
+  const double rho2 = dd + 4.0 * s * s0;
+  const double rho = std::sqrt(rho2);
+  const double m = 4.0 * s * s0 / rho2;
+  const CompleteElliptic el = EvaluateCompleteElliptic(m, dd / rho2);
+  const double w = ds * ds / dd;
+  const double c = 4.0 * s / rho;
+  const double e_dd = ds * el.E / dd;
+  Eigen::Matrix2d M;
+  M(0, 0) = c * (el.K + (1.0 - w) * el.E);
+  M(0, 1) = c * xh * (e_dd + 2.0 * s0 * el.D / rho2);
+  M(1, 0) = c * xh * (e_dd - 2.0 * s * el.D / rho2);
+  M(1, 1) = c * (4.0 * s * s0 / rho2) * ((2.0 - w) * el.DB - (1.0 - w) * el.D);
+  return M;
+}
+
+Eigen::Vector2d DiscDoubleLayer(const Eigen::Vector2d& field, const Eigen::Vector2d& source) {
+  const double xh = source.x() - field.x();
+  // In the plane of the disc the kernel vanishes identically (also at the field point itself).
+  if (xh == 0.0) return Eigen::Vector2d::Zero();
+  const double s = source.y();
+  const double s0 = field.y();
+  const double ds = s - s0;
+  const double dd = xh * xh + ds * ds;
+  const double rho2 = dd + 4.0 * s * s0;
+  const double rho = std::sqrt(rho2);
+  const double m = 4.0 * s * s0 / rho2;
+  const double mc = dd / rho2;
+  const CompleteElliptic el = EvaluateCompleteElliptic(m, mc);
+  // int_0^pi/2 dtheta/Delta^5 and int sin^2(theta)/Delta^5, Delta = sqrt(1 - m sin^2 theta).
+  const double j5 = (2.0 * (2.0 - m) * el.E - mc * el.K) / (3.0 * mc * mc);
+  const double s5 = (2.0 / 3.0) * (el.E / (mc * mc) - el.D / (2.0 * mc));
+  const double scale = 4.0 / (rho2 * rho2 * rho);
+  const double a5 = scale * j5;
+  const double c5 = scale * (2.0 * s5 - j5);
+  return Eigen::Vector2d(-6.0 * s * xh * xh * xh * a5, -6.0 * s * xh * xh * (s * c5 - s0 * a5));
+}
+
+}  // namespace capfit

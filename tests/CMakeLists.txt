@@ -1,0 +1,19 @@
+capfit_add_test(forward_tests
+  SOURCES
+    forward/elliptic_test.cc
+    forward/ring_kernel_test.cc
+    forward/layer_assembly_test.cc
+    forward/tube_validation_test.cc
+    forward/convergence_test.cc
+  LIBS capfit::forward)
+target_include_directories(forward_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
+capfit_add_test(data_tests SOURCES data/result_io_test.cc LIBS capfit::data)
+
+# The CLI doubles as a smoke test (its JSON must parse and say "steady").
+add_test(NAME capfit_solve_rigid_smoke
+         COMMAND capfit solve --law rigid --size 0.5 --preset fast --json)
+set_tests_properties(capfit_solve_rigid_smoke PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"status\": \"steady\"")
+add_test(NAME capfit_solve_bad_size COMMAND capfit solve --law rigid --size 1.2 --json)
+set_tests_properties(capfit_solve_bad_size PROPERTIES WILL_FAIL TRUE)

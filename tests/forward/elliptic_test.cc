@@ -1,0 +1,60 @@
+#include "forward/elliptic.h"
+
+#include <gsl/gsl_sf_ellint.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace capfit {
+namespace {
+
+// K and E against GSL's Legendre forms gsl_sf_ellint_Kcomp/Ecomp (modulus k = sqrt(m)), where
+// those are accurate (away from k -> 1, where 1 - k^2 loses digits inside GSL).
+TEST(Elliptic, MatchesGslLegendreForms) {
+  for (double m : {1e-12, 1e-6, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99}) {
+    const CompleteElliptic e = EvaluateCompleteElliptic(m, 1.0 - m);
+    const double k = std::sqrt(m);
+    EXPECT_NEAR(e.K, gsl_sf_ellint_Kcomp(k, GSL_PREC_DOUBLE), 1e-14 * e.K) << m;
+    EXPECT_NEAR(e.E, gsl_sf_ellint_Ecomp(k, GSL_PREC_DOUBLE), 1e-14 * e.E) << m;
+    // Definitions: D = (K - E)/m, B = (E - (1 - m) K)/m.
+    if (m > 1e-3) {
+      EXPECT_NEAR(e.D, (e.K - e.E) / m, 1e-12);
+      EXPECT_NEAR(e.B, (e.E - (1.0 - m) * e.K) / m, 1e-12);
+    }
+  }
+}
+
+// Small-m limits (A&S 17.3.11-12): K = pi/2 (1 + m/4 + 9m^2/64), E = pi/2 (1 - m/4 - 3m^2/64),
+// hence D -> pi/4, B -> pi/4 and DB = ((2 - m)K - 2E)/m^2 -> pi/16.
+TEST(Elliptic, AxisLimits) {
+  const CompleteElliptic e = EvaluateCompleteElliptic(0.0, 1.0);
+  EXPECT_NEAR(e.K, M_PI_2, 1e-15);
+  EXPECT_NEAR(e.E, M_PI_2, 1e-15);
+  EXPECT_NEAR(e.D, M_PI_4, 1e-15);
+  EXPECT_NEAR(e.B, M_PI_4, 1e-15);
+  EXPECT_NEAR(e.DB, M_PI / 16.0, 1e-15);
+}
+
+// The two branches of DB agree where both are accurate: the closed form loses about
+// eps * K / m^2 (< 1e-13 for m >= 0.05), the series truncation is below 1e-15 for m <= 0.3.
+TEST(Elliptic, SeriesMatchesClosedFormInOverlap) {
+  for (double m = 0.05; m <= 0.3; m += 0.025) {
+    const CompleteElliptic e = EvaluateCompleteElliptic(m, 1.0 - m);
+    const double closed = ((2.0 - m) * e.K - 2.0 * e.E) / (m * m);
+    EXPECT_NEAR(EllipticDBSeries(m), closed, 2e-13) << m;
+  }
+}
+
+// Near the ring mc -> 0 with mc given exactly: K ~ ln(4/sqrt(mc)) + O(mc ln mc) (A&S 17.3.26),
+// E -> 1.
+TEST(Elliptic, RingLimit) {
+  for (double mc : {1e-8, 1e-12, 1e-16}) {
+    const CompleteElliptic e = EvaluateCompleteElliptic(1.0 - mc, mc);
+    EXPECT_NEAR(e.K, std::log(4.0 / std::sqrt(mc)), 1e-6);
+    EXPECT_NEAR(e.E, 1.0, 1e-6);
+    EXPECT_TRUE(std::isfinite(e.DB));
+  }
+}
+
+}  // namespace
+}  // namespace capfit
