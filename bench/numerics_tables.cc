@@ -13,6 +13,7 @@
 #include "forward/convergence.h"
 #include "forward/presets.h"
 #include "forward/rigid_sphere.h"
+#include "forward/validation.h"
 
 namespace {
 
@@ -50,6 +51,64 @@ void PresetTable(bool quick) {
   }
 }
 
+RigidSphereResult Standard(double size) {
+  RigidSphereOptions o;
+  o.size = size;
+  capfit::ApplyPreset("standard", &o, nullptr);
+  return capfit::SolveRigidSphereInTube(o);
+}
+
+// The measured side of every row of the validation table (standard resolution).
+void ValidationTable() {
+  std::printf("| case | reference | measured |\n|---|---|---|\n");
+  const capfit::UnboundedSphereCheck u = capfit::TranslatingSphereUnbounded(16, 3);
+  std::printf("| sphere translating, unbounded | traction -3 mu U/(2a), drag 6 pi mu a U | "
+              "traction rel. error %.1e, drag %.1e |\n", u.traction_error, u.drag_error);
+  std::printf("| sphere in spherical container, l = 0.5 | Happel & Brenner K(l) = %.6f | "
+              "rel. error %.1e |\n", capfit::HappelBrennerDragFactor(0.5),
+              capfit::SphericalContainerDragError(0.5, 16, 3));
+  const capfit::PoiseuilleCheck p = capfit::EmptyTubePoiseuille(capfit::TubeOptions{});
+  std::printf("| empty tube, total flow | wall shear 4, dp/dx = -8 | shear rel. error %.1e, "
+              "dp/dx %.8f, disc drop rel. error %.1e |\n", p.wall_shear_error, p.pressure_gradient,
+              std::abs(p.disc_pressure_drop / (8.0 * p.tube_length) - 1.0));
+  for (double l : {0.1, 0.2, 0.3}) {
+    const double hs = 2.0 * (1 - 2 * l * l / 3 - 0.20217 * std::pow(l, 5)) /
+                      (1 - 0.75857 * std::pow(l, 5));
+    const RigidSphereResult r = Standard(l);
+    std::printf("| free sphere l = %.1f | Haberman & Sayre U/V = %.6f | U/V = %.6f, rel. diff. "
+                "%.1e; dp/(16 l^5) = %.6f |\n", l, hs, r.U, std::abs(r.U / hs - 1.0),
+                r.dp / (16.0 * std::pow(l, 5)));
+  }
+  for (double l : {0.9, 0.95, 0.98}) {
+    RigidSphereOptions o;
+    o.size = l;
+    o.sphere_elements = 48;
+    o.tube.wall_h = 0.03;
+    const RigidSphereResult r = capfit::SolveRigidSphereInTube(o);
+    std::printf("| near-filling sphere l = %.2f (48 elements, wall h 0.03) | lubrication "
+                "U/V -> 1 + (4/3)(1 - l) = %.6f | U/V = %.6f, ratio of excesses %.4f |\n",
+                l, 1.0 + 4.0 / 3.0 * (1.0 - l), r.U, (r.U - 1.0) / (4.0 / 3.0 * (1.0 - l)));
+  }
+  for (double l : {0.3, 0.5, 0.8}) {
+    const RigidSphereResult r = Standard(l);
+    std::printf("| reciprocal identity, l = %.1f | dp (discs) = %.10f | (1/Q) int u_P . f dS = "
+                "%.10f, rel. diff. %.1e |\n", l, r.dp, r.dp_reciprocal,
+                std::abs(r.dp_reciprocal / r.dp - 1.0));
+  }
+  RigidSphereOptions o;
+  o.size = 0.8;
+  capfit::ApplyPreset("standard", &o, nullptr);
+  o.tube.end_gap = 6.0;
+  const RigidSphereResult far = capfit::SolveRigidSphereInTube(o);
+  for (double gap : {3.0, 4.0}) {
+    o.tube.end_gap = gap;
+    const RigidSphereResult r = capfit::SolveRigidSphereInTube(o);
+    std::printf("| truncation, l = 0.8, end gap %.0f R | end gap 6 R | U rel. diff. %.1e, dp "
+                "rel. diff. %.1e |\n", gap, std::abs(r.U / far.U - 1.0),
+                std::abs(r.dp / far.dp - 1.0));
+  }
+}
+
 void ConvergenceTable(const char* title, const std::vector<capfit::ConvergencePoint>& pts) {
   const std::vector<double> orders = capfit::ObservedOrders(pts);
   std::printf("\n%s\n\n| h | unknowns | error | observed order |\n|---|---|---|---|\n", title);
@@ -68,6 +127,8 @@ int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   PresetTable(quick);
   if (quick) return 0;
+  std::printf("\n");
+  ValidationTable();
   ConvergenceTable("Sphere in a spherical container, l = 0.5, p = 2 nodes per element: drag error",
                    capfit::SphericalContainerConvergence({4, 8, 16, 32, 64}, 2));
   ConvergenceTable("Sphere in a spherical container, l = 0.5, p = 3 nodes per element: drag error",

@@ -6,7 +6,8 @@ add_library(capfit_forward
   layer_assembly.cc
   rigid_sphere.cc
   ring_kernel.cc
-  tube.cc)
+  tube.cc
+  validation.cc)
 add_library(capfit::forward ALIAS capfit_forward)
 target_include_directories(capfit_forward PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(capfit_forward PUBLIC Eigen3::Eigen GSL::gsl)

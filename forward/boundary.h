@@ -75,6 +75,7 @@ class Boundary {
   int nodes_per_element() const { return nodes_per_element_; }
   int num_nodes() const { return static_cast<int>(nodes_.size()); }
   const MeridianElement& element(int e) const { return *elements_[e]; }
+  const std::shared_ptr<const MeridianElement>& shared_element(int e) const { return elements_[e]; }
   const BoundaryNode& node(int i) const { return nodes_[i]; }
   const std::vector<BoundaryNode>& nodes() const { return nodes_; }
   // Values of the p Lagrange basis functions of an element at t.

@@ -1,9 +1,9 @@
 #include "forward/convergence.h"
 
-#include <Eigen/LU>
 #include <cmath>
 
 #include "forward/rigid_sphere.h"
+#include "forward/validation.h"
 
 namespace capfit {
 
@@ -16,31 +16,10 @@ std::vector<double> ObservedOrders(const std::vector<ConvergencePoint>& p) {
 
 std::vector<ConvergencePoint> SphericalContainerConvergence(const std::vector<int>& elements,
                                                             int nodes_per_element) {
-  const double l = 0.5;
-  const double K = (1 - std::pow(l, 5)) /
-                   (1 - 9 * l / 4 + 5 * std::pow(l, 3) / 2 - 9 * std::pow(l, 5) / 4 + std::pow(l, 6));
   std::vector<ConvergencePoint> out;
-  for (int ne : elements) {
-    const Boundary P = MakeSphere(l, 0.0, ne, nodes_per_element);
-    const Boundary C = MakeSphericalContainer(1.0, ne, nodes_per_element);
-    const std::vector<Target> tP = NodeTargets(P), tC = NodeTargets(C);
-    const int nP = 2 * P.num_nodes(), nC = 2 * C.num_nodes(), n = nP + nC + 2;
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
-    A.block(0, 0, nP, nP) = -AssembleSingleLayer(tP, P);
-    A.block(0, nP, nP, nC) = -AssembleSingleLayer(tP, C);
-    A.block(nP, 0, nC, nP) = -AssembleSingleLayer(tC, P);
-    A.block(nP, nP, nC, nC) = -AssembleSingleLayer(tC, C);
-    A.block(0, n - 2, nP, 1) = NormalColumn(P);
-    A.block(nP, n - 1, nC, 1) = NormalColumn(C);
-    A.block(n - 2, 0, 1, nP) = NormalFluxRow(P);
-    A.block(n - 1, nP, 1, nC) = NormalFluxRow(C);
-    for (int i = 0; i < P.num_nodes(); ++i) b[2 * i] = 1.0;
-    const Eigen::VectorXd s = A.partialPivLu().solve(b);
-    double drag = 0.0;
-    for (int i = 0; i < P.num_nodes(); ++i) drag -= P.node(i).weight * s[2 * i];
-    out.push_back({M_PI / ne, std::abs(drag / (6.0 * M_PI * l) / K - 1.0), n});
-  }
+  for (int ne : elements)
+    out.push_back({M_PI / ne, SphericalContainerDragError(0.5, ne, nodes_per_element),
+                   4 * ne * nodes_per_element + 2});
   return out;
 }
 

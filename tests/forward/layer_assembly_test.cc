@@ -6,6 +6,7 @@
 
 #include "forward/ring_kernel.h"
 #include "forward/tube.h"
+#include "forward/validation.h"
 #include "tests/forward/test_util.h"
 
 namespace capfit {
@@ -84,7 +85,7 @@ double NormalLayerResidual(const Boundary& b) {
     targets.push_back(t);
   const Eigen::MatrixXd S = AssembleSingleLayer(targets, b);
   return (S * NormalColumn(b)).cwiseAbs().maxCoeff() /
-         (S * testing::UniformAxial(b, 1.0)).cwiseAbs().maxCoeff();
+         (S * UniformAxial(b, 1.0)).cwiseAbs().maxCoeff();
 }
 
 // On the tube container (wall and end discs, with corners) the normal is piecewise constant and

@@ -7,84 +7,35 @@
 
 #include "forward/rigid_sphere.h"
 #include "forward/tube.h"
-#include "tests/forward/test_util.h"
+#include "forward/validation.h"
 
 namespace capfit {
 namespace {
 
-using testing::AxialForce;
-using testing::SolveDirichlet;
-using testing::UniformAxial;
-
-// Sphere translating with U in unbounded fluid (Stokes 1851): the traction is uniform,
+// Sphere translating in unbounded fluid (Stokes 1851): the traction is uniform,
 // f = -3 mu U/(2a) e_x, and the drag 6 pi mu a U. Uniform traction is reproduced exactly by the
-// elements, so only quadrature error remains: 1e-6 is generous by two orders.
+// elements, so only quadrature error remains: 1e-6 is generous by orders.
 TEST(TubeValidation, TranslatingSphereUnbounded) {
-  const double a = 0.7, U = 1.3;
-  const Boundary sphere = MakeSphere(a, 0.0, 16, 3);
-  const Eigen::VectorXd f = SolveDirichlet({&sphere}, {UniformAxial(sphere, U)})[0];
-  for (int i = 0; i < sphere.num_nodes(); ++i) {
-    EXPECT_NEAR(f[2 * i], -1.5 * U / a, 1e-6 * 1.5 * U / a);
-    EXPECT_NEAR(f[2 * i + 1], 0.0, 1e-6 * 1.5 * U / a);
-  }
-  EXPECT_NEAR(AxialForce(sphere, f), -6.0 * M_PI * a * U, 1e-6 * 6.0 * M_PI * a * U);
+  const UnboundedSphereCheck c = TranslatingSphereUnbounded(16, 3);
+  EXPECT_LT(c.traction_error, 1e-6);
+  EXPECT_LT(c.drag_error, 1e-6);
 }
 
-// Sphere translating at the centre of a fixed spherical container (Happel & Brenner 1965, 4-22;
-// Haberman & Sayre 1958): drag = 6 pi mu a U K, K = (1 - l^5)/(1 - 9l/4 + 5l^3/2 - 9l^5/4 + l^6),
-// l = a/R_container. At l = 0.5, K = 5.2... With 16 elements on each sphere the error is 7e-7
-// (order-5 convergence, convergence_test.cc), within the required 1e-5.
+// Sphere at the centre of a spherical container (Happel & Brenner 1965, 4-22): drag factor K(l),
+// 7.294 at l = 0.5. With 16 elements on each sphere the error is 7e-7 (order-5 convergence,
+// docs/numerics.md), within the required 1e-5.
 TEST(TubeValidation, SphereInSphericalContainer) {
-  const double l = 0.5;
-  const Boundary inner = MakeSphere(l, 0.0, 16, 3);
-  const Boundary outer = MakeSphericalContainer(1.0, 16, 3);
-  const auto f = SolveDirichlet({&inner, &outer},
-                                {UniformAxial(inner, 1.0), UniformAxial(outer, 0.0)});
-  const double K = (1 - std::pow(l, 5)) /
-                   (1 - 9 * l / 4 + 5 * std::pow(l, 3) / 2 - 9 * std::pow(l, 5) / 4 + std::pow(l, 6));
-  EXPECT_NEAR(-AxialForce(inner, f[0]) / (6.0 * M_PI * l), K, 1e-5 * K);
+  EXPECT_LT(SphericalContainerDragError(0.5, 16, 3), 1e-5);
 }
 
-// Empty tube, total flow (not the disturbance): no slip on the wall, the Poiseuille profile
-// u = 2(1 - sigma^2) e_x on both end discs, and the double layer of the discs (which vanishes on
-// the wall's own plane but not across the tube). The traction recovered on the wall must be the
-// Poiseuille one: shear f_x = 4 mu V/R and f_sigma = p(x) with dp/dx = -8 mu V/R^2.
+// Empty tube, total flow (not the disturbance): no slip on the wall, the Poiseuille profile on
+// both end discs, with the discs' double layer. The wall traction must be Poiseuille's, shear
+// 4 mu V/R and f_sigma = p(x) with dp/dx = -8 mu V/R^2, and the discs carry the whole drop.
 TEST(TubeValidation, EmptyTubePoiseuille) {
-  const TubeContainer c = MakeTubeContainer(-0.5, 0.5, TubeOptions{});
-  const Boundary& C = c.boundary;
-  // The discs alone, as separate boundaries, for their double layer.
-  std::vector<std::shared_ptr<const MeridianElement>> up, down;
-  const TubeOptions o;
-  for (int i = 0; i < o.disc_elements; ++i) {
-    up.push_back(std::make_shared<SegmentElement>(Eigen::Vector2d(c.x_min, double(i) / o.disc_elements),
-                                                  Eigen::Vector2d(c.x_min, double(i + 1) / o.disc_elements)));
-    down.push_back(std::make_shared<SegmentElement>(
-        Eigen::Vector2d(c.x_max, double(o.disc_elements - i) / o.disc_elements),
-        Eigen::Vector2d(c.x_max, double(o.disc_elements - i - 1) / o.disc_elements)));
-  }
-  const std::vector<Target> targets = NodeTargets(C);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * C.num_nodes());
-  for (int i = 0; i < C.num_nodes(); ++i)
-    if (i < c.wall_first || i >= c.wall_end) rhs.segment<2>(2 * i) = 0.5 * PoiseuilleVelocity(C.node(i).x);
-  for (const auto& els : {up, down}) {
-    const Boundary disc(els, o.nodes_per_element);
-    Eigen::VectorXd ux(disc.num_nodes());
-    for (int j = 0; j < disc.num_nodes(); ++j) ux[j] = PoiseuilleVelocity(disc.node(j).x).x();
-    rhs -= AssembleDiscDoubleLayer(targets, disc) * ux;
-  }
-  const Eigen::VectorXd f = SolveDirichlet({&C}, {rhs})[0];
-  // Wall shear, and the pressure gradient from a least-squares line through f_sigma = p(x).
-  double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0, max_shear_error = 0;
-  for (int i = c.wall_first; i < c.wall_end; ++i) {
-    const double x = C.node(i).x.x(), p = f[2 * i + 1];
-    max_shear_error = std::max(max_shear_error, std::abs(f[2 * i] - kPoiseuilleWallShear));
-    sx += x; sy += p; sxx += x * x; sxy += x * p; n += 1;
-  }
-  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  EXPECT_LT(max_shear_error, 1e-5 * kPoiseuilleWallShear);
-  EXPECT_NEAR(slope, kPoiseuillePressureGradient, 1e-5 * 8.0);
-  // The end discs carry the total pressure drop 8 * length (normal traction -p n).
-  EXPECT_NEAR(ContainerPressureDrop(c, f), 8.0 * (c.x_max - c.x_min), 1e-5 * 8.0 * (c.x_max - c.x_min));
+  const PoiseuilleCheck c = EmptyTubePoiseuille(TubeOptions{});
+  EXPECT_LT(c.wall_shear_error, 1e-5);
+  EXPECT_NEAR(c.pressure_gradient, kPoiseuillePressureGradient, 1e-5 * 8.0);
+  EXPECT_NEAR(c.disc_pressure_drop, 8.0 * c.tube_length, 1e-5 * 8.0 * c.tube_length);
 }
 
 RigidSphereResult Solve(double size) {
@@ -145,8 +96,9 @@ TEST(TubeValidation, ReciprocalIdentity) {
   }
 }
 
-// The disturbance decays like exp(-4.4663 x/R): moving the end discs from 3 R to 6 R beyond the
-// sphere changes U and dp by less than exp(-4.47 * 3) ~ 1.5e-6.
+// The disturbance decays like exp(-4.4663 x/R) (exp(-4.47 * 3) ~ 1.5e-6): moving the end discs
+// from 3 R or 4 R to 6 R beyond the sphere changes U by 5e-10 and 2e-11, dp by 2e-6 and 6e-9
+// (docs/numerics.md).
 TEST(TubeValidation, IndependentOfTruncation) {
   RigidSphereOptions o;
   o.size = 0.8;
