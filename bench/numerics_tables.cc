@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "forward/convergence.h"
+#include "forward/membrane.h"
 #include "forward/presets.h"
 #include "forward/rigid_sphere.h"
 #include "forward/validation.h"
@@ -121,6 +122,38 @@ void ConvergenceTable(const char* title, const std::vector<capfit::ConvergencePo
   }
 }
 
+// Membrane load on the concave-rear shape x = 0.85 (cos t + 0.35 cos 2t), r = 0.85 sin t
+// (a0 = 0.8, Sk C = 1, B = 0.01) against N = 256: spectral convergence with N.
+void MembraneTable() {
+  auto shape = [](const capfit::MeridianSpectral& sp) {
+    Eigen::Matrix2Xd X(2, sp.intervals() + 1);
+    for (int i = 0; i <= sp.intervals(); ++i) {
+      const double t = sp.theta()[i];
+      X.col(i) = 0.85 * Eigen::Vector2d(std::cos(t) + 0.35 * std::cos(2 * t), std::sin(t));
+    }
+    X(1, 0) = X(1, sp.intervals()) = 0.0;
+    return X;
+  };
+  const capfit::MembraneModel model{capfit::SkalakLaw{1.0}, 0.8, 0.01};
+  const int n_ref = 256;
+  const capfit::MeridianSpectral sp_ref(n_ref);
+  capfit::MembraneState ref, s;
+  capfit::ComputeMembraneState(shape(sp_ref), model, sp_ref, &ref, nullptr);
+  std::printf("\n| N | max load error (nodes of N = 16) | seconds per state |\n|---|---|---|\n");
+  for (int n : {16, 32, 64, 128}) {
+    const capfit::MeridianSpectral sp(n);
+    const auto t0 = std::chrono::steady_clock::now();
+    const int reps = 20;
+    for (int k = 0; k < reps; ++k) capfit::ComputeMembraneState(shape(sp), model, sp, &s, nullptr);
+    const double sec =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
+    double err = 0.0;
+    for (int j = 0; j <= 16; ++j)
+      err = std::max(err, (s.load.col(j * n / 16) - ref.load.col(j * n_ref / 16)).norm());
+    std::printf("| %d | %.2e | %.1e |\n", n, err, sec);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -135,6 +168,7 @@ int main(int argc, char** argv) {
                    capfit::SphericalContainerConvergence({4, 8, 16, 32}, 3));
   ConvergenceTable("Free sphere a/R = 0.8 in the tube, sphere refined (wall h = 0.025): U error",
                    capfit::TubeSphereConvergence({4, 8, 16, 32}));
+  MembraneTable();
   ConvergenceTable("Free sphere a/R = 0.8 in the tube, wall refined (48 sphere elements): U error",
                    capfit::TubeWallConvergence({0.4, 0.2, 0.1, 0.05}));
   return 0;

@@ -4,6 +4,9 @@ add_library(capfit_forward
   presets.cc
   elliptic.cc
   layer_assembly.cc
+  membrane.cc
+  membrane_law.cc
+  meridian_spectral.cc
   rigid_sphere.cc
   ring_kernel.cc
   tube.cc

@@ -5,8 +5,13 @@ capfit_add_test(forward_tests
     forward/layer_assembly_test.cc
     forward/tube_validation_test.cc
     forward/convergence_test.cc
+    forward/membrane_law_test.cc
+    forward/meridian_spectral_test.cc
+    forward/membrane_test.cc
   LIBS capfit::forward)
 target_include_directories(forward_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(forward_tests PRIVATE
+                           CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 capfit_add_test(data_tests SOURCES data/result_io_test.cc LIBS capfit::data)
 
