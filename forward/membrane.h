@@ -41,7 +41,7 @@ struct MembraneState {
 struct MembraneModel {
   MembraneLaw law = SkalakLaw{};
   double a0 = 1.0;       // unstressed radius, in R
-  double bending = 0.0;  // B = B_s/(G_s R^2)
+  double bending = 1e-5;  // B = B_s/(G_s R^2), the paper's value; 0 disables bending
 
   bool IsValid(std::string* error) const;
 };

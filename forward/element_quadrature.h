@@ -1,0 +1,113 @@
+// Quadrature of a ring kernel over one meridian element, independent of how the density is
+// represented: every weighted kernel sample K(x0, x(t)) |x'(t)| w is handed to a sink together
+// with its parameter t, and the sink multiplies by whatever basis it uses (local Lagrange
+// polynomials for the rigid boundaries, global Chebyshev cardinal functions for the membrane).
+// The rules (far, near by bisection, self by grading) are described in layer_assembly.h.
+#ifndef CAPFIT_FORWARD_ELEMENT_QUADRATURE_H_
+#define CAPFIT_FORWARD_ELEMENT_QUADRATURE_H_
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "forward/boundary.h"
+#include "forward/layer_assembly.h"
+#include "forward/ring_kernel.h"
+
+namespace capfit {
+
+struct StokesletPolicy {
+  static constexpr int kCols = 2;
+  using Block = Eigen::Matrix<double, 2, kCols>;
+  static Block Eval(const Eigen::Vector2d& field, const Eigen::Vector2d& src) {
+    return RingStokeslet(field, src);
+  }
+  // integral_0^delta -2 ln(speed s) ds * speed, times the identity: the ring kernel's log term.
+  // A field point on the axis sees no log singularity (the ring radius vanishes with the
+  // distance), so nothing is added there.
+  static Block LogPiece(const Eigen::Vector2d& field, double speed, double delta) {
+    if (field.y() == 0.0) return Block::Zero();
+    return (-2.0 * speed * delta * (std::log(speed * delta) - 1.0)) * Block::Identity();
+  }
+};
+
+struct DiscDoubleLayerPolicy {
+  static constexpr int kCols = 1;
+  using Block = Eigen::Matrix<double, 2, kCols>;
+  static Block Eval(const Eigen::Vector2d& field, const Eigen::Vector2d& src) {
+    return DiscDoubleLayer(field, src);
+  }
+  // On its own flat disc the double layer vanishes identically: nothing to add.
+  static Block LogPiece(const Eigen::Vector2d&, double, double) { return Block::Zero(); }
+};
+
+// Integrates over element `el` for the field point x0. t_self in [-1, 1] is the parameter of x0
+// when it lies on the element (NaN otherwise). sink(t, weighted_block) receives the samples.
+template <class Policy, class Sink>
+class ElementQuadrature {
+ public:
+  using Block = typename Policy::Block;
+
+  ElementQuadrature(const QuadratureOptions& o, Sink& sink) : o_(o), sink_(sink) {}
+
+  void Integrate(const MeridianElement& el, const Eigen::Vector2d& x0, double t_self) {
+    if (!std::isnan(t_self)) {
+      SelfSide(el, x0, t_self, 1.0);
+      SelfSide(el, x0, t_self, -1.0);
+      return;
+    }
+    const CurvePoint mid = el.Eval(0.0);
+    const double len = 2.0 * mid.dx.norm();
+    if ((x0 - mid.x).norm() - 0.5 * len >= o_.far_ratio * len) {
+      Piece(el, x0, -1.0, 1.0, GaussLegendre(o_.far_points));
+    } else {
+      Bisect(el, x0, -1.0, 1.0, 0);
+    }
+  }
+
+ private:
+  void Piece(const MeridianElement& el, const Eigen::Vector2d& x0, double ta, double tb,
+             const GaussRule& rule) {
+    const double half = 0.5 * (tb - ta), mid = 0.5 * (ta + tb);
+    for (std::size_t q = 0; q < rule.nodes.size(); ++q) {
+      const double t = mid + half * rule.nodes[q];
+      const CurvePoint pt = el.Eval(t);
+      sink_(t, Block(Policy::Eval(x0, pt.x) * (pt.dx.norm() * std::abs(half) * rule.weights[q])));
+    }
+  }
+
+  void Bisect(const MeridianElement& el, const Eigen::Vector2d& x0, double ta, double tb,
+              int depth) {
+    const double tm = 0.5 * (ta + tb);
+    const CurvePoint mid = el.Eval(tm);
+    const double len = mid.dx.norm() * (tb - ta);
+    if ((x0 - mid.x).norm() - 0.5 * len >= o_.near_ratio * len || depth >= o_.max_depth) {
+      Piece(el, x0, ta, tb, GaussLegendre(o_.near_points));
+      return;
+    }
+    Bisect(el, x0, ta, tm, depth + 1);
+    Bisect(el, x0, tm, tb, depth + 1);
+  }
+
+  // The side of the element from t0 towards its end in `direction`, graded towards t0; the last
+  // piece [t0, t0 + outer] is integrated in closed form from the log term.
+  void SelfSide(const MeridianElement& el, const Eigen::Vector2d& x0, double t0,
+                double direction) {
+    const double span = direction > 0 ? 1.0 - t0 : t0 + 1.0;
+    if (span <= 0.0) return;
+    const GaussRule& rule = GaussLegendre(o_.self_points);
+    double outer = span;
+    while (outer > o_.self_cutoff * span) {
+      const double inner = outer * o_.self_grading;
+      Piece(el, x0, t0 + direction * inner, t0 + direction * outer, rule);
+      outer = inner;
+    }
+    sink_(t0, Policy::LogPiece(x0, el.Eval(t0).dx.norm(), outer));
+  }
+
+  const QuadratureOptions& o_;
+  Sink& sink_;
+};
+
+}  // namespace capfit
+
+#endif  // CAPFIT_FORWARD_ELEMENT_QUADRATURE_H_
