@@ -1,14 +1,16 @@
 // capfit: steady capsules in a tube, and the inverse analysis of their profiles.
 //
 // Sample runs:
+//   capfit solve --law sk --C 1 --alpha 0.025 --size 0.8 --eps 0.06 --json
+//   capfit solve --law nh --alpha 0.03 --size 0.83 --eps 0.1 --profile-out nh.csv
 //   capfit solve --law rigid --size 0.8 --json
-//   capfit solve --law rigid --size 0.5 --preset fine --profile-out sphere.csv
 //
 // Description:
-//   solve   one forward solve; prints the result (JSON with --json), exit code says how it went.
+//   solve   one forward solve; prints the result (one JSON object with --json).
 //
-// Exit codes: 0 success, 2 invalid command line or parameter, 3 solver did not converge,
-// 4 output file could not be written.
+// Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
+// converge, 4 an output file could not be written, 5 no steady state exists (the capsule keeps
+// elongating).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -18,31 +20,42 @@
 #include "data/atomic_file.h"
 #include "data/result_io.h"
 #include "data/units.h"
+#include "forward/capsule.h"
 #include "forward/presets.h"
 #include "forward/rigid_sphere.h"
 
 namespace {
 
-enum ExitCode { kOk = 0, kUsage = 2, kNotConverged = 3, kIoError = 4 };
+enum ExitCode { kOk = 0, kUsage = 2, kNotConverged = 3, kIoError = 4, kNoSteadyState = 5 };
 
 struct SolveArgs {
-  std::string law = "rigid";
-  double size = 0.0;
+  std::string law = "sk";
+  double C = 1.0, A = 3.0, psi = 0.0;
+  double alpha = 0.0, size = 0.0, eps = 0.0, bending = 1e-5;
   std::string preset = "standard";
   double end_gap = 4.0;
   bool json = false;
   std::string profile_out;
 };
 
-int RunSolve(const SolveArgs& args) {
+int Fail(const std::string& what, int code) {
+  std::cerr << "capfit solve: " << what << "\n";
+  return code;
+}
+
+int WriteOut(const std::string& path, const std::string& content) {
+  std::string error;
+  if (!path.empty() && !capfit::WriteFileAtomically(path, content, &error)) return Fail(error, kIoError);
+  return kOk;
+}
+
+int SolveRigid(const SolveArgs& args) {
   capfit::RigidSphereOptions options;
   options.size = args.size;
   options.tube.end_gap = args.end_gap;
   std::string error;
-  if (!capfit::ApplyPreset(args.preset, &options, &error) || !options.IsValid(&error)) {
-    std::cerr << "capfit solve: " << error << "\n";
-    return kUsage;
-  }
+  if (!capfit::ApplyPreset(args.preset, &options, &error) || !options.IsValid(&error))
+    return Fail(error, kUsage);
   const auto start = std::chrono::steady_clock::now();
   const capfit::RigidSphereResult r = capfit::SolveRigidSphereInTube(options);
   const double seconds =
@@ -54,19 +67,56 @@ int RunSolve(const SolveArgs& args) {
     j["wall_seconds"] = seconds;
     std::cout << j.dump(2) << "\n";
   } else if (r.status == capfit::SolveStatus::kSteady) {
-    std::printf("status %s\nU/V    %.10f\ndp     %.10f  (reciprocal identity: %.10f)\n",
-                capfit::ToString(r.status), r.U, r.dp, r.dp_reciprocal);
-    std::printf("units: %s\n", capfit::kUnitsNote);
+    std::printf("status %s\nU/V    %.10f\ndp     %.10f  (reciprocal identity: %.10f)\nunits: %s\n",
+                capfit::ToString(r.status), r.U, r.dp, r.dp_reciprocal, capfit::kUnitsNote);
   } else {
     std::printf("status %s: %s\n", capfit::ToString(r.status), r.message.c_str());
   }
   if (r.status != capfit::SolveStatus::kSteady) return kNotConverged;
-  if (!args.profile_out.empty() &&
-      !capfit::WriteFileAtomically(args.profile_out, capfit::RigidSphereTractionCsv(r), &error)) {
-    std::cerr << "capfit solve: " << error << "\n";
-    return kIoError;
+  return WriteOut(args.profile_out, capfit::RigidSphereTractionCsv(r));
+}
+
+capfit::MembraneLaw MakeLaw(const SolveArgs& a) {
+  if (a.law == "mr") return capfit::MooneyRivlinLaw{a.psi};
+  if (a.law == "nh") return capfit::MooneyRivlinLaw{1.0};
+  if (a.law == "es") return capfit::EvansSkalakLaw{a.A};
+  return capfit::SkalakLaw{a.C};
+}
+
+int SolveCapsule(const SolveArgs& args) {
+  capfit::CapsuleSolverOptions options;
+  options.tube.end_gap = args.end_gap;
+  capfit::CapsuleParameters p;
+  p.law = MakeLaw(args);
+  p.alpha = args.alpha;
+  p.size = args.size;
+  p.eps = args.eps;
+  p.bending = args.bending;
+  std::string error;
+  if (!capfit::ApplyPreset(args.preset, &options, &error) || !options.IsValid(&error) ||
+      !p.IsValid(&error))
+    return Fail(error, kUsage);
+  capfit::CapsuleSolver solver(options);
+  const capfit::CapsuleSolution s = solver.Solve(p);
+  if (args.json) {
+    nlohmann::json j = capfit::ToJson(s);
+    j["preset"] = args.preset;
+    std::cout << j.dump(2) << "\n";
+  } else if (s.status == capfit::SolveStatus::kSteady) {
+    std::printf("status %s (%s, alpha %g, a/R %g, eps %g)\n", capfit::ToString(s.status),
+                capfit::LawLabel(p.law).c_str(), p.alpha, p.size, p.eps);
+    std::printf("Lx %.6f  Ly %.6f  Lfr %.6f  Lm %.6f\nCf %.6f  Cr %.6f\n", s.Lx, s.Ly, s.Lfr, s.Lm,
+                s.Cf, s.Cr);
+    std::printf("T1f %.6f  T1r %.6f  T1max %.6f  lambda1_max %.6f\n", s.T1f, s.T1r, s.T1max,
+                s.lambda1_max);
+    std::printf("U/V %.8f  dp %.8f  volume error %.1e  (%d iterations, %.2f s)\nunits: %s\n", s.U,
+                s.dp, s.volume_error, s.iterations, s.wall_seconds, capfit::kUnitsNote);
+  } else {
+    std::printf("status %s: %s\n", capfit::ToString(s.status), s.message.c_str());
   }
-  return kOk;
+  if (s.status == capfit::SolveStatus::kNoSteadyState) return kNoSteadyState;
+  if (s.status != capfit::SolveStatus::kSteady) return kNotConverged;
+  return WriteOut(args.profile_out, capfit::CapsuleProfileCsv(s));
 }
 
 }  // namespace
@@ -76,16 +126,21 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   SolveArgs solve;
-  CLI::App* cmd = app.add_subcommand("solve", "One forward solve of an object in the tube");
-  cmd->add_option("--law", solve.law, "Membrane law (this version: rigid)")
-      ->check(CLI::IsMember({"rigid"}));
-  cmd->add_option("--size", solve.size, "a/R, the (inflated) radius over the tube radius")
-      ->required();
+  CLI::App* cmd = app.add_subcommand("solve", "One forward solve: a capsule (or rigid sphere) in the tube");
+  cmd->add_option("--law", solve.law, "Membrane law: sk (Skalak), mr (Mooney-Rivlin), nh, es, rigid")
+      ->check(CLI::IsMember({"sk", "mr", "nh", "es", "rigid"}));
+  cmd->add_option("--C", solve.C, "Skalak C (K_s/G_s = 1 + 2C)");
+  cmd->add_option("--A", solve.A, "Evans-Skalak A (K_s/G_s = A)");
+  cmd->add_option("--psi", solve.psi, "Mooney-Rivlin Psi in [0, 1]");
+  cmd->add_option("--alpha", solve.alpha, "Pre-inflation alpha (0.03 is 3%)");
+  cmd->add_option("--size", solve.size, "a/R, the inflated radius over the tube radius")->required();
+  cmd->add_option("--eps", solve.eps, "Capillary number eps = mu Q/(pi R^2 G_s)");
+  cmd->add_option("--bending", solve.bending, "Bending modulus B = B_s/(G_s R^2)");
   cmd->add_option("--preset", solve.preset, "Resolution preset: fast, standard, fine")
       ->check(CLI::IsMember(capfit::PresetNames()));
   cmd->add_option("--end-gap", solve.end_gap, "Tube length beyond the object on each side, in R");
   cmd->add_flag("--json", solve.json, "Print one JSON object");
-  cmd->add_option("--profile-out", solve.profile_out, "Write the nodes and tractions as CSV");
+  cmd->add_option("--profile-out", solve.profile_out, "Write the steady profile (or sphere tractions) as CSV");
 
   try {
     app.parse(argc, argv);
@@ -93,6 +148,6 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kOk : kUsage;
   }
-  if (cmd->parsed()) return RunSolve(solve);
+  if (cmd->parsed()) return solve.law == "rigid" ? SolveRigid(solve) : SolveCapsule(solve);
   return kUsage;
 }

@@ -27,6 +27,15 @@ void BM_EllipticPair(benchmark::State& state) {
 }
 BENCHMARK(BM_EllipticPair);
 
+void BM_EllipticPairGsl(benchmark::State& state) {
+  double m = 0.3;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(EvaluateCompleteEllipticGsl(m, 1.0 - m));
+    m = m < 0.9 ? m + 1e-3 : 0.3;
+  }
+}
+BENCHMARK(BM_EllipticPairGsl);
+
 void BM_RingStokeslet(benchmark::State& state) {
   Eigen::Vector2d field(0.1, 0.9), src(0.3, 0.5);
   for (auto _ : state) {

@@ -1,5 +1,6 @@
 #include "data/result_io.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -33,6 +34,72 @@ std::string RigidSphereTractionCsv(const RigidSphereResult& r) {
   for (int i = 0; i < r.nodes.cols(); ++i) {
     std::snprintf(line, sizeof line, "%.12g,%.12g,%.12g,%.12g\n", r.nodes(0, i), r.nodes(1, i),
                   r.traction(0, i), r.traction(1, i));
+    out << line;
+  }
+  return out.str();
+}
+
+namespace {
+nlohmann::json ParametersJson(const CapsuleParameters& p) {
+  nlohmann::json j;
+  j["law"] = LawName(p.law);
+  j["law_label"] = LawLabel(p.law);
+  j["Ks_over_Gs"] = AreaModulusRatio(p.law);
+  j["alpha"] = p.alpha;
+  j["size"] = p.size;
+  j["eps"] = p.eps;
+  j["bending"] = p.bending;
+  return j;
+}
+}  // namespace
+
+nlohmann::json ToJson(const CapsuleSolution& s) {
+  nlohmann::json j;
+  j["status"] = ToString(s.status);
+  j["message"] = s.message;
+  j["parameters"] = ParametersJson(s.parameters);
+  if (s.status == SolveStatus::kSteady) {
+    j["Lx"] = s.Lx;
+    j["Ly"] = s.Ly;
+    j["Lfr"] = s.Lfr;
+    j["Lm"] = s.Lm;
+    j["Cf"] = s.Cf;
+    j["Cr"] = s.Cr;
+    j["T1f"] = s.T1f;
+    j["T1r"] = s.T1r;
+    j["T1max"] = s.T1max;
+    j["lambda1_max"] = s.lambda1_max;
+    j["dp"] = s.dp;
+    j["dp_reciprocal"] = s.dp_reciprocal;
+    j["U"] = s.U;
+    j["volume_error"] = s.volume_error;
+    j["residual"] = s.residual;
+  } else {
+    j["last_steady_eps"] = s.eps;
+  }
+  j["iterations"] = s.iterations;
+  j["operator_evaluations"] = s.operator_evaluations;
+  j["continuation_steps"] = s.continuation_steps;
+  j["wall_seconds"] = s.wall_seconds;
+  j["units"] = kUnitsNote;
+  return j;
+}
+
+std::string CapsuleProfileCsv(const CapsuleSolution& s) {
+  std::ostringstream out;
+  const CapsuleParameters& p = s.parameters;
+  out << "# capfit steady capsule profile at the material nodes (front pole first)\n"
+      << "# law " << LawLabel(p.law) << ", alpha " << p.alpha << ", a/R " << p.size << ", eps "
+      << p.eps << ", B " << p.bending << "; status " << ToString(s.status) << "\n"
+      << "# units: " << kUnitsNote << "; theta is the material polar angle on the unstressed sphere\n"
+      << "theta,x,r,lambda1,lambda2,T1,T2,C1\n";
+  const int n = static_cast<int>(s.nodes.cols()) - 1;
+  char line[256];
+  for (int i = 0; i <= n; ++i) {
+    const MembraneState& m = s.membrane;
+    std::snprintf(line, sizeof line, "%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
+                  M_PI * i / n, s.nodes(0, i), s.nodes(1, i), m.lambda1[i], m.lambda2[i], m.T1[i],
+                  m.T2[i], m.C1[i]);
     out << line;
   }
   return out.str();

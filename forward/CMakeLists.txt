@@ -1,10 +1,12 @@
 add_library(capfit_forward
   boundary.cc
+  capsule.cc
   convergence.cc
   presets.cc
   elliptic.cc
   layer_assembly.cc
   membrane.cc
+  membrane_boundary.cc
   membrane_law.cc
   meridian_spectral.cc
   rigid_sphere.cc

@@ -5,10 +5,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "forward/gsl_errors.h"
+
 namespace capfit {
 
 const GaussRule& GaussLegendre(int n) {
   static const std::vector<GaussRule> rules = [] {
+    SilenceGslErrors();
     std::vector<GaussRule> r(kMaxGaussPoints + 1);
     for (int k = 1; k <= kMaxGaussPoints; ++k) {
       gsl_integration_glfixed_table* table = gsl_integration_glfixed_table_alloc(k);

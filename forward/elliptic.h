@@ -6,10 +6,16 @@
 //   K  = R_F(0, mc, 1),          E = K - m D,
 //   D  = (K - E)/m = R_D(0, mc, 1)/3,   B = (E - mc K)/m = K - D,
 //   DB = (D - B)/m = ((2 - m) K - 2 E)/m^2.
-// K, E, D and B come from GSL's Carlson forms (Carlson 1995, Numer. Algorithms 10, 13). DB is not a
-// GSL function: its closed form loses all digits as m -> 0 (field or source ring near the axis), so
-// below kSeriesBelow it is summed from its Maclaurin series, whose coefficients follow from those of
-// K and E (Abramowitz & Stegun 17.3.11-12). A test holds both branches to each other and to GSL.
+// Two implementations:
+//  - EvaluateCompleteEllipticGsl: K and D from GSL's Carlson forms R_F, R_D (Carlson 1995,
+//    Numer. Algorithms 10, 13), the reference;
+//  - EvaluateCompleteElliptic (used by the kernels): for m >= kEllipticSeriesBelow, K and E by
+//    the arithmetic-geometric mean (Abramowitz & Stegun 17.6) started from sqrt(mc); below, all
+//    five from their Maclaurin series (A&S 17.3.11-12), which also avoid the cancellation of
+//    (K - E)/m and ((2 - m)K - 2E)/m^2 near the axis. bench/bim_benchmark measured GSL's pair at
+//    229 ns of a 241 ns kernel call; a test holds this version to GSL over 0 <= m < 1 (mc down
+//    to 1e-16) to 1e-14 relative.
+// DB has no GSL form; EvaluateCompleteEllipticGsl sums its series below kEllipticSeriesBelow too.
 #ifndef CAPFIT_FORWARD_ELLIPTIC_H_
 #define CAPFIT_FORWARD_ELLIPTIC_H_
 
@@ -24,6 +30,7 @@ inline constexpr double kEllipticSeriesBelow = 0.1;
 
 // Requires 0 <= m < 1, mc = 1 - m > 0. Thread safe.
 CompleteElliptic EvaluateCompleteElliptic(double m, double mc);
+CompleteElliptic EvaluateCompleteEllipticGsl(double m, double mc);
 
 // DB from the series only (any m < 0.5); exposed for the test that compares both branches.
 double EllipticDBSeries(double m);

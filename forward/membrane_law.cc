@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "forward/gsl_errors.h"
+
 namespace capfit {
 
 std::string LawName(const MembraneLaw& law) {
@@ -42,6 +44,7 @@ bool IsValidLaw(const MembraneLaw& law, std::string* error) {
 }
 
 bool UniaxialState(const MembraneLaw& law, double l1, double* l2, double* T1) {
+  SilenceGslErrors();
   struct Params {
     const MembraneLaw* law;
     double l1;

@@ -7,23 +7,41 @@ const std::vector<std::string>& PresetNames() {
   return names;
 }
 
-bool ApplyPreset(const std::string& name, RigidSphereOptions* o, std::string* error) {
-  struct Resolution {
-    int sphere_elements;
-    double wall_h, wall_h_max;
-  };
-  Resolution r;
+namespace {
+struct Resolution {
+  int sphere_elements;    // rigid sphere, uniform in polar angle
+  int membrane_intervals; // capsule: N + 1 material nodes
+  double wall_h, wall_h_max;
+};
+
+bool Lookup(const std::string& name, Resolution* r, std::string* error) {
   if (name == "fast") {
-    r = {8, 0.2, 0.6};
+    *r = {8, 16, 0.2, 0.6};
   } else if (name == "standard") {
-    r = {16, 0.1, 0.5};
+    *r = {16, 24, 0.1, 0.5};
   } else if (name == "fine") {
-    r = {32, 0.05, 0.25};
+    *r = {32, 48, 0.05, 0.25};
   } else {
     if (error) *error = "unknown preset '" + name + "' (expected fast, standard or fine)";
     return false;
   }
+  return true;
+}
+}  // namespace
+
+bool ApplyPreset(const std::string& name, RigidSphereOptions* o, std::string* error) {
+  Resolution r;
+  if (!Lookup(name, &r, error)) return false;
   o->sphere_elements = r.sphere_elements;
+  o->tube.wall_h = r.wall_h;
+  o->tube.wall_h_max = r.wall_h_max;
+  return true;
+}
+
+bool ApplyPreset(const std::string& name, CapsuleSolverOptions* o, std::string* error) {
+  Resolution r;
+  if (!Lookup(name, &r, error)) return false;
+  o->membrane_intervals = r.membrane_intervals;
   o->tube.wall_h = r.wall_h;
   o->tube.wall_h_max = r.wall_h_max;
   return true;

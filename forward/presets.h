@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "forward/capsule.h"
 #include "forward/rigid_sphere.h"
 
 namespace capfit {
@@ -14,6 +15,7 @@ const std::vector<std::string>& PresetNames();  // fast, standard, fine
 
 // Sets the resolution fields of *options; false (with *error) for an unknown name.
 bool ApplyPreset(const std::string& name, RigidSphereOptions* options, std::string* error);
+bool ApplyPreset(const std::string& name, CapsuleSolverOptions* options, std::string* error);
 
 }  // namespace capfit
 

@@ -8,6 +8,7 @@ capfit_add_test(forward_tests
     forward/membrane_law_test.cc
     forward/meridian_spectral_test.cc
     forward/membrane_test.cc
+    forward/membrane_boundary_test.cc
   LIBS capfit::forward)
 target_include_directories(forward_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(forward_tests PRIVATE

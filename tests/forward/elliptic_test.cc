@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace capfit {
 namespace {
@@ -39,9 +41,28 @@ TEST(Elliptic, AxisLimits) {
 // eps * K / m^2 (< 1e-13 for m >= 0.05), the series truncation is below 1e-15 for m <= 0.3.
 TEST(Elliptic, SeriesMatchesClosedFormInOverlap) {
   for (double m = 0.05; m <= 0.3; m += 0.025) {
-    const CompleteElliptic e = EvaluateCompleteElliptic(m, 1.0 - m);
+    const CompleteElliptic e = EvaluateCompleteEllipticGsl(m, 1.0 - m);
     const double closed = ((2.0 - m) * e.K - 2.0 * e.E) / (m * m);
     EXPECT_NEAR(EllipticDBSeries(m), closed, 2e-13) << m;
+  }
+}
+
+// The fast evaluation (series below m = 0.1, AGM above) against the GSL Carlson reference over
+// the whole range the kernels use, including both sides of the branch switch and mc -> 1e-16
+// (field point 1e-8 R from the ring): 1e-14 relative.
+TEST(Elliptic, FastMatchesGslReference) {
+  std::vector<std::pair<double, double>> cases;
+  for (double m : {0.0, 1e-10, 1e-4, 0.01, 0.05, 0.0999999, 0.1, 0.1000001, 0.2, 0.5, 0.8, 0.95, 0.99})
+    cases.push_back({m, 1.0 - m});
+  for (double mc : {1e-4, 1e-8, 1e-12, 1e-16}) cases.push_back({1.0 - mc, mc});
+  for (auto [m, mc] : cases) {
+    const CompleteElliptic f = EvaluateCompleteElliptic(m, mc);
+    const CompleteElliptic g = EvaluateCompleteEllipticGsl(m, mc);
+    EXPECT_NEAR(f.K, g.K, 1e-14 * g.K) << m;
+    EXPECT_NEAR(f.E, g.E, 1e-14 * g.E) << m;
+    EXPECT_NEAR(f.D, g.D, 1e-14 * g.D) << m;
+    EXPECT_NEAR(f.B, g.B, 1e-14 * g.B) << m;
+    EXPECT_NEAR(f.DB, g.DB, 1e-13 * std::abs(g.DB)) << m;
   }
 }
 

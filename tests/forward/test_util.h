@@ -6,6 +6,8 @@
 #include <gsl/gsl_integration.h>
 
 #include <functional>
+
+#include "forward/gsl_errors.h"
 #include <vector>
 
 
@@ -14,6 +16,7 @@ namespace capfit::testing {
 // Adaptive integral of f over [points.front(), points.back()], singularities allowed at points.
 inline double AdaptiveIntegral(const std::function<double(double)>& f, std::vector<double> points,
                                double epsrel = 1e-13) {
+  SilenceGslErrors();  // a round-off warning of QAGP must not abort the test binary
   gsl_integration_workspace* ws = gsl_integration_workspace_alloc(2000);
   gsl_function F;
   F.function = [](double x, void* p) { return (*static_cast<std::function<double(double)>*>(p))(x); };

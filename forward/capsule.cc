@@ -1,0 +1,612 @@
+#include "forward/capsule.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_min.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+#include "forward/gsl_errors.h"
+#include "forward/membrane_boundary.h"
+#include "forward/rigid_sphere.h"
+
+namespace capfit {
+
+bool CapsuleParameters::IsValid(std::string* error) const {
+  auto fail = [error](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (!IsValidLaw(law, error)) return false;
+  if (!(alpha >= 0.0 && alpha <= 0.5)) return fail("pre-inflation alpha must be in [0, 0.5]");
+  if (!(size > 0.0 && size <= 1.0))
+    return fail("size a/R must be in (0, 1]: a capsule wider than the tube is not modelled");
+  if (!(eps >= 0.0 && eps <= 10.0)) return fail("capillary number eps must be in [0, 10]");
+  if (!(bending >= 0.0 && bending <= 1.0)) return fail("bending modulus B must be in [0, 1]");
+  return true;
+}
+
+bool CapsuleSolverOptions::IsValid(std::string* error) const {
+  auto fail = [error](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (membrane_intervals < 8 || membrane_intervals > 512)
+    return fail("membrane_intervals must be in [8, 512]");
+  if (!(velocity_tolerance > 0.0)) return fail("velocity_tolerance must be > 0");
+  if (max_newton_iterations < 1) return fail("max_newton_iterations must be >= 1");
+  if (!(min_eps_step > 0.0 && min_eps_step <= initial_eps_step && initial_eps_step <= max_eps_step))
+    return fail("need 0 < min_eps_step <= initial_eps_step <= max_eps_step");
+  if (max_continuation_steps < 1) return fail("max_continuation_steps must be >= 1");
+  return tube.IsValid(error) && quadrature.IsValid(error);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// A problem instance: the parameters and what follows from them.
+struct Problem {
+  CapsuleParameters p;
+  MembraneModel model;
+  double V0 = 0.0;
+  double prestress_pressure = 0.0;  // 2 T0/a, removed from the load (G annihilates it)
+};
+
+Problem MakeProblem(const CapsuleParameters& p) {
+  Problem pr;
+  pr.p = p;
+  pr.model = {p.law, p.size / (1.0 + p.alpha), p.bending};
+  pr.V0 = 4.0 / 3.0 * M_PI * p.size * p.size * p.size;
+  pr.prestress_pressure = 2.0 * IsotropicTension(p.law, p.alpha) / p.size;
+  return pr;
+}
+
+// Unknowns Z = (x_0..x_N, r_1..r_(N-1), U, kappa); residual rows in the same order
+// (x-velocity at every node, r-velocity at interior nodes, volume, gauge).
+Eigen::Matrix2Xd NodesOf(const Eigen::VectorXd& Z, int n) {
+  Eigen::Matrix2Xd X = Eigen::Matrix2Xd::Zero(2, n + 1);
+  X.row(0) = Z.head(n + 1).transpose();
+  for (int j = 1; j < n; ++j) X(1, j) = Z[n + j];
+  return X;
+}
+
+Eigen::VectorXd Pack(const Eigen::Matrix2Xd& X, double U, double kappa) {
+  const int n = static_cast<int>(X.cols()) - 1;
+  Eigen::VectorXd Z(2 * n + 2);
+  Z.head(n + 1) = X.row(0).transpose();
+  for (int j = 1; j < n; ++j) Z[n + j] = X(1, j);
+  Z[2 * n] = U;
+  Z[2 * n + 1] = kappa;
+  return Z;
+}
+
+// Stacked node component (2j + c) -> row/column of the reduced system, -1 for r at the poles.
+int Reduced(int j, int c, int n) {
+  if (c == 0) return j;
+  return (j == 0 || j == n) ? -1 : n + j;
+}
+
+struct Evaluation {
+  bool ok = false;
+  std::string error;
+  MembraneState membrane;
+  Eigen::VectorXd load;      // stacked Delta f minus the uniform pre-stress pressure
+  Eigen::MatrixXd G;         // effective single layer on the membrane
+  Eigen::MatrixXd response;  // container traction per unit membrane traction
+  Eigen::VectorXd velocity;  // stacked membrane velocity
+  Eigen::VectorXd F;
+  double volume = 0.0;
+  double x_min = 0.0, x_max = 0.0;
+  double velocity_residual = 0.0;
+};
+
+}  // namespace
+
+struct CapsuleSolver::Impl {
+  explicit Impl(const CapsuleSolverOptions& o) : options(o), sp(o.membrane_intervals) {}
+
+  CapsuleSolverOptions options;
+  MeridianSpectral sp;
+  std::unique_ptr<ContainerSolver> container;
+  double container_lo = 0.0, container_hi = 0.0;
+  int operator_evaluations = 0;
+  int iterations = 0;
+  Eigen::MatrixXd geometric;  // last measured (dG/dX) load/eps, reused while shapes are close
+  Clock::time_point start;
+
+  int n() const { return sp.intervals(); }
+
+  bool OutOfTime() const { return Seconds(start) > options.max_wall_seconds; }
+
+  // Axial extent of the meridian from the series (dense sampling).
+  static void Extent(const MembraneBoundary& m, double* lo, double* hi) {
+    *lo = 1e300;
+    *hi = -1e300;
+    const int samples = 8 * m.intervals();
+    for (int k = 0; k <= samples; ++k) {
+      const double x = m.At(M_PI * k / samples).x.x();
+      *lo = std::min(*lo, x);
+      *hi = std::max(*hi, x);
+    }
+  }
+
+  void EnsureContainer(double lo, double hi) {
+    if (container && lo >= container_lo && hi <= container_hi) return;
+    container_lo = lo - 0.5;
+    container_hi = hi + 0.5;
+    container = std::make_unique<ContainerSolver>(
+        MakeTubeContainer(container_lo, container_hi, options.tube), options.quadrature);
+  }
+
+  // Membrane load with the pre-stress pressure removed, stacked; false for degenerate shapes.
+  bool Load(const Problem& pr, const Eigen::Matrix2Xd& X, MembraneState* s, Eigen::VectorXd* load,
+            std::string* error) const {
+    if (!ComputeMembraneState(X, pr.model, sp, s, error)) return false;
+    load->resize(2 * (n() + 1));
+    for (int j = 0; j <= n(); ++j)
+      load->segment<2>(2 * j) = s->load.col(j) + pr.prestress_pressure * s->normal.col(j);
+    return true;
+  }
+
+  bool Evaluate(const Problem& pr, const Eigen::VectorXd& Z, double eps, Evaluation* ev) {
+    const int n = this->n();
+    const Eigen::Matrix2Xd X = NodesOf(Z, n);
+    ev->ok = false;
+    if (!Load(pr, X, &ev->membrane, &ev->load, &ev->error)) return false;
+    if (ev->membrane.lambda1.maxCoeff() > options.max_lambda1) {
+      ev->error = "meridian stretch beyond max_lambda1";
+      return false;
+    }
+    const MembraneBoundary m(X, sp);
+    Extent(m, &ev->x_min, &ev->x_max);
+    if (ev->x_max - ev->x_min > options.max_length) {
+      ev->error = "capsule length beyond max_length";
+      return false;
+    }
+    for (int j = 0; j <= n; ++j)
+      if (X(1, j) >= 1.0) {
+        ev->error = "membrane touches the tube wall";
+        return false;
+      }
+    EnsureContainer(ev->x_min, ev->x_max);
+    std::vector<Eigen::Vector2d> targets;
+    std::vector<int> node;
+    for (int j = 0; j <= n; ++j) {
+      targets.push_back(X.col(j));
+      node.push_back(j);
+    }
+    std::vector<Eigen::Vector2d> ctargets;
+    for (const Target& t : container->targets()) ctargets.push_back(t.x);
+    const QuadratureOptions& q = options.quadrature;
+    const Eigen::MatrixXd S_MM = AssembleMembraneSingleLayer(targets, node, m, q);
+    const Eigen::MatrixXd S_CM = AssembleMembraneSingleLayer(ctargets, {}, m, q);
+    const Eigen::MatrixXd S_MC =
+        AssembleSingleLayer(PointTargets(targets), container->container().boundary, q);
+    ev->response = container->Solve(S_CM);
+    ev->G = S_MM + S_MC * ev->response;
+    ++operator_evaluations;
+    // u = u_P - G f with the fluid traction f = -load/eps.
+    ev->velocity = ev->G * ev->load / eps;
+    for (int j = 0; j <= n; ++j) ev->velocity.segment<2>(2 * j) += PoiseuilleVelocity(X.col(j));
+    const double U = Z[2 * n], kappa = Z[2 * n + 1];
+    ev->F.resize(2 * n + 2);
+    ev->velocity_residual = 0.0;
+    for (int j = 0; j <= n; ++j) {
+      for (int c = 0; c < 2; ++c) {
+        const int row = Reduced(j, c, n);
+        if (row < 0) continue;
+        ev->F[row] = ev->velocity[2 * j + c] - (c == 0 ? U : 0.0) -
+                     kappa * ev->membrane.normal(c, j);
+        ev->velocity_residual = std::max(ev->velocity_residual, std::abs(ev->F[row]));
+      }
+    }
+    ev->volume = m.Volume();
+    ev->F[2 * n] = ev->volume / pr.V0 - 1.0;
+    ev->F[2 * n + 1] = 0.5 * (X(0, 0) + X(0, n));
+    if (!ev->F.allFinite()) {
+      ev->error = "non-finite residual";
+      return false;
+    }
+    ev->ok = true;
+    return true;
+  }
+
+  // Jacobian with G frozen: du_P/dX + (1/eps) G dload/dX, exact volume and gauge rows.
+  bool FrozenJacobian(const Problem& pr, const Eigen::VectorXd& Z, double eps,
+                      const Evaluation& ev, Eigen::MatrixXd* J) const {
+    const int n = this->n(), m = 2 * n + 2;
+    const Eigen::Matrix2Xd X = NodesOf(Z, n);
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(2 * (n + 1), m);  // dload/dZ
+    const double h = 1e-7 * pr.p.size;
+    MembraneState s;
+    Eigen::VectorXd load;
+    for (int j = 0; j <= n; ++j) {
+      for (int c = 0; c < 2; ++c) {
+        const int col = Reduced(j, c, n);
+        if (col < 0) continue;
+        Eigen::Matrix2Xd Xp = X;
+        Xp(c, j) += h;
+        if (!Load(pr, Xp, &s, &load, nullptr)) return false;
+        D.col(col) = (load - ev.load) / h;
+      }
+    }
+    const Eigen::MatrixXd GD = ev.G * D / eps;
+    *J = Eigen::MatrixXd::Zero(m, m);
+    for (int j = 0; j <= n; ++j) {
+      for (int c = 0; c < 2; ++c) {
+        const int row = Reduced(j, c, n);
+        if (row < 0) continue;
+        J->row(row) = GD.row(2 * j + c);
+        if (c == 0) {
+          (*J)(row, 2 * n) = -1.0;
+          const int rcol = Reduced(j, 1, n);
+          if (rcol >= 0) (*J)(row, rcol) += -4.0 * X(1, j);  // d u_P,x / dr
+        }
+        (*J)(row, 2 * n + 1) = -ev.membrane.normal(c, j);
+      }
+    }
+    const Eigen::VectorXd gV = MembraneBoundary(X, sp).VolumeGradient() / pr.V0;
+    for (int j = 0; j <= n; ++j)
+      for (int c = 0; c < 2; ++c) {
+        const int col = Reduced(j, c, n);
+        if (col >= 0) (*J)(2 * n, col) = gV[2 * j + c];
+      }
+    (*J)(2 * n + 1, 0) = 0.5;
+    (*J)(2 * n + 1, n) = 0.5;
+    return true;
+  }
+
+  // The part of the Jacobian the frozen operator misses, (dG/dX) load / eps, by finite
+  // differences of the full residual (one operator evaluation per unknown coordinate).
+  bool GeometricTerm(const Problem& pr, const Eigen::VectorXd& Z, double eps,
+                     const Evaluation& ev, const Eigen::MatrixXd& J_frozen, Eigen::MatrixXd* E) {
+    const int n = this->n(), m = 2 * n + 2;
+    const double h = 1e-7 * pr.p.size;
+    *E = Eigen::MatrixXd::Zero(m, m);
+    Evaluation e2;
+    for (int c = 0; c < 2 * n; ++c) {
+      Eigen::VectorXd Zp = Z;
+      Zp[c] += h;
+      if (!Evaluate(pr, Zp, eps, &e2)) return false;
+      E->col(c) = (e2.F - ev.F) / h - J_frozen.col(c);
+    }
+    return true;
+  }
+
+  bool Converged(const Evaluation& ev, double tolerance) const {
+    const int n = this->n();
+    return ev.ok && ev.velocity_residual <= tolerance &&
+           std::abs(ev.F[2 * n]) <= 1e-12 && std::abs(ev.F[2 * n + 1]) <= 1e-12;
+  }
+
+  // Pseudo-transient Newton (Kelley & Keyes 1998, SIAM J. Numer. Anal. 35, 508): steps solve
+  // (J - M/dtau) delta = -F, with M the identity on the node coordinates (the residual there is
+  // the node velocity dX/dt in the capsule frame) and zero on U, kappa and the constraints; dtau
+  // grows by switched evolution relaxation, dtau_(k+1) = dtau_k |F_k| / |F_(k+1)|, so the
+  // iteration follows the physical relaxation towards the steady shape while far from it and
+  // becomes Newton near it. J is the frozen-operator Jacobian with Broyden corrections.
+  bool Newton(const Problem& pr, double eps, double tolerance, double dtau, Eigen::VectorXd* Z,
+              Evaluation* ev, std::string* why) {
+    const int n = this->n(), m = 2 * n + 2;
+    if (!Evaluate(pr, *Z, eps, ev)) {
+      *why = ev->error;
+      return false;
+    }
+    Eigen::MatrixXd correction = geometric.rows() == m ? geometric : Eigen::MatrixXd::Zero(m, m);
+    Eigen::MatrixXd J;
+    if (!FrozenJacobian(pr, *Z, eps, *ev, &J)) {
+      *why = "degenerate shape in the Jacobian";
+      return false;
+    }
+    int last_refresh = -100;
+    auto velocity_norm = [n](const Evaluation& e) { return e.F.head(2 * n).norm(); };
+    std::vector<double> history;
+    for (int it = 0; it < options.max_newton_iterations; ++it) {
+      if (Converged(*ev, tolerance)) return true;
+      history.push_back(ev->velocity_residual);
+      // Slow convergence: the frozen operator misses too much; measure what it misses.
+      if (it >= 2 && it - last_refresh >= 4 && ev->velocity_residual > 0.3 * history[it - 2]) {
+        if (!GeometricTerm(pr, *Z, eps, *ev, J, &geometric)) {
+          *why = "degenerate shape in the Jacobian";
+          return false;
+        }
+        correction = geometric;
+        last_refresh = it;
+      }
+      if (it >= 12 && ev->velocity_residual > history[it - 12] / 3.0) {
+        *why = "iteration stagnated";
+        return false;
+      }
+      if (OutOfTime()) {
+        *why = "wall-time limit reached";
+        return false;
+      }
+      ++iterations;
+      Eigen::MatrixXd A = J + correction;
+      A.topLeftCorner(2 * n, 2 * n).diagonal().array() -= 1.0 / dtau;
+      Eigen::VectorXd step = A.partialPivLu().solve(-ev->F);
+      if (!step.allFinite()) {
+        *why = "singular Newton system";
+        return false;
+      }
+      const double max_move = step.head(2 * n).cwiseAbs().maxCoeff();
+      const double limit = 0.1 * pr.p.size;
+      if (max_move > limit) step *= limit / max_move;
+      Evaluation trial;
+      if (!Evaluate(pr, *Z + step, eps, &trial) ||
+          velocity_norm(trial) > 4.0 * velocity_norm(*ev)) {
+        dtau *= 0.25;  // too bold: back off towards the physical relaxation
+        if (dtau < 1e-8) {
+          *why = trial.ok ? "pseudo-time step collapsed" : trial.error;
+          return false;
+        }
+        continue;
+      }
+      dtau *= std::clamp(velocity_norm(*ev) / velocity_norm(trial), 0.25, 10.0);
+      const Eigen::VectorXd y = trial.F - ev->F;
+      *Z += step;
+      *ev = std::move(trial);
+      if (!FrozenJacobian(pr, *Z, eps, *ev, &J)) {
+        *why = "degenerate shape in the Jacobian";
+        return false;
+      }
+      // Broyden: make J + correction satisfy the secant condition on the step just taken.
+      correction += ((y - (J + correction) * step) * step.transpose()) / step.squaredNorm();
+    }
+    if (Converged(*ev, tolerance)) return true;
+    *why = "iteration limit reached";
+    return false;
+  }
+
+  void Describe(const Problem& pr, const Eigen::VectorXd& Z, double eps, const Evaluation& ev,
+                CapsuleSolution* out) const;
+
+  CapsuleSolution Continue(const Problem& pr, Eigen::VectorXd Z, double eps_start);
+  CapsuleSolution Sphere(const Problem& pr);
+};
+
+namespace {
+
+// Maximises f over [lo, hi] from a bracketing guess (GSL Brent on -f); the guess itself if the
+// maximum is at an end.
+double Maximise(const std::function<double(double)>& f, double lo, double guess, double hi) {
+  if (!(lo < guess && guess < hi && f(guess) > f(lo) && f(guess) > f(hi))) return guess;
+  SilenceGslErrors();
+  gsl_function F;
+  F.function = [](double x, void* p) { return -(*static_cast<const std::function<double(double)>*>(p))(x); };
+  F.params = const_cast<std::function<double(double)>*>(&f);
+  gsl_min_fminimizer* s = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+  if (gsl_min_fminimizer_set(s, &F, guess, lo, hi) != GSL_SUCCESS) {
+    gsl_min_fminimizer_free(s);
+    return guess;
+  }
+  for (int it = 0; it < 100; ++it) {
+    gsl_min_fminimizer_iterate(s);
+    if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(s), gsl_min_fminimizer_x_upper(s), 1e-12, 0.0) == GSL_SUCCESS)
+      break;
+  }
+  const double x = gsl_min_fminimizer_x_minimum(s);
+  gsl_min_fminimizer_free(s);
+  return x;
+}
+
+// Largest value of f(theta) on [0, pi]: dense samples, then Brent around the best one.
+double MaxOver(const std::function<double(double)>& f, int n) {
+  const int samples = 8 * n;
+  int best = 0;
+  double fbest = -1e300;
+  for (int k = 0; k <= samples; ++k) {
+    const double v = f(M_PI * k / samples);
+    if (v > fbest) {
+      fbest = v;
+      best = k;
+    }
+  }
+  const double h = M_PI / samples;
+  const double t = Maximise(f, std::max(0.0, (best - 1) * h), best * h, std::min(M_PI, (best + 1) * h));
+  return std::max(fbest, f(t));
+}
+
+}  // namespace
+
+void CapsuleSolver::Impl::Describe(const Problem& pr, const Eigen::VectorXd& Z, double eps,
+                                   const Evaluation& ev, CapsuleSolution* out) const {
+  const int n = this->n();
+  const Eigen::Matrix2Xd X = NodesOf(Z, n);
+  const MembraneBoundary m(X, sp);
+  const MembraneState& s = ev.membrane;
+  out->nodes = X;
+  out->membrane = s;
+  out->U = Z[2 * n];
+  out->eps = eps;
+  out->Lx = MaxOver([&](double t) { return m.At(t).x.x(); }, n) +
+            MaxOver([&](double t) { return -m.At(t).x.x(); }, n);
+  out->Ly = 2.0 * MaxOver([&](double t) { return m.At(t).x.y(); }, n);
+  out->Lfr = X(0, 0) - X(0, n);
+  out->Cf = s.C1[0];
+  out->Cr = s.C1[n];
+  out->T1f = s.T1[0];
+  out->T1r = s.T1[n];
+  const Eigen::VectorXd cT1 = sp.Coefficients(s.T1, Parity::kEven);
+  const Eigen::VectorXd cL1 = sp.Coefficients(s.lambda1, Parity::kEven);
+  out->T1max = MaxOver([&](double t) { return MeridianSpectral::Evaluate(cT1, Parity::kEven, t, 0); }, n);
+  out->lambda1_max = MaxOver([&](double t) { return MeridianSpectral::Evaluate(cL1, Parity::kEven, t, 0); }, n);
+  // Lm: the closed meridian (both halves), 2 int |X'| dtheta.
+  const GaussRule& rule = GaussLegendre(16);
+  double half_length = 0.0, reciprocal = 0.0;
+  std::vector<double> even(n + 1), odd(n + 1);
+  Eigen::VectorXd power(n + 1);  // u_P . f at the nodes, f = -load/eps the fluid traction
+  for (int j = 0; j <= n; ++j)
+    power[j] = -PoiseuilleVelocity(X.col(j)).dot(ev.load.segment<2>(2 * j)) / eps;
+  for (int e = 0; e < n; ++e) {
+    const double a = sp.theta()[e], half = 0.5 * (sp.theta()[e + 1] - a);
+    for (int q = 0; q < 16; ++q) {
+      const double t = a + half * (1.0 + rule.nodes[q]);
+      const CurvePoint p = m.At(t);
+      half_length += p.dx.norm() * half * rule.weights[q];
+      m.Cardinal(t, even.data(), odd.data());
+      double g = 0.0;
+      for (int j = 0; j <= n; ++j) g += even[j] * power[j];
+      reciprocal += 2.0 * M_PI * p.x.y() * g * p.dx.norm() * half * rule.weights[q];
+    }
+  }
+  out->Lm = 2.0 * half_length;
+  out->dp_reciprocal = reciprocal / M_PI;
+  out->dp = ContainerPressureDrop(container->container(), ev.response * (-ev.load / eps));
+  out->volume_error = std::abs(ev.volume / pr.V0 - 1.0);
+  out->residual = ev.velocity_residual;
+}
+
+CapsuleSolution CapsuleSolver::Impl::Sphere(const Problem& pr) {
+  // eps = 0: an infinitely stiff membrane keeps the inflated sphere and moves as a rigid sphere.
+  CapsuleSolution out;
+  RigidSphereOptions ro;
+  ro.size = std::min(pr.p.size, 0.999);
+  ro.tube = options.tube;
+  ro.quadrature = options.quadrature;
+  ro.sphere_elements = std::max(8, n() / 4);
+  const RigidSphereResult r = SolveRigidSphereInTube(ro);
+  const Eigen::Matrix2Xd X = SphereNodes(pr.p.size, sp);
+  MembraneState s;
+  std::string error;
+  if (r.status != SolveStatus::kSteady || pr.p.size >= 1.0 ||
+      !ComputeMembraneState(X, pr.model, sp, &s, &error)) {
+    out.message = pr.p.size >= 1.0 ? "eps = 0 with a/R = 1: the sphere touches the wall"
+                                   : r.message + error;
+    return out;
+  }
+  out.status = SolveStatus::kSteady;
+  out.message = "eps = 0: the inflated sphere, moving as a rigid sphere";
+  out.nodes = X;
+  out.membrane = s;
+  out.U = r.U;
+  out.dp = r.dp;
+  out.dp_reciprocal = r.dp_reciprocal;
+  out.Lx = out.Lfr = out.Ly = 2.0 * pr.p.size;
+  out.Lm = 2.0 * M_PI * pr.p.size;
+  out.Cf = out.Cr = 1.0 / pr.p.size;
+  out.T1f = out.T1r = out.T1max = IsotropicTension(pr.p.law, pr.p.alpha);
+  out.lambda1_max = 1.0 + pr.p.alpha;
+  return out;
+}
+
+CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd Z,
+                                              double eps_start) {
+  CapsuleSolution out;
+  const double target = pr.p.eps;
+  // Intermediate continuation points need not be converged as tightly as the target.
+  const double loose = std::max(options.velocity_tolerance, 1e-5);
+  double eps_c = eps_start;
+  double step = std::copysign(std::min(options.initial_eps_step, std::abs(target - eps_c)),
+                              target - eps_c);
+  Eigen::VectorXd Z_prev;
+  double eps_prev = -1.0, L_prev = 0.0, L_c = 0.0;
+  Evaluation ev;
+  std::string why = "no continuation step taken";
+  bool have_solution = false;
+  int steps = 0;
+  while (steps < options.max_continuation_steps) {
+    ++steps;
+    const double eps_t = (step == 0.0 || std::abs(target - eps_c) <= std::abs(step)) ? target
+                                                                                     : eps_c + step;
+    Eigen::VectorXd Zt = Z;
+    if (eps_prev >= 0.0 && eps_c != eps_prev)
+      Zt += (Z - Z_prev) * ((eps_t - eps_c) / (eps_c - eps_prev));
+    Evaluation trial;
+    const int before = iterations;
+    // From the sphere, a small pseudo-time step (the relaxation time of the capsule is O(1));
+    // from a converged neighbour, almost pure Newton.
+    const double dtau0 = have_solution || eps_start > 0.0 ? 100.0 : 0.5;
+    if (Newton(pr, eps_t, eps_t == target ? options.velocity_tolerance : loose, dtau0, &Zt,
+               &trial, &why)) {
+      Z_prev = Z;
+      eps_prev = eps_c;
+      L_prev = L_c;
+      Z = Zt;
+      eps_c = eps_t;
+      L_c = trial.x_max - trial.x_min;
+      ev = std::move(trial);
+      have_solution = true;
+      if (eps_c == target) break;
+      // Aim at about five Newton iterations per step.
+      const int used = iterations - before;
+      step *= used <= 3 ? 2.0 : used <= 6 ? 1.3 : 0.7;
+      step = std::copysign(std::min(std::abs(step), options.max_eps_step), step);
+    } else {
+      step *= 0.5;
+      if (std::abs(step) < options.min_eps_step || OutOfTime()) break;
+    }
+  }
+  out.continuation_steps = steps;
+  if (have_solution && eps_c == target) {
+    out.status = SolveStatus::kSteady;
+    out.message = "converged";
+    Describe(pr, Z, eps_c, ev, &out);
+    return out;
+  }
+  // Classify the failure: a branch that lengthens ever faster, or stretches beyond the bounds,
+  // has no steady state beyond; anything else did not converge.
+  const double slope =
+      (eps_prev >= 0.0 && eps_c != eps_prev) ? (L_c - L_prev) / (eps_c - eps_prev) : 0.0;
+  const bool runaway = why.find("max_lambda1") != std::string::npos ||
+                       why.find("max_length") != std::string::npos || slope > 20.0;
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "%s: last steady eps = %.5g (dLx/deps = %.3g there): %s",
+                runaway ? "no steady shape beyond the last steady eps" : "continuation stopped",
+                eps_c, slope, why.c_str());
+  out.status = runaway ? SolveStatus::kNoSteadyState : SolveStatus::kNotConverged;
+  out.message = buf;
+  out.eps = eps_c;
+  return out;
+}
+
+CapsuleSolver::CapsuleSolver(const CapsuleSolverOptions& options)
+    : options_(options), impl_(std::make_unique<Impl>(options)) {}
+CapsuleSolver::~CapsuleSolver() = default;
+
+CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p) {
+  return Solve(p, CapsuleSolution{});
+}
+
+CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSolution& start) {
+  const Clock::time_point t0 = Clock::now();
+  impl_->start = t0;
+  impl_->operator_evaluations = 0;
+  impl_->iterations = 0;
+  CapsuleSolution out;
+  std::string error;
+  if (!p.IsValid(&error) || !options_.IsValid(&error)) {
+    out.message = error;
+    out.parameters = p;
+    return out;
+  }
+  const Problem pr = MakeProblem(p);
+  const int n = impl_->n();
+  if (p.eps == 0.0) {
+    out = impl_->Sphere(pr);
+  } else {
+    const bool warm = start.status == SolveStatus::kSteady && start.nodes.cols() == n + 1 &&
+                      start.parameters.size == p.size && start.parameters.alpha == p.alpha &&
+                      LawLabel(start.parameters.law) == LawLabel(p.law) && start.eps > 0.0;
+    const Eigen::VectorXd Z = warm ? Pack(start.nodes, start.U, 0.0)
+                                   : Pack(SphereNodes(p.size, impl_->sp), 2.0 * (1.0 - 0.5 * p.size * p.size), 0.0);
+    out = impl_->Continue(pr, Z, warm ? start.eps : 0.0);
+  }
+  out.parameters = p;
+  out.iterations = impl_->iterations;
+  out.operator_evaluations = impl_->operator_evaluations;
+  out.wall_seconds = Seconds(t0);
+  return out;
+}
+
+}  // namespace capfit

@@ -1,0 +1,122 @@
+// Steady capsule in a tube (Lefebvre & Barthes-Biesel 2007, sections 2-4): the shape, velocity
+// and additional pressure drop of a capsule carried by Poiseuille flow, in the frame moving with
+// it, and the descriptors of its profile (the paper's figure 2).
+//
+// Viscosity ratio 1, so the membrane velocity is (eq. 2.20 without the double layer, tube.h)
+//   u(X_i) = u_P(X_i) + (1/eps) G(X) Delta f(X),   G = S_MM - S_MC S_CC^-1 S_CM,
+// with Delta f the membrane load in G_s/R (membrane.h) and eps = mu Q/(pi R^2 G_s) (units R = 1,
+// mu = 1, V = 1, so G_s = 1/eps). The uniform pre-stress pressure 2 T0/a is subtracted from the
+// load first: G annihilates a uniform normal load, and the subtraction keeps the 1/eps-amplified
+// round-off out of the residual.
+//
+// Steady state: the material points are at rest relative to the capsule, whose velocity U is an
+// unknown. Unknowns: x at the N + 1 nodes, r at the N - 1 interior nodes, U, and a uniform normal
+// velocity kappa that carries the volume constraint (zero at a solution). Equations:
+//   u(X_i) = U e_x + kappa n_i (x at every node, r at interior nodes),
+//   V(X) = V0 = 4/3 pi a^3 (the inflated sphere's volume; the steady equations do not fix it),
+//   (x_0 + x_N)/2 = 0 (translation gauge).
+// Solver: pseudo-transient Newton. The Jacobian's membrane part is exact and cheap,
+//   J_frozen = du_P/dX + (1/eps) G dDelta f/dX   (G frozen at the current shape, dDelta f/dX by
+// finite differences of the O(N^2) membrane state); the shape sensitivity of the operator,
+// (1/eps)(dG/dX) Delta f, is measured by finite differences of the full residual only when the
+// iteration slows down, then kept (also for later solves) and corrected by Broyden secant updates.
+// Steps solve (J - M/dtau) delta = -F with M the identity on node coordinates, dtau growing by
+// switched evolution relaxation, so that far from the solution the iteration follows the physical
+// relaxation dX/dt = u - U e_x. Continuation in eps from the inflated sphere (or from a
+// neighbouring solution) with a secant predictor and steps adapted to the iteration count.
+// docs/model.md and docs/numerics.md discuss why (the rear-inversion transition is very sharp).
+//
+// Status: kSteady; kNoSteadyState when the continuation cannot pass an eps below the target
+// while the capsule keeps lengthening (turning point of the steady branch, or stretch/length
+// beyond the set bounds: the neo-Hookean case at large eps); kNotConverged otherwise. Every loop
+// is bounded (iterations, steps, wall time).
+//
+// Thread safety: a CapsuleSolver caches its tube factorisation and is not safe to share between
+// threads; use one solver per thread. Distinct solvers are independent (GSL's error handler is
+// switched off once, process-wide, on first use).
+#ifndef CAPFIT_FORWARD_CAPSULE_H_
+#define CAPFIT_FORWARD_CAPSULE_H_
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "forward/layer_assembly.h"
+#include "forward/membrane.h"
+#include "forward/meridian_spectral.h"
+#include "forward/solve_status.h"
+#include "forward/tube.h"
+
+namespace capfit {
+
+struct CapsuleParameters {
+  MembraneLaw law = SkalakLaw{1.0};
+  double alpha = 0.0;     // pre-inflation: the unstressed radius is a/(1 + alpha)
+  double size = 0.8;      // a/R, a the inflated radius
+  double eps = 0.05;      // capillary number mu Q/(pi R^2 G_s); 0 gives the inflated sphere
+  double bending = 1e-5;  // B = B_s/(G_s R^2)
+
+  bool IsValid(std::string* error) const;
+};
+
+struct CapsuleSolverOptions {
+  int membrane_intervals = 24;   // N; N + 1 material nodes (the standard preset)
+  TubeOptions tube;
+  QuadratureOptions quadrature;
+  double velocity_tolerance = 1e-8;  // max |u - U e_x - kappa n| at a steady state, in V
+  int max_newton_iterations = 60;    // per continuation step
+  double initial_eps_step = 0.01;
+  double max_eps_step = 0.1;
+  double min_eps_step = 2e-4;
+  int max_continuation_steps = 200;
+  double max_lambda1 = 6.0;          // a larger meridian stretch means no steady state
+  double max_length = 10.0;          // likewise for Lx, in R
+  double max_wall_seconds = 600.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct CapsuleSolution {
+  SolveStatus status = SolveStatus::kNotConverged;
+  std::string message;
+  CapsuleParameters parameters;
+  double eps = 0.0;               // where the solution holds (the target if steady)
+  Eigen::Matrix2Xd nodes;         // steady profile (x, r) at the material nodes, front pole first
+  MembraneState membrane;
+  double U = 0.0;                 // U/V
+  double dp = 0.0;                // Delta p pi R^3/(mu Q), from the end discs
+  double dp_reciprocal = 0.0;     // the same from the reciprocal identity
+  double Lx = 0, Ly = 0, Lfr = 0, Lm = 0, Cf = 0, Cr = 0, T1f = 0, T1r = 0, T1max = 0,
+         lambda1_max = 0;
+  double volume_error = 0.0;      // |V - V0|/V0
+  double residual = 0.0;          // final max velocity residual, in V
+  int iterations = 0;             // Newton iterations, all continuation steps
+  int operator_evaluations = 0;   // boundary-integral operator assemblies
+  int continuation_steps = 0;
+  double wall_seconds = 0.0;
+};
+
+class CapsuleSolver {
+ public:
+  explicit CapsuleSolver(const CapsuleSolverOptions& options = {});
+  ~CapsuleSolver();
+  CapsuleSolver(const CapsuleSolver&) = delete;
+  CapsuleSolver& operator=(const CapsuleSolver&) = delete;
+
+  const CapsuleSolverOptions& options() const { return options_; }
+
+  // From the inflated sphere, with continuation in eps.
+  CapsuleSolution Solve(const CapsuleParameters& p);
+  // From a neighbouring steady solution with the same law, alpha, size and N (continuation in
+  // eps from start.eps; a start that does not match is ignored in favour of the sphere).
+  CapsuleSolution Solve(const CapsuleParameters& p, const CapsuleSolution& start);
+
+ private:
+  struct Impl;
+  CapsuleSolverOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace capfit
+
+#endif  // CAPFIT_FORWARD_CAPSULE_H_

@@ -1,0 +1,136 @@
+#include "forward/membrane_boundary.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "forward/membrane.h"
+#include "forward/validation.h"
+#include "tests/forward/test_util.h"
+
+namespace capfit {
+namespace {
+
+Eigen::Matrix2Xd Concave(const MeridianSpectral& sp) {
+  Eigen::Matrix2Xd X(2, sp.intervals() + 1);
+  for (int i = 0; i <= sp.intervals(); ++i) {
+    const double t = sp.theta()[i];
+    X.col(i) = 0.85 * Eigen::Vector2d(std::cos(t) + 0.35 * std::cos(2 * t), std::sin(t));
+  }
+  X(1, 0) = X(1, sp.intervals()) = 0.0;
+  return X;
+}
+
+// The cardinal functions reproduce the basis: cos(k t), k <= N (even) and sin(k t), k < N (odd),
+// anywhere in [0, pi], and the geometry series reproduces the shape between nodes.
+TEST(MembraneBoundary, CardinalFunctionsAndGeometry) {
+  const int n = 20;
+  const MeridianSpectral sp(n);
+  const MembraneBoundary m(Concave(sp), sp);
+  std::vector<double> even(n + 1), odd(n + 1);
+  for (double t : {0.0, 0.01, 0.7, M_PI / n, 2.0, M_PI - 1e-3, M_PI}) {
+    m.Cardinal(t, even.data(), odd.data());
+    for (int k : {0, 1, 5, n - 1, n}) {
+      double fe = 0.0, fo = 0.0;
+      for (int j = 0; j <= n; ++j) {
+        fe += even[j] * std::cos(k * sp.theta()[j]);
+        fo += odd[j] * std::sin(k * sp.theta()[j]);
+      }
+      EXPECT_NEAR(fe, std::cos(k * t), 1e-12) << "k " << k << " t " << t;
+      if (k < n) EXPECT_NEAR(fo, std::sin(k * t), 1e-12) << "k " << k << " t " << t;
+    }
+    const CurvePoint p = m.At(t);
+    EXPECT_NEAR(p.x.x(), 0.85 * (std::cos(t) + 0.35 * std::cos(2 * t)), 1e-13);
+    EXPECT_NEAR(p.x.y(), 0.85 * std::sin(t), 1e-13);
+    EXPECT_NEAR(p.dx.x(), -0.85 * (std::sin(t) + 0.7 * std::sin(2 * t)), 1e-12);
+  }
+}
+
+// Volumes: sphere 4/3 pi a^3, and the parachute shape against adaptive quadrature of
+// -pi int r^2 x'(t) dt (valid although x is not monotone along the contour). The gradient is
+// checked against central differences of Volume().
+TEST(MembraneBoundary, VolumeAndGradient) {
+  const MeridianSpectral sp(32);
+  EXPECT_NEAR(MembraneBoundary(SphereNodes(0.8, sp), sp).Volume(), 4.0 / 3.0 * M_PI * 0.512, 1e-13);
+  const Eigen::Matrix2Xd X = Concave(sp);
+  const MembraneBoundary m(X, sp);
+  const double ref = testing::AdaptiveIntegral(
+      [](double t) {
+        const double r = 0.85 * std::sin(t), xt = -0.85 * (std::sin(t) + 0.7 * std::sin(2 * t));
+        return -M_PI * r * r * xt;
+      },
+      {0.0, M_PI});
+  EXPECT_NEAR(m.Volume(), ref, 1e-13);
+  const Eigen::VectorXd g = m.VolumeGradient();
+  for (int j : {0, 3, 16, 31}) {
+    for (int c = 0; c < 2; ++c) {
+      if (c == 1 && j == 0) continue;
+      const double h = 1e-6;
+      Eigen::Matrix2Xd Xp = X, Xm = X;
+      Xp(c, j) += h;
+      Xm(c, j) -= h;
+      const double fd = (MembraneBoundary(Xp, sp).Volume() - MembraneBoundary(Xm, sp).Volume()) / (2 * h);
+      EXPECT_NEAR(g[2 * j + c], fd, 1e-8) << "node " << j << " component " << c;
+    }
+  }
+}
+
+// A sphere translating in unbounded fluid carries the uniform traction -3U/(2a) e_x: its single
+// layer at every node, poles included, is the velocity U e_x (Stokes 1851).
+TEST(MembraneBoundary, TranslatingSphereVelocity) {
+  for (int n : {16, 48}) {
+    const MeridianSpectral sp(n);
+    const MembraneBoundary m(SphereNodes(0.7, sp), sp);
+    std::vector<Eigen::Vector2d> targets;
+    std::vector<int> node;
+    for (int j = 0; j <= n; ++j) {
+      targets.push_back(m.nodes().col(j));
+      node.push_back(j);
+    }
+    const Eigen::MatrixXd S = AssembleMembraneSingleLayer(targets, node, m, QuadratureOptions{});
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(2 * (n + 1));
+    for (int j = 0; j <= n; ++j) f[2 * j] = -1.5 / 0.7;
+    const Eigen::VectorXd u = -S * f;
+    for (int j = 0; j <= n; ++j) {
+      EXPECT_NEAR(u[2 * j], 1.0, 1e-9) << "node " << j;
+      EXPECT_NEAR(u[2 * j + 1], 0.0, 1e-9) << "node " << j;
+    }
+  }
+}
+
+// The single layer of the normal vanishes on and off a closed surface; on the parachute shape
+// the normal is a smooth field, so the spectral density makes the residual fall fast with N.
+TEST(MembraneBoundary, SingleLayerOfNormalVanishes) {
+  double previous = 1.0;
+  for (int n : {16, 32, 64}) {
+    const MeridianSpectral sp(n);
+    const Eigen::Matrix2Xd X = Concave(sp);
+    MembraneState s;
+    ASSERT_TRUE(ComputeMembraneState(X, {SkalakLaw{1.0}, 0.8, 0.0}, sp, &s, nullptr));
+    const MembraneBoundary m(X, sp);
+    std::vector<Eigen::Vector2d> targets;
+    std::vector<int> node;
+    for (int j = 0; j <= n; ++j) {
+      targets.push_back(X.col(j));
+      node.push_back(j);
+    }
+    targets.push_back({0.1, 0.2});
+    node.push_back(-1);
+    targets.push_back({0.0, 1.5});
+    node.push_back(-1);
+    const Eigen::MatrixXd S = AssembleMembraneSingleLayer(targets, node, m, QuadratureOptions{});
+    Eigen::VectorXd normal(2 * (n + 1)), axial = Eigen::VectorXd::Zero(2 * (n + 1));
+    for (int j = 0; j <= n; ++j) {
+      normal.segment<2>(2 * j) = s.normal.col(j);
+      axial[2 * j] = 1.0;
+    }
+    const double residual = (S * normal).cwiseAbs().maxCoeff() / (S * axial).cwiseAbs().maxCoeff();
+    std::printf("N = %d: single layer of n, relative residual %.2e\n", n, residual);
+    EXPECT_LT(residual, 0.05 * previous);
+    previous = residual;
+  }
+  EXPECT_LT(previous, 1e-9);
+}
+
+}  // namespace
+}  // namespace capfit
