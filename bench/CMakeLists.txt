@@ -7,3 +7,10 @@ target_link_libraries(numerics_tables PRIVATE capfit::forward)
 if(BUILD_TESTING)
   add_test(NAME numerics_tables_smoke COMMAND numerics_tables --quick)
 endif()
+
+# Writes the preset accuracy and cost table of docs/accuracy.md; --quick is its CTest smoke run.
+add_executable(capsule_accuracy capsule_accuracy.cc)
+target_link_libraries(capsule_accuracy PRIVATE capfit::forward)
+if(BUILD_TESTING)
+  add_test(NAME capsule_accuracy_smoke COMMAND capsule_accuracy --quick)
+endif()

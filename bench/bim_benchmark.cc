@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 #include <gsl/gsl_sf_ellint.h>
 
+#include "forward/capsule.h"
 #include "forward/elliptic.h"
 #include "forward/presets.h"
 #include "forward/rigid_sphere.h"
@@ -18,23 +19,17 @@ RigidSphereOptions Standard() {
   return o;
 }
 
-void BM_EllipticPair(benchmark::State& state) {
+// One complete elliptic set, the fast evaluation against GSL's Carlson forms.
+template <CompleteElliptic (*Evaluate)(double, double)>
+void BM_Elliptic(benchmark::State& state) {
   double m = 0.3;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(EvaluateCompleteElliptic(m, 1.0 - m));
+    benchmark::DoNotOptimize(Evaluate(m, 1.0 - m));
     m = m < 0.9 ? m + 1e-3 : 0.3;
   }
 }
-BENCHMARK(BM_EllipticPair);
-
-void BM_EllipticPairGsl(benchmark::State& state) {
-  double m = 0.3;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(EvaluateCompleteEllipticGsl(m, 1.0 - m));
-    m = m < 0.9 ? m + 1e-3 : 0.3;
-  }
-}
-BENCHMARK(BM_EllipticPairGsl);
+BENCHMARK_TEMPLATE(BM_Elliptic, EvaluateCompleteElliptic);
+BENCHMARK_TEMPLATE(BM_Elliptic, EvaluateCompleteEllipticGsl);
 
 void BM_RingStokeslet(benchmark::State& state) {
   Eigen::Vector2d field(0.1, 0.9), src(0.3, 0.5);
@@ -78,6 +73,41 @@ void BM_RigidSphereSolve(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(SolveRigidSphereInTube(o));
 }
 BENCHMARK(BM_RigidSphereSolve)->Unit(benchmark::kMillisecond);
+
+// The reference case: Sk C = 1, alpha = 2.5%, a/R = 0.8, eps = 0.06, standard preset,
+// from the inflated sphere and from the steady shape at eps = 0.055.
+CapsuleParameters ReferenceCapsule(double eps) {
+  CapsuleParameters p;
+  p.law = SkalakLaw{1.0};
+  p.alpha = 0.025;
+  p.size = 0.8;
+  p.eps = eps;
+  return p;
+}
+
+void BM_CapsuleFromSphere(benchmark::State& state) {
+  CapsuleSolverOptions o;
+  ApplyPreset("standard", &o, nullptr);
+  for (auto _ : state) {
+    CapsuleSolver solver(o);
+    const CapsuleSolution s = solver.Solve(ReferenceCapsule(0.06));
+    state.counters["iterations"] = s.iterations;
+    state.counters["operator_evaluations"] = s.operator_evaluations;
+  }
+}
+BENCHMARK(BM_CapsuleFromSphere)->Unit(benchmark::kSecond)->Iterations(1);
+
+void BM_CapsuleFromNeighbour(benchmark::State& state) {
+  CapsuleSolverOptions o;
+  ApplyPreset("standard", &o, nullptr);
+  CapsuleSolver solver(o);
+  const CapsuleSolution start = solver.Solve(ReferenceCapsule(0.055));
+  for (auto _ : state) {
+    const CapsuleSolution s = solver.Solve(ReferenceCapsule(0.06), start);
+    state.counters["iterations"] = s.iterations;
+  }
+}
+BENCHMARK(BM_CapsuleFromNeighbour)->Unit(benchmark::kSecond)->Iterations(3);
 
 }  // namespace
 }  // namespace capfit

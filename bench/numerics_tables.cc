@@ -125,15 +125,7 @@ void ConvergenceTable(const char* title, const std::vector<capfit::ConvergencePo
 // Membrane load on the concave-rear shape x = 0.85 (cos t + 0.35 cos 2t), r = 0.85 sin t
 // (a0 = 0.8, Sk C = 1, B = 0.01) against N = 256: spectral convergence with N.
 void MembraneTable() {
-  auto shape = [](const capfit::MeridianSpectral& sp) {
-    Eigen::Matrix2Xd X(2, sp.intervals() + 1);
-    for (int i = 0; i <= sp.intervals(); ++i) {
-      const double t = sp.theta()[i];
-      X.col(i) = 0.85 * Eigen::Vector2d(std::cos(t) + 0.35 * std::cos(2 * t), std::sin(t));
-    }
-    X(1, 0) = X(1, sp.intervals()) = 0.0;
-    return X;
-  };
+  const auto shape = capfit::ConcaveRearNodes;
   const capfit::MembraneModel model{capfit::SkalakLaw{1.0}, 0.8, 0.01};
   const int n_ref = 256;
   const capfit::MeridianSpectral sp_ref(n_ref);

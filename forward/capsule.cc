@@ -400,6 +400,13 @@ double Maximise(const std::function<double(double)>& f, double lo, double guess,
   return x;
 }
 
+// Largest |c_k| over the top third of the modes, relative to the largest |c_k|.
+double SpectralTail(const Eigen::VectorXd& c) {
+  const int n = static_cast<int>(c.size()) - 1;
+  const int first = (2 * n) / 3;
+  return c.tail(n + 1 - first).cwiseAbs().maxCoeff() / c.cwiseAbs().maxCoeff();
+}
+
 // Largest value of f(theta) on [0, pi]: dense samples, then Brent around the best one.
 double MaxOver(const std::function<double(double)>& f, int n) {
   const int samples = 8 * n;
@@ -549,6 +556,21 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   }
   out.continuation_steps = steps;
   if (have_solution && eps_c == target) {
+    const int n = this->n();
+    const Eigen::Matrix2Xd X = NodesOf(Z, n);
+    const double tail_x = SpectralTail(sp.Coefficients(X.row(0).transpose(), Parity::kEven));
+    const double tail_r = SpectralTail(sp.Coefficients(X.row(1).transpose(), Parity::kOdd));
+    const double tail_t = SpectralTail(sp.Coefficients(ev.membrane.T1, Parity::kEven));
+    if (std::max(tail_x, tail_r) > options.max_geometry_tail || tail_t > options.max_tension_tail) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "converged but under-resolved with N = %d (spectral tail: geometry %.1e, "
+                    "tension %.1e); use a finer preset", n, std::max(tail_x, tail_r), tail_t);
+      out.status = SolveStatus::kNotConverged;
+      out.message = buf;
+      out.eps = eps_c;
+      return out;
+    }
     out.status = SolveStatus::kSteady;
     out.message = "converged";
     Describe(pr, Z, eps_c, ev, &out);

@@ -26,7 +26,8 @@
 // neighbouring solution) with a secant predictor and steps adapted to the iteration count.
 // docs/model.md and docs/numerics.md discuss why (the rear-inversion transition is very sharp).
 //
-// Status: kSteady; kNoSteadyState when the continuation cannot pass an eps below the target
+// Status: kSteady (converged, and resolved by the N material nodes: see max_tension_tail);
+// kNoSteadyState when the continuation cannot pass an eps below the target
 // while the capsule keeps lengthening (turning point of the steady branch, or stretch/length
 // beyond the set bounds: the neo-Hookean case at large eps); kNotConverged otherwise. Every loop
 // is bounded (iterations, steps, wall time).
@@ -60,7 +61,7 @@ struct CapsuleParameters {
 };
 
 struct CapsuleSolverOptions {
-  int membrane_intervals = 24;   // N; N + 1 material nodes (the standard preset)
+  int membrane_intervals = 48;   // N; N + 1 material nodes (the standard preset)
   TubeOptions tube;
   QuadratureOptions quadrature;
   double velocity_tolerance = 1e-8;  // max |u - U e_x - kappa n| at a steady state, in V
@@ -72,6 +73,13 @@ struct CapsuleSolverOptions {
   double max_lambda1 = 6.0;          // a larger meridian stretch means no steady state
   double max_length = 10.0;          // likewise for Lx, in R
   double max_wall_seconds = 600.0;
+  // Resolution check of a converged shape: the largest Chebyshev coefficient among the top third
+  // of modes, relative to the largest, of x and r (geometry) and of T1. Above these the shape is
+  // under-resolved (a parachute rim too sharp for N) and is not reported as steady. Calibrated on
+  // Sk, a/R = 0.8: a tension tail of 2e-3 went with a rear-curvature error below 1%, one of 2e-2
+  // with 11% (docs/accuracy.md).
+  double max_geometry_tail = 5e-4;
+  double max_tension_tail = 5e-3;
 
   bool IsValid(std::string* error) const;
 };

@@ -16,11 +16,11 @@ struct Resolution {
 
 bool Lookup(const std::string& name, Resolution* r, std::string* error) {
   if (name == "fast") {
-    *r = {8, 16, 0.2, 0.6};
+    *r = {8, 24, 0.2, 0.6};
   } else if (name == "standard") {
-    *r = {16, 24, 0.1, 0.5};
+    *r = {16, 48, 0.1, 0.5};
   } else if (name == "fine") {
-    *r = {32, 48, 0.05, 0.25};
+    *r = {32, 64, 0.05, 0.25};
   } else {
     if (error) *error = "unknown preset '" + name + "' (expected fast, standard or fine)";
     return false;

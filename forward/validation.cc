@@ -97,4 +97,14 @@ PoiseuilleCheck EmptyTubePoiseuille(const TubeOptions& o) {
   return r;
 }
 
+Eigen::Matrix2Xd ConcaveRearNodes(const MeridianSpectral& sp) {
+  Eigen::Matrix2Xd X(2, sp.intervals() + 1);
+  for (int i = 0; i <= sp.intervals(); ++i) {
+    const double t = sp.theta()[i];
+    X.col(i) = 0.85 * Eigen::Vector2d(std::cos(t) + 0.35 * std::cos(2 * t), std::sin(t));
+  }
+  X(1, 0) = X(1, sp.intervals()) = 0.0;
+  return X;
+}
+
 }  // namespace capfit

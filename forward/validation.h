@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "forward/boundary.h"
+#include "forward/meridian_spectral.h"
 #include "forward/tube.h"
 
 namespace capfit {
@@ -45,6 +46,10 @@ struct PoiseuilleCheck {
   double tube_length;          // between the discs, so that the exact drop is 8 * tube_length
 };
 PoiseuilleCheck EmptyTubePoiseuille(const TubeOptions& options);
+
+// An analytic parachute-like shape at the material nodes of `spectral`:
+// x = 0.85 (cos t + 0.35 cos 2t), r = 0.85 sin t (rear pole curvature -0.4/0.85, rim behind it).
+Eigen::Matrix2Xd ConcaveRearNodes(const MeridianSpectral& spectral);
 
 }  // namespace capfit
 

@@ -14,6 +14,9 @@ target_include_directories(forward_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(forward_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+capfit_add_test(capsule_tests SOURCES forward/capsule_test.cc LIBS capfit::forward)
+target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
 capfit_add_test(data_tests SOURCES data/result_io_test.cc LIBS capfit::data)
 
 # The CLI doubles as a smoke test (its JSON must parse and say "steady").
@@ -23,3 +26,9 @@ set_tests_properties(capfit_solve_rigid_smoke PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"status\": \"steady\"")
 add_test(NAME capfit_solve_bad_size COMMAND capfit solve --law rigid --size 1.2 --json)
 set_tests_properties(capfit_solve_bad_size PROPERTIES WILL_FAIL TRUE)
+add_test(NAME capfit_solve_capsule_smoke
+         COMMAND capfit solve --law sk --C 1 --alpha 0.025 --size 0.8 --eps 0.02 --preset fast --json)
+set_tests_properties(capfit_solve_capsule_smoke PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"status\": \"steady\"")
+add_test(NAME capfit_solve_bad_psi COMMAND capfit solve --law mr --psi 1.5 --size 0.8 --eps 0.1)
+set_tests_properties(capfit_solve_bad_psi PROPERTIES WILL_FAIL TRUE)

@@ -11,15 +11,7 @@
 namespace capfit {
 namespace {
 
-Eigen::Matrix2Xd Concave(const MeridianSpectral& sp) {
-  Eigen::Matrix2Xd X(2, sp.intervals() + 1);
-  for (int i = 0; i <= sp.intervals(); ++i) {
-    const double t = sp.theta()[i];
-    X.col(i) = 0.85 * Eigen::Vector2d(std::cos(t) + 0.35 * std::cos(2 * t), std::sin(t));
-  }
-  X(1, 0) = X(1, sp.intervals()) = 0.0;
-  return X;
-}
+Eigen::Matrix2Xd Concave(const MeridianSpectral& sp) { return ConcaveRearNodes(sp); }
 
 // The cardinal functions reproduce the basis: cos(k t), k <= N (even) and sin(k t), k < N (odd),
 // anywhere in [0, pi], and the geometry series reproduces the shape between nodes.

@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 
+#include "forward/validation.h"
+
 namespace capfit {
 namespace {
 
@@ -116,9 +118,8 @@ Eigen::Matrix2Xd ShapeNodes(const std::string& shape, const MeridianSpectral& sp
     const double t = sp.theta()[i];
     if (shape == "prolate") X.col(i) = Eigen::Vector2d(1.2 * std::cos(t), 0.85 * std::sin(t));
     if (shape == "oblate") X.col(i) = Eigen::Vector2d(0.8 * std::cos(t), 1.05 * std::sin(t));
-    if (shape == "concave")
-      X.col(i) = 0.85 * Eigen::Vector2d(std::cos(t) + 0.35 * std::cos(2 * t), std::sin(t));
   }
+  if (shape == "concave") return ConcaveRearNodes(sp);
   X(1, 0) = X(1, sp.intervals()) = 0.0;
   return X;
 }

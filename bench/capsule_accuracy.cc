@@ -1,0 +1,85 @@
+// Prints the tables of docs/accuracy.md: for representative capsules, the error of each
+// descriptor at each preset against a converged reference (N = 96, wall h = 0.025), the time of a
+// solve from the inflated sphere and from a neighbouring eps (eps - 0.005), and whether the
+// preset resolves the shape at all.
+//
+// Sample runs:
+//   build/bench/capsule_accuracy            # full table (several minutes)
+//   build/bench/capsule_accuracy --quick    # one case, fast preset: the CTest smoke run
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "forward/capsule.h"
+#include "forward/presets.h"
+
+namespace {
+
+using capfit::CapsuleParameters;
+using capfit::CapsuleSolution;
+using capfit::CapsuleSolver;
+using capfit::CapsuleSolverOptions;
+
+struct Case {
+  const char* name;
+  CapsuleParameters p;
+};
+
+CapsuleParameters Make(capfit::MembraneLaw law, double alpha, double size, double eps) {
+  CapsuleParameters p;
+  p.law = law;
+  p.alpha = alpha;
+  p.size = size;
+  p.eps = eps;
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  std::vector<Case> cases = {
+      {"Sk C=1, alpha 2.5%, a/R 0.8, eps 0.03 (slug)", Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.03)},
+      {"Sk C=1, alpha 2.5%, a/R 0.8, eps 0.06 (parachute)", Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.06)},
+      {"Sk C=1, alpha 2.5%, a/R 0.9, eps 0.03", Make(capfit::SkalakLaw{1.0}, 0.025, 0.9, 0.03)},
+      {"NH, alpha 3%, a/R 0.83, eps 0.07", Make(capfit::MooneyRivlinLaw{1.0}, 0.03, 0.83, 0.07)},
+  };
+  if (quick) cases.resize(1);
+  std::printf("| case | preset | N | status | Lx | err Lx | Cr | err Cr | err Lfr | err T1max | err dp | "
+              "s from sphere | s from eps-0.005 |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Case& c : cases) {
+    CapsuleSolution ref;
+    if (!quick) {
+      CapsuleSolverOptions o;
+      o.membrane_intervals = 96;
+      o.tube.wall_h = 0.025;
+      o.tube.wall_h_max = 0.25;
+      CapsuleSolver solver(o);
+      ref = solver.Solve(c.p);
+      std::printf("| %s | reference | 96 | %s | %.6f | | %.5f | | | | | %.1f | |\n", c.name,
+                  capfit::ToString(ref.status), ref.Lx, ref.Cr, ref.wall_seconds);
+    }
+    for (const std::string& preset : capfit::PresetNames()) {
+      if (quick && preset != "fast") continue;
+      CapsuleSolverOptions o;
+      capfit::ApplyPreset(preset, &o, nullptr);
+      CapsuleSolver solver(o);
+      CapsuleParameters near = c.p;
+      near.eps -= 0.005;
+      const CapsuleSolution start = solver.Solve(near);
+      const CapsuleSolution s = solver.Solve(c.p);
+      const CapsuleSolution warm = solver.Solve(c.p, start);
+      auto err = [&](double v, double r) {
+        return (quick || ref.status != capfit::SolveStatus::kSteady) ? 0.0 : std::abs(v - r);
+      };
+      std::printf("| %s | %s | %d | %s | %.6f | %.1e | %.5f | %.1e | %.1e | %.1e | %.1e | %.2f | %.2f |\n",
+                  c.name, preset.c_str(), o.membrane_intervals, capfit::ToString(s.status), s.Lx,
+                  err(s.Lx, ref.Lx), s.Cr, err(s.Cr, ref.Cr), err(s.Lfr, ref.Lfr),
+                  err(s.T1max, ref.T1max), err(s.dp, ref.dp) / (ref.dp > 0 ? ref.dp : 1.0),
+                  s.wall_seconds, warm.wall_seconds);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,188 @@
+// The steady capsule solver (capsule.h) against the rigid limit, exact limits, its own
+// convergence, and the qualitative findings of Lefebvre & Barthes-Biesel (2007). Most cases use
+// N = 24 (the fast preset): descriptors other than the rear curvature are converged to about
+// 1e-3 there (docs/accuracy.md).
+#include "forward/capsule.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "forward/presets.h"
+#include "forward/rigid_sphere.h"
+
+namespace capfit {
+namespace {
+
+CapsuleSolverOptions Options(int n = 24) {
+  CapsuleSolverOptions o;
+  o.membrane_intervals = n;
+  return o;
+}
+
+CapsuleParameters Skalak(double alpha, double size, double eps) {
+  CapsuleParameters p;
+  p.law = SkalakLaw{1.0};
+  p.alpha = alpha;
+  p.size = size;
+  p.eps = eps;
+  return p;
+}
+
+CapsuleSolution SolveSteady(const CapsuleParameters& p, int n = 24) {
+  CapsuleSolver solver(Options(n));
+  CapsuleSolution s = solver.Solve(p);
+  EXPECT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_LT(s.volume_error, 1e-10);
+  return s;
+}
+
+// eps -> 0: the membrane is infinitely stiff and the capsule a rigid sphere: U and dp within
+// 0.5% of the rigid-sphere solver (measured 1e-7 and 1e-6 at eps = 1e-4).
+TEST(Capsule, SmallEpsIsRigidSphere) {
+  const CapsuleSolution s = SolveSteady(Skalak(0.025, 0.8, 1e-4));
+  RigidSphereOptions ro;
+  ro.size = 0.8;
+  const RigidSphereResult r = SolveRigidSphereInTube(ro);
+  EXPECT_NEAR(s.U, r.U, 5e-3 * r.U);
+  EXPECT_NEAR(s.dp, r.dp, 5e-3 * r.dp);
+  EXPECT_NEAR(s.Lx, 1.6, 1e-3);
+  EXPECT_NEAR(s.Cr, 1.25, 1e-2);
+}
+
+// eps = 0 is the inflated sphere exactly: T = T0(alpha) everywhere, C = 1/a.
+TEST(Capsule, ZeroEpsIsInflatedSphere) {
+  const CapsuleSolution s = SolveSteady(Skalak(0.05, 0.7, 0.0));
+  const double T0 = IsotropicTension(SkalakLaw{1.0}, 0.05);
+  EXPECT_DOUBLE_EQ(s.Lx, 1.4);
+  EXPECT_DOUBLE_EQ(s.Cr, 1.0 / 0.7);
+  EXPECT_DOUBLE_EQ(s.T1max, T0);
+  for (int i = 0; i < s.nodes.cols(); ++i) EXPECT_NEAR(s.nodes.col(i).norm(), 0.7, 1e-15);
+}
+
+// The tube truncation: end gap 3 R against 5 R beyond the capsule (disturbance decay
+// exp(-4.47 gap)): descriptors agree to 1e-5.
+TEST(Capsule, IndependentOfTruncation) {
+  CapsuleSolverOptions o = Options();
+  o.tube.end_gap = 3.0;
+  CapsuleSolver near_ends(o);
+  o.tube.end_gap = 5.0;
+  CapsuleSolver far_ends(o);
+  const CapsuleParameters p = Skalak(0.025, 0.8, 0.03);
+  const CapsuleSolution a = near_ends.Solve(p), b = far_ends.Solve(p);
+  ASSERT_EQ(a.status, SolveStatus::kSteady);
+  ASSERT_EQ(b.status, SolveStatus::kSteady);
+  EXPECT_NEAR(a.Lx, b.Lx, 1e-5);
+  EXPECT_NEAR(a.Cr, b.Cr, 1e-5);
+  EXPECT_NEAR(a.U, b.U, 1e-5);
+  EXPECT_NEAR(a.dp, b.dp, 1e-4 * b.dp);
+}
+
+// Spectral convergence with the number of membrane nodes (Sk C = 1, alpha = 2.5%, a/R = 0.8,
+// eps = 0.03): against N = 48, the errors of Lx and Cr fall by more than 10x per step
+// N = 16 -> 24 -> 32 (measured: Lx 3.0e-5, 1.2e-6, 5e-8; Cr 6.3e-3, 2.9e-4, 1.4e-5).
+TEST(Capsule, SpectralConvergenceInNodes) {
+  const CapsuleParameters p = Skalak(0.025, 0.8, 0.03);
+  const CapsuleSolution ref = SolveSteady(p, 48);
+  double previous_lx = 1.0, previous_cr = 1.0;
+  for (int n : {16, 24, 32}) {
+    const CapsuleSolution s = SolveSteady(p, n);
+    const double elx = std::abs(s.Lx - ref.Lx), ecr = std::abs(s.Cr - ref.Cr);
+    std::printf("N = %d: |dLx| = %.2e, |dCr| = %.2e\n", n, elx, ecr);
+    if (n > 16) {
+      EXPECT_LT(elx, previous_lx / 10.0);
+      EXPECT_LT(ecr, previous_cr / 10.0);
+    }
+    previous_lx = elx;
+    previous_cr = ecr;
+  }
+}
+
+// Paper, section 4.2 (a/R = 0.8, eps = 0.012): 2.5% pre-inflation prevents the curvature
+// inversion (convex rear), and by eps = 0.06 the 2.5% capsule has a concave rear.
+TEST(Capsule, PreInflationDelaysParachute) {
+  EXPECT_GT(SolveSteady(Skalak(0.025, 0.8, 0.012)).Cr, 0.0);
+  CapsuleSolution s = SolveSteady(Skalak(0.025, 0.8, 0.06), 48);
+  EXPECT_LT(s.Cr, 0.0);
+  EXPECT_GT(s.Lx - s.Lfr, 0.0);  // the rim reaches behind the rear pole
+}
+
+// Paper, section 4.1: B = 0 and B = 1e-5 profiles of a Sk capsule superimpose: every material
+// node within 1e-3 R.
+TEST(Capsule, SmallBendingDoesNotChangeTheProfile) {
+  CapsuleParameters p = Skalak(0.025, 0.8, 0.06);
+  const CapsuleSolution with = SolveSteady(p);
+  p.bending = 0.0;
+  const CapsuleSolution without = SolveSteady(p);
+  EXPECT_LT((with.nodes - without.nodes).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+// Paper, section 4.4: the front tension T1f is below T1max by at most about 8%.
+TEST(Capsule, FrontTensionIsNearTheMaximum) {
+  for (double eps : {0.06, 0.1}) {
+    const CapsuleSolution s = SolveSteady(Skalak(0.025, 0.8, eps), 48);
+    std::printf("eps %.2f: T1f/T1max = %.4f\n", eps, s.T1f / s.T1max);
+    EXPECT_LE(s.T1f, s.T1max + 1e-12);
+    EXPECT_GE(s.T1f, 0.92 * s.T1max) << "eps " << eps;
+  }
+}
+
+// Paper, section 4.4: the additional pressure drop increases with a/R and, for a given capsule,
+// with the flow strength. For a given capsule (fixed G_s) Delta p is dp * eps in units of G_s/R
+// (dp itself is Delta p pi R^3/(mu Q), which falls slightly as the capsule narrows).
+TEST(Capsule, PressureDropGrowsWithSizeAndFlow) {
+  double previous = 0.0;
+  for (double size : {0.7, 0.8, 0.9}) {
+    const double dp = SolveSteady(Skalak(0.025, size, 0.05)).dp;
+    EXPECT_GT(dp, previous) << "a/R " << size;
+    previous = dp;
+  }
+  previous = 0.0;
+  CapsuleSolver solver(Options());
+  CapsuleSolution s;
+  for (double eps : {0.02, 0.04, 0.06}) {
+    s = solver.Solve(Skalak(0.025, 0.8, eps), s);
+    ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+    EXPECT_NEAR(s.dp_reciprocal, s.dp, 1e-4 * s.dp);
+    EXPECT_GT(s.dp * eps, previous) << "eps " << eps;
+    previous = s.dp * eps;
+  }
+}
+
+// A solve from a neighbouring steady solution needs fewer iterations than from the sphere.
+TEST(Capsule, WarmStartIsCheaper) {
+  CapsuleSolver solver(Options());
+  const CapsuleSolution a = solver.Solve(Skalak(0.025, 0.8, 0.05));
+  ASSERT_EQ(a.status, SolveStatus::kSteady);
+  const CapsuleSolution b = solver.Solve(Skalak(0.025, 0.8, 0.055), a);
+  ASSERT_EQ(b.status, SolveStatus::kSteady);
+  EXPECT_LT(b.iterations, a.iterations / 3);
+  EXPECT_EQ(b.continuation_steps, 1);
+}
+
+// A parachute too sharp for the nodes is reported, not printed as steady: at eps = 0.2 the
+// tension spectrum of the N = 24 solution keeps 13% of its amplitude in the top modes.
+TEST(Capsule, UnderResolvedShapeIsNotSteady) {
+  CapsuleSolver solver(Options(24));
+  const CapsuleSolution s = solver.Solve(Skalak(0.025, 0.8, 0.2));
+  EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+  EXPECT_NE(s.message.find("under-resolved"), std::string::npos) << s.message;
+}
+
+TEST(Capsule, RejectsParametersOutOfRange) {
+  CapsuleSolver solver(Options());
+  for (CapsuleParameters p : {Skalak(-0.01, 0.8, 0.1), Skalak(0.0, 0.8, -1.0), Skalak(0.0, 1.2, 0.1)}) {
+    const CapsuleSolution s = solver.Solve(p);
+    EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+    EXPECT_FALSE(s.message.empty());
+  }
+  CapsuleParameters p = Skalak(0.0, 0.8, 0.1);
+  for (MembraneLaw law : {MembraneLaw(SkalakLaw{-1.0}), MembraneLaw(EvansSkalakLaw{0.0}),
+                          MembraneLaw(MooneyRivlinLaw{1.5})}) {
+    p.law = law;
+    EXPECT_EQ(solver.Solve(p).status, SolveStatus::kNotConverged);
+  }
+}
+
+}  // namespace
+}  // namespace capfit
