@@ -4,9 +4,11 @@
 //   capfit solve --law sk --C 1 --alpha 0.025 --size 0.8 --eps 0.06 --json
 //   capfit solve --law nh --alpha 0.03 --size 0.83 --eps 0.1 --profile-out nh.csv
 //   capfit solve --law rigid --size 0.8 --json
+//   capfit critical --law sk --C 1 --alpha 0.025 --size 0.8 --json
 //
 // Description:
-//   solve   one forward solve; prints the result (one JSON object with --json).
+//   solve     one forward solve; prints the result (one JSON object with --json).
+//   critical  the critical capillary number eps_c where the rear curvature changes sign.
 //
 // Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
 // converge, 4 an output file could not be written, 5 no steady state exists (the capsule keeps
@@ -16,11 +18,13 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "data/atomic_file.h"
 #include "data/result_io.h"
 #include "data/units.h"
 #include "forward/capsule.h"
+#include "forward/critical.h"
 #include "forward/presets.h"
 #include "forward/rigid_sphere.h"
 
@@ -119,6 +123,62 @@ int SolveCapsule(const SolveArgs& args) {
   return WriteOut(args.profile_out, capfit::CapsuleProfileCsv(s));
 }
 
+int Critical(const SolveArgs& args) {
+  capfit::CapsuleSolverOptions options;
+  options.tube.end_gap = args.end_gap;
+  capfit::CapsuleParameters p;
+  p.law = MakeLaw(args);
+  p.alpha = args.alpha;
+  p.size = args.size;
+  p.eps = capfit::CriticalOptions{}.eps_start;
+  p.bending = args.bending;
+  std::string error;
+  if (!capfit::ApplyPreset(args.preset, &options, &error) || !options.IsValid(&error) ||
+      !p.IsValid(&error))
+    return Fail(error, kUsage);
+  capfit::CapsuleSolver solver(options);
+  const capfit::CriticalResult r = capfit::FindCriticalCapillary(solver, p);
+  const bool found = r.status == capfit::SolveStatus::kSteady;
+  if (args.json) {
+    nlohmann::json j;
+    j["status"] = found ? "found" : "not_found";
+    j["message"] = r.message;
+    j["law"] = capfit::LawLabel(p.law);
+    j["alpha"] = p.alpha;
+    j["size"] = p.size;
+    if (found) {
+      j["eps_c"] = r.eps_c;
+      j["eps_lo"] = r.eps_lo;
+      j["eps_hi"] = r.eps_hi;
+    }
+    j["solves"] = r.solves;
+    j["wall_seconds"] = r.wall_seconds;
+    j["preset"] = args.preset;
+    std::cout << j.dump(2) << "\n";
+  } else if (found) {
+    std::printf("eps_c %.5f  (Cr > 0 at %.5f, < 0 at %.5f; %d solves, %.1f s)\n", r.eps_c,
+                r.eps_lo, r.eps_hi, r.solves, r.wall_seconds);
+  } else {
+    std::printf("eps_c not found: %s\n", r.message.c_str());
+  }
+  return found ? kOk : kNotConverged;
+}
+
+void AddCapsuleOptions(CLI::App* cmd, SolveArgs& a, const std::vector<std::string>& laws) {
+  cmd->add_option("--law", a.law, "Membrane law: sk (Skalak), mr (Mooney-Rivlin), nh, es, rigid")
+      ->check(CLI::IsMember(laws));
+  cmd->add_option("--C", a.C, "Skalak C (K_s/G_s = 1 + 2C)");
+  cmd->add_option("--A", a.A, "Evans-Skalak A (K_s/G_s = A)");
+  cmd->add_option("--psi", a.psi, "Mooney-Rivlin Psi in [0, 1]");
+  cmd->add_option("--alpha", a.alpha, "Pre-inflation alpha (0.03 is 3%)");
+  cmd->add_option("--size", a.size, "a/R, the inflated radius over the tube radius")->required();
+  cmd->add_option("--bending", a.bending, "Bending modulus B = B_s/(G_s R^2)");
+  cmd->add_option("--preset", a.preset, "Resolution preset: fast, standard, fine")
+      ->check(CLI::IsMember(capfit::PresetNames()));
+  cmd->add_option("--end-gap", a.end_gap, "Tube length beyond the object on each side, in R");
+  cmd->add_flag("--json", a.json, "Print one JSON object");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,20 +187,13 @@ int main(int argc, char** argv) {
 
   SolveArgs solve;
   CLI::App* cmd = app.add_subcommand("solve", "One forward solve: a capsule (or rigid sphere) in the tube");
-  cmd->add_option("--law", solve.law, "Membrane law: sk (Skalak), mr (Mooney-Rivlin), nh, es, rigid")
-      ->check(CLI::IsMember({"sk", "mr", "nh", "es", "rigid"}));
-  cmd->add_option("--C", solve.C, "Skalak C (K_s/G_s = 1 + 2C)");
-  cmd->add_option("--A", solve.A, "Evans-Skalak A (K_s/G_s = A)");
-  cmd->add_option("--psi", solve.psi, "Mooney-Rivlin Psi in [0, 1]");
-  cmd->add_option("--alpha", solve.alpha, "Pre-inflation alpha (0.03 is 3%)");
-  cmd->add_option("--size", solve.size, "a/R, the inflated radius over the tube radius")->required();
+  AddCapsuleOptions(cmd, solve, {"sk", "mr", "nh", "es", "rigid"});
   cmd->add_option("--eps", solve.eps, "Capillary number eps = mu Q/(pi R^2 G_s)");
-  cmd->add_option("--bending", solve.bending, "Bending modulus B = B_s/(G_s R^2)");
-  cmd->add_option("--preset", solve.preset, "Resolution preset: fast, standard, fine")
-      ->check(CLI::IsMember(capfit::PresetNames()));
-  cmd->add_option("--end-gap", solve.end_gap, "Tube length beyond the object on each side, in R");
-  cmd->add_flag("--json", solve.json, "Print one JSON object");
   cmd->add_option("--profile-out", solve.profile_out, "Write the steady profile (or sphere tractions) as CSV");
+
+  SolveArgs critical;
+  CLI::App* crit = app.add_subcommand("critical", "Critical capillary number eps_c (slug to parachute)");
+  AddCapsuleOptions(crit, critical, {"sk", "mr", "nh", "es"});
 
   try {
     app.parse(argc, argv);
@@ -149,5 +202,6 @@ int main(int argc, char** argv) {
     return code == 0 ? kOk : kUsage;
   }
   if (cmd->parsed()) return solve.law == "rigid" ? SolveRigid(solve) : SolveCapsule(solve);
+  if (crit->parsed()) return Critical(critical);
   return kUsage;
 }

@@ -14,3 +14,7 @@ target_link_libraries(capsule_accuracy PRIVATE capfit::forward)
 if(BUILD_TESTING)
   add_test(NAME capsule_accuracy_smoke COMMAND capsule_accuracy --quick)
 endif()
+
+# The paper's table 1 grid of critical capillary numbers (docs/accuracy.md).
+add_executable(critical_table critical_table.cc)
+target_link_libraries(critical_table PRIVATE capfit::forward)

@@ -74,6 +74,12 @@ int main(int argc, char** argv) {
       auto err = [&](double v, double r) {
         return (quick || ref.status != capfit::SolveStatus::kSteady) ? 0.0 : std::abs(v - r);
       };
+      if (s.status != capfit::SolveStatus::kSteady) {
+        std::printf("| %s | %s | %d | %s | - | - | - | - | - | - | - | %.2f | %.2f |\n", c.name,
+                    preset.c_str(), o.membrane_intervals, capfit::ToString(s.status),
+                    s.wall_seconds, warm.wall_seconds);
+        continue;
+      }
       std::printf("| %s | %s | %d | %s | %.6f | %.1e | %.5f | %.1e | %.1e | %.1e | %.1e | %.2f | %.2f |\n",
                   c.name, preset.c_str(), o.membrane_intervals, capfit::ToString(s.status), s.Lx,
                   err(s.Lx, ref.Lx), s.Cr, err(s.Cr, ref.Cr), err(s.Lfr, ref.Lfr),

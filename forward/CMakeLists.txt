@@ -1,6 +1,7 @@
 add_library(capfit_forward
   boundary.cc
   capsule.cc
+  critical.cc
   convergence.cc
   presets.cc
   elliptic.cc

@@ -122,6 +122,8 @@ struct CapsuleSolver::Impl {
   int operator_evaluations = 0;
   int iterations = 0;
   Eigen::MatrixXd geometric;  // last measured (dG/dX) load/eps, reused while shapes are close
+  int geometric_iteration = -1000;  // value of `iterations` when it was measured
+  static constexpr int kRefreshInterval = 12;
   Clock::time_point start;
 
   int n() const { return sp.intervals(); }
@@ -308,20 +310,22 @@ struct CapsuleSolver::Impl {
       *why = "degenerate shape in the Jacobian";
       return false;
     }
-    int last_refresh = -100;
     auto velocity_norm = [n](const Evaluation& e) { return e.F.head(2 * n).norm(); };
     std::vector<double> history;
     for (int it = 0; it < options.max_newton_iterations; ++it) {
       if (Converged(*ev, tolerance)) return true;
       history.push_back(ev->velocity_residual);
       // Slow convergence: the frozen operator misses too much; measure what it misses.
-      if (it >= 2 && it - last_refresh >= 4 && ev->velocity_residual > 0.3 * history[it - 2]) {
+      // Refreshed at most every kRefreshInterval iterations of the whole solve (it costs 2N
+      // operator evaluations); Broyden updates track it in between.
+      if (it >= 2 && ev->velocity_residual > 0.3 * history[it - 2] &&
+          iterations - geometric_iteration >= kRefreshInterval) {
         if (!GeometricTerm(pr, *Z, eps, *ev, J, &geometric)) {
           *why = "degenerate shape in the Jacobian";
           return false;
         }
         correction = geometric;
-        last_refresh = it;
+        geometric_iteration = iterations;
       }
       if (it >= 12 && ev->velocity_residual > history[it - 12] / 3.0) {
         *why = "iteration stagnated";
@@ -605,6 +609,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   impl_->start = t0;
   impl_->operator_evaluations = 0;
   impl_->iterations = 0;
+  impl_->geometric_iteration = -1000;
   CapsuleSolution out;
   std::string error;
   if (!p.IsValid(&error) || !options_.IsValid(&error)) {

@@ -14,7 +14,8 @@ target_include_directories(forward_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(forward_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-capfit_add_test(capsule_tests SOURCES forward/capsule_test.cc LIBS capfit::forward)
+capfit_add_test(capsule_tests SOURCES forward/capsule_test.cc forward/critical_test.cc
+                LIBS capfit::forward)
 target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 capfit_add_test(data_tests SOURCES data/result_io_test.cc LIBS capfit::data)
@@ -32,3 +33,6 @@ set_tests_properties(capfit_solve_capsule_smoke PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"status\": \"steady\"")
 add_test(NAME capfit_solve_bad_psi COMMAND capfit solve --law mr --psi 1.5 --size 0.8 --eps 0.1)
 set_tests_properties(capfit_solve_bad_psi PROPERTIES WILL_FAIL TRUE)
+add_test(NAME capfit_critical_smoke
+         COMMAND capfit critical --law sk --alpha 0.025 --size 0.8 --preset fast --json)
+set_tests_properties(capfit_critical_smoke PROPERTIES PASS_REGULAR_EXPRESSION "\"eps_c\"")

@@ -1,0 +1,52 @@
+// Critical capillary number (critical.h). The paper's table 1 values are withheld from the
+// reference copy: these tests check the method and the paper's qualitative statements (section
+// 4.3): eps_c is quite sensitive to pre-inflation and fairly independent of size.
+#include "forward/critical.h"
+
+#include <gtest/gtest.h>
+
+namespace capfit {
+namespace {
+
+CriticalResult Find(double alpha, double size, int n) {
+  CapsuleSolverOptions o;
+  o.membrane_intervals = n;
+  CapsuleSolver solver(o);
+  CapsuleParameters p;
+  p.law = SkalakLaw{1.0};
+  p.alpha = alpha;
+  p.size = size;
+  CriticalResult r = FindCriticalCapillary(solver, p);
+  EXPECT_EQ(r.status, SolveStatus::kSteady) << r.message;
+  return r;
+}
+
+// The bracket is tight and really brackets the sign change of Cr.
+TEST(Critical, BracketsTheSignChangeOfRearCurvature) {
+  const CriticalResult r = Find(0.025, 0.8, 24);
+  EXPECT_LE(r.eps_lo, r.eps_c);
+  EXPECT_LE(r.eps_c, r.eps_hi);
+  EXPECT_LT(r.eps_hi - r.eps_lo, 2e-4);
+  CapsuleSolverOptions o;
+  o.membrane_intervals = 24;
+  CapsuleSolver solver(o);
+  CapsuleParameters p;
+  p.alpha = 0.025;
+  p.size = 0.8;
+  p.eps = r.eps_lo - 2e-3;
+  EXPECT_GT(solver.Solve(p).Cr, 0.0);
+  p.eps = r.eps_hi + 2e-3;
+  EXPECT_LT(solver.Solve(p).Cr, 0.0);
+}
+
+// Doubling the pre-inflation from 2.5% to 5% doubles eps_c (measured 0.0453 -> 0.0916 at
+// a/R = 0.9, standard preset), while a/R 0.9 -> 0.8 changes it by less than 20% (0.0916 ->
+// 0.0949 at 5%).
+TEST(Critical, SensitiveToPreInflationNotToSize) {
+  const double base = Find(0.05, 0.9, 48).eps_c;
+  EXPECT_LT(Find(0.025, 0.9, 48).eps_c, base / 1.8);
+  EXPECT_NEAR(Find(0.05, 0.8, 48).eps_c, base, 0.2 * base);
+}
+
+}  // namespace
+}  // namespace capfit
