@@ -5,15 +5,22 @@
 //   capfit solve --law nh --alpha 0.03 --size 0.83 --eps 0.1 --profile-out nh.csv
 //   capfit solve --law rigid --size 0.8 --json
 //   capfit critical --law sk --C 1 --alpha 0.025 --size 0.8 --json
+//   capfit sweep --law sk --alpha 0,0.025 --size 0.8 --eps 0.01:0.05:0.01 --out sweep1
 //
 // Description:
 //   solve     one forward solve; prints the result (one JSON object with --json).
 //   critical  the critical capillary number eps_c where the rear curvature changes sign.
+//   sweep     a grid over law parameter, alpha, a/R and eps, solved with continuation in eps;
+//             writes sweep.csv and sweep.h5 (descriptors, status, profiles, units) into --out.
 //
 // Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
 // converge, 4 an output file could not be written, 5 no steady state exists (the capsule keeps
 // elongating).
+#include <sys/stat.h>
+
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -22,6 +29,7 @@
 
 #include "data/atomic_file.h"
 #include "data/result_io.h"
+#include "data/sweep_io.h"
 #include "data/units.h"
 #include "forward/capsule.h"
 #include "forward/critical.h"
@@ -164,6 +172,98 @@ int Critical(const SolveArgs& args) {
   return found ? kOk : kNotConverged;
 }
 
+// "a,b,c" or "start:stop:step" (inclusive) -> values; false on a malformed list.
+bool ParseList(const std::string& text, std::vector<double>* out) {
+  out->clear();
+  try {
+    const std::size_t c1 = text.find(':');
+    if (c1 != std::string::npos) {
+      const std::size_t c2 = text.find(':', c1 + 1);
+      if (c2 == std::string::npos) return false;
+      const double a = std::stod(text.substr(0, c1)), b = std::stod(text.substr(c1 + 1, c2 - c1 - 1)),
+                   h = std::stod(text.substr(c2 + 1));
+      if (!(h > 0.0) || b < a || (b - a) / h > 10000) return false;
+      for (int k = 0; a + k * h <= b + 1e-9 * h; ++k) out->push_back(a + k * h);
+    } else {
+      std::size_t start = 0;
+      while (start <= text.size()) {
+        const std::size_t comma = text.find(',', start);
+        const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        std::size_t used = 0;
+        out->push_back(std::stod(item, &used));
+        if (used != item.size()) return false;
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+    }
+  } catch (const std::exception&) {
+    return false;
+  }
+  return !out->empty();
+}
+
+struct SweepArgs {
+  SolveArgs base;
+  std::string law_params = "", alphas = "0", sizes = "", eps = "", out;
+  bool quiet = false;
+};
+
+int Sweep(const SweepArgs& a) {
+  std::vector<double> law_params, alphas, sizes, epss;
+  const std::string default_param = a.base.law == "es" ? "3" : a.base.law == "mr" ? "0" : "1";
+  if (!ParseList(a.law_params.empty() ? default_param : a.law_params, &law_params) ||
+      !ParseList(a.alphas, &alphas) || !ParseList(a.sizes, &sizes) || !ParseList(a.eps, &epss))
+    return Fail("sweep: lists are 'a,b,c' or 'start:stop:step'", kUsage);
+  std::sort(epss.begin(), epss.end());
+  capfit::CapsuleSolverOptions options;
+  options.tube.end_gap = a.base.end_gap;
+  std::string error;
+  if (!capfit::ApplyPreset(a.base.preset, &options, &error) || !options.IsValid(&error))
+    return Fail(error, kUsage);
+  std::vector<capfit::CapsuleParameters> grid;
+  for (double lp : law_params)
+    for (double alpha : alphas)
+      for (double size : sizes) {
+        SolveArgs s = a.base;
+        s.C = s.A = s.psi = lp;
+        capfit::CapsuleParameters p;
+        p.law = MakeLaw(s);
+        p.alpha = alpha;
+        p.size = size;
+        p.bending = a.base.bending;
+        p.eps = epss.front();
+        if (!p.IsValid(&error)) return Fail(error, kUsage);
+        grid.push_back(p);
+      }
+  if (mkdir(a.out.c_str(), 0755) != 0 && errno != EEXIST)
+    return Fail(a.out + ": cannot create the output folder", kIoError);
+  std::vector<capfit::CapsuleSolution> rows;
+  const std::string created_by = "capfit sweep (" + a.base.preset + " preset)";
+  for (const capfit::CapsuleParameters& p0 : grid) {
+    capfit::CapsuleSolver solver(options);  // one per branch: it keeps what it learnt
+    capfit::CapsuleSolution previous;
+    for (double eps : epss) {
+      capfit::CapsuleParameters p = p0;
+      p.eps = eps;
+      capfit::CapsuleSolution s = solver.Solve(p, previous);
+      if (!a.quiet)
+        std::fprintf(stderr, "%s alpha %g a/R %g eps %g: %s (%.1f s)\n", capfit::LawLabel(p.law).c_str(),
+                     p.alpha, p.size, eps, capfit::ToString(s.status), s.wall_seconds);
+      if (s.status == capfit::SolveStatus::kSteady) previous = s;
+      rows.push_back(std::move(s));
+    }
+    // Rewritten after every branch: an interrupted sweep keeps the branches already finished.
+    if (!capfit::WriteSweepCsv(a.out + "/sweep.csv", rows, &error) ||
+        !capfit::WriteSweepHdf5(a.out + "/sweep.h5", rows, created_by, &error))
+      return Fail(error, kIoError);
+  }
+  int steady = 0;
+  for (const capfit::CapsuleSolution& s : rows) steady += s.status == capfit::SolveStatus::kSteady;
+  std::printf("%d of %zu points steady; wrote %s/sweep.csv and %s/sweep.h5\n", steady, rows.size(),
+              a.out.c_str(), a.out.c_str());
+  return kOk;
+}
+
 void AddCapsuleOptions(CLI::App* cmd, SolveArgs& a, const std::vector<std::string>& laws) {
   cmd->add_option("--law", a.law, "Membrane law: sk (Skalak), mr (Mooney-Rivlin), nh, es, rigid")
       ->check(CLI::IsMember(laws));
@@ -195,6 +295,20 @@ int main(int argc, char** argv) {
   CLI::App* crit = app.add_subcommand("critical", "Critical capillary number eps_c (slug to parachute)");
   AddCapsuleOptions(crit, critical, {"sk", "mr", "nh", "es"});
 
+  SweepArgs sweep;
+  CLI::App* sweep_cmd = app.add_subcommand("sweep", "A grid of steady solves, continued in eps");
+  sweep_cmd->add_option("--law", sweep.base.law, "Membrane law: sk, mr, nh, es")
+      ->check(CLI::IsMember({"sk", "mr", "nh", "es"}));
+  sweep_cmd->add_option("--law-param", sweep.law_params, "C (sk), A (es) or Psi (mr): list or start:stop:step");
+  sweep_cmd->add_option("--alpha", sweep.alphas, "Pre-inflations: list or start:stop:step");
+  sweep_cmd->add_option("--size", sweep.sizes, "a/R values")->required();
+  sweep_cmd->add_option("--eps", sweep.eps, "Capillary numbers (solved in increasing order)")->required();
+  sweep_cmd->add_option("--bending", sweep.base.bending, "Bending modulus B");
+  sweep_cmd->add_option("--preset", sweep.base.preset, "Resolution preset: fast, standard, fine")
+      ->check(CLI::IsMember(capfit::PresetNames()));
+  sweep_cmd->add_option("--out", sweep.out, "Output folder")->required();
+  sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress lines");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -203,5 +317,6 @@ int main(int argc, char** argv) {
   }
   if (cmd->parsed()) return solve.law == "rigid" ? SolveRigid(solve) : SolveCapsule(solve);
   if (crit->parsed()) return Critical(critical);
+  if (sweep_cmd->parsed()) return Sweep(sweep);
   return kUsage;
 }

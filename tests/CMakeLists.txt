@@ -18,7 +18,9 @@ capfit_add_test(capsule_tests SOURCES forward/capsule_test.cc forward/critical_t
                 LIBS capfit::forward)
 target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
-capfit_add_test(data_tests SOURCES data/result_io_test.cc LIBS capfit::data)
+capfit_add_test(data_tests SOURCES data/result_io_test.cc data/sweep_io_test.cc LIBS capfit::data)
+target_include_directories(data_tests PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(data_tests PRIVATE ${HDF5_LIBRARIES})
 
 # The CLI doubles as a smoke test (its JSON must parse and say "steady").
 add_test(NAME capfit_solve_rigid_smoke
@@ -36,3 +38,10 @@ set_tests_properties(capfit_solve_bad_psi PROPERTIES WILL_FAIL TRUE)
 add_test(NAME capfit_critical_smoke
          COMMAND capfit critical --law sk --alpha 0.025 --size 0.8 --preset fast --json)
 set_tests_properties(capfit_critical_smoke PROPERTIES PASS_REGULAR_EXPRESSION "\"eps_c\"")
+add_test(NAME capfit_sweep_smoke
+         COMMAND capfit sweep --law sk --alpha 0.025 --size 0.8 --eps 0.01,0.02 --preset fast
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke --quiet)
+set_tests_properties(capfit_sweep_smoke PROPERTIES PASS_REGULAR_EXPRESSION "2 of 2 points steady")
+add_test(NAME capfit_sweep_bad_list
+         COMMAND capfit sweep --size 0.8 --eps 0.1:0.01:x --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
+set_tests_properties(capfit_sweep_bad_list PROPERTIES WILL_FAIL TRUE)
