@@ -71,31 +71,6 @@ Problem MakeProblem(const CapsuleParameters& p) {
   return pr;
 }
 
-// Unknowns Z = (x_0..x_N, r_1..r_(N-1), U, kappa); residual rows in the same order
-// (x-velocity at every node, r-velocity at interior nodes, volume, gauge).
-Eigen::Matrix2Xd NodesOf(const Eigen::VectorXd& Z, int n) {
-  Eigen::Matrix2Xd X = Eigen::Matrix2Xd::Zero(2, n + 1);
-  X.row(0) = Z.head(n + 1).transpose();
-  for (int j = 1; j < n; ++j) X(1, j) = Z[n + j];
-  return X;
-}
-
-Eigen::VectorXd Pack(const Eigen::Matrix2Xd& X, double U, double kappa) {
-  const int n = static_cast<int>(X.cols()) - 1;
-  Eigen::VectorXd Z(2 * n + 2);
-  Z.head(n + 1) = X.row(0).transpose();
-  for (int j = 1; j < n; ++j) Z[n + j] = X(1, j);
-  Z[2 * n] = U;
-  Z[2 * n + 1] = kappa;
-  return Z;
-}
-
-// Stacked node component (2j + c) -> row/column of the reduced system, -1 for r at the poles.
-int Reduced(int j, int c, int n) {
-  if (c == 0) return j;
-  return (j == 0 || j == n) ? -1 : n + j;
-}
-
 struct Evaluation {
   bool ok = false;
   std::string error;
@@ -113,10 +88,33 @@ struct Evaluation {
 }  // namespace
 
 struct CapsuleSolver::Impl {
-  explicit Impl(const CapsuleSolverOptions& o) : options(o), sp(o.membrane_intervals) {}
+  explicit Impl(const CapsuleSolverOptions& o)
+      : options(o), sp(o.membrane_intervals), modes(std::max(4, (2 * o.membrane_intervals) / 3)) {
+    // Shape unknowns: the Chebyshev coefficients a_0..a_M of x and b_1..b_(M-1) of r, M = 2N/3
+    // (the 2/3 rule): the membrane mechanics and the integrals run on the N + 1 nodes, and the
+    // residual is projected on the same M modes. Without this the collocation admits odd-even
+    // (sawtooth) equilibria that the load hardly resists.
+    const int n = o.membrane_intervals, M = modes, q = 2 * M;
+    basis = Eigen::MatrixXd::Zero(2 * (n + 1), q);
+    project = Eigen::MatrixXd::Zero(q, 2 * (n + 1));
+    for (int j = 0; j <= n; ++j) {
+      for (int k = 0; k <= M; ++k) basis(2 * j, k) = std::cos(k * sp.theta()[j]);
+      for (int k = 1; k < M; ++k)
+        basis(2 * j + 1, M + k) = (j == 0 || j == n) ? 0.0 : std::sin(k * sp.theta()[j]);
+      Eigen::VectorXd unit = Eigen::VectorXd::Zero(n + 1);
+      unit[j] = 1.0;
+      const Eigen::VectorXd ce = sp.Coefficients(unit, Parity::kEven);
+      const Eigen::VectorXd co = sp.Coefficients(unit, Parity::kOdd);
+      for (int k = 0; k <= M; ++k) project(k, 2 * j) = ce[k];
+      for (int k = 1; k < M; ++k) project(M + k, 2 * j + 1) = co[k];
+    }
+  }
 
   CapsuleSolverOptions options;
   MeridianSpectral sp;
+  int modes;                // M
+  Eigen::MatrixXd basis;    // stacked nodal (x_j, r_j) <- shape coefficients
+  Eigen::MatrixXd project;  // shape/residual modes <- stacked nodal field (x even, r odd)
   std::unique_ptr<ContainerSolver> container;
   double container_lo = 0.0, container_hi = 0.0;
   int operator_evaluations = 0;
@@ -127,6 +125,20 @@ struct CapsuleSolver::Impl {
   Clock::time_point start;
 
   int n() const { return sp.intervals(); }
+  int shape_unknowns() const { return 2 * modes; }
+
+  // Z = (a_0..a_M, b_1..b_(M-1), U, kappa).
+  Eigen::Matrix2Xd NodesOf(const Eigen::VectorXd& Z) const {
+    const Eigen::VectorXd stacked = basis * Z.head(shape_unknowns());
+    return Eigen::Map<const Eigen::Matrix2Xd>(stacked.data(), 2, n() + 1);
+  }
+  Eigen::VectorXd Pack(const Eigen::Matrix2Xd& X, double U, double kappa) const {
+    Eigen::VectorXd Z(shape_unknowns() + 2);
+    Z.head(shape_unknowns()) = project * Eigen::Map<const Eigen::VectorXd>(X.data(), X.size());
+    Z[shape_unknowns()] = U;
+    Z[shape_unknowns() + 1] = kappa;
+    return Z;
+  }
 
   bool OutOfTime() const { return Seconds(start) > options.max_wall_seconds; }
 
@@ -161,8 +173,8 @@ struct CapsuleSolver::Impl {
   }
 
   bool Evaluate(const Problem& pr, const Eigen::VectorXd& Z, double eps, Evaluation* ev) {
-    const int n = this->n();
-    const Eigen::Matrix2Xd X = NodesOf(Z, n);
+    const int n = this->n(), q = shape_unknowns();
+    const Eigen::Matrix2Xd X = NodesOf(Z);
     ev->ok = false;
     if (!Load(pr, X, &ev->membrane, &ev->load, &ev->error)) return false;
     if (ev->membrane.lambda1.maxCoeff() > options.max_lambda1) {
@@ -189,32 +201,29 @@ struct CapsuleSolver::Impl {
     }
     std::vector<Eigen::Vector2d> ctargets;
     for (const Target& t : container->targets()) ctargets.push_back(t.x);
-    const QuadratureOptions& q = options.quadrature;
-    const Eigen::MatrixXd S_MM = AssembleMembraneSingleLayer(targets, node, m, q);
-    const Eigen::MatrixXd S_CM = AssembleMembraneSingleLayer(ctargets, {}, m, q);
+    const QuadratureOptions& quad = options.quadrature;
+    const Eigen::MatrixXd S_MM = AssembleMembraneSingleLayer(targets, node, m, quad);
+    const Eigen::MatrixXd S_CM = AssembleMembraneSingleLayer(ctargets, {}, m, quad);
     const Eigen::MatrixXd S_MC =
-        AssembleSingleLayer(PointTargets(targets), container->container().boundary, q);
+        AssembleSingleLayer(PointTargets(targets), container->container().boundary, quad);
     ev->response = container->Solve(S_CM);
     ev->G = S_MM + S_MC * ev->response;
     ++operator_evaluations;
     // u = u_P - G f with the fluid traction f = -load/eps.
     ev->velocity = ev->G * ev->load / eps;
     for (int j = 0; j <= n; ++j) ev->velocity.segment<2>(2 * j) += PoiseuilleVelocity(X.col(j));
-    const double U = Z[2 * n], kappa = Z[2 * n + 1];
-    ev->F.resize(2 * n + 2);
-    ev->velocity_residual = 0.0;
+    const double U = Z[q], kappa = Z[q + 1];
+    Eigen::VectorXd v = ev->velocity;  // u - U e_x - kappa n at the nodes
     for (int j = 0; j <= n; ++j) {
-      for (int c = 0; c < 2; ++c) {
-        const int row = Reduced(j, c, n);
-        if (row < 0) continue;
-        ev->F[row] = ev->velocity[2 * j + c] - (c == 0 ? U : 0.0) -
-                     kappa * ev->membrane.normal(c, j);
-        ev->velocity_residual = std::max(ev->velocity_residual, std::abs(ev->F[row]));
-      }
+      v[2 * j] -= U + kappa * ev->membrane.normal(0, j);
+      v[2 * j + 1] -= kappa * ev->membrane.normal(1, j);
     }
+    ev->F.resize(q + 2);
+    ev->F.head(q) = project * v;
+    ev->velocity_residual = ev->F.head(q).cwiseAbs().maxCoeff();
     ev->volume = m.Volume();
-    ev->F[2 * n] = ev->volume / pr.V0 - 1.0;
-    ev->F[2 * n + 1] = 0.5 * (X(0, 0) + X(0, n));
+    ev->F[q] = ev->volume / pr.V0 - 1.0;
+    ev->F[q + 1] = 0.5 * (X(0, 0) + X(0, n));
     if (!ev->F.allFinite()) {
       ev->error = "non-finite residual";
       return false;
@@ -223,48 +232,30 @@ struct CapsuleSolver::Impl {
     return true;
   }
 
-  // Jacobian with G frozen: du_P/dX + (1/eps) G dload/dX, exact volume and gauge rows.
+  // Jacobian with G frozen: P (du_P/dX + (1/eps) G dload/dX) B, exact volume and gauge rows.
   bool FrozenJacobian(const Problem& pr, const Eigen::VectorXd& Z, double eps,
                       const Evaluation& ev, Eigen::MatrixXd* J) const {
-    const int n = this->n(), m = 2 * n + 2;
-    const Eigen::Matrix2Xd X = NodesOf(Z, n);
-    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(2 * (n + 1), m);  // dload/dZ
+    const int n = this->n(), q = shape_unknowns(), m = q + 2;
+    const Eigen::Matrix2Xd X = NodesOf(Z);
+    Eigen::MatrixXd dv = Eigen::MatrixXd::Zero(2 * (n + 1), m);  // nodal residual per unknown
     const double h = 1e-7 * pr.p.size;
     MembraneState s;
     Eigen::VectorXd load;
-    for (int j = 0; j <= n; ++j) {
-      for (int c = 0; c < 2; ++c) {
-        const int col = Reduced(j, c, n);
-        if (col < 0) continue;
-        Eigen::Matrix2Xd Xp = X;
-        Xp(c, j) += h;
-        if (!Load(pr, Xp, &s, &load, nullptr)) return false;
-        D.col(col) = (load - ev.load) / h;
-      }
+    for (int c = 0; c < q; ++c) {
+      const Eigen::VectorXd dX = basis.col(c);
+      const Eigen::Matrix2Xd Xp = X + h * Eigen::Map<const Eigen::Matrix2Xd>(dX.data(), 2, n + 1);
+      if (!Load(pr, Xp, &s, &load, nullptr)) return false;
+      dv.col(c) = ev.G * ((load - ev.load) / (h * eps));
+      for (int j = 0; j <= n; ++j) dv(2 * j, c) += -4.0 * X(1, j) * dX[2 * j + 1];  // du_P,x/dr
     }
-    const Eigen::MatrixXd GD = ev.G * D / eps;
+    for (int j = 0; j <= n; ++j) {
+      dv(2 * j, q) = -1.0;                                        // d/dU
+      dv.block<2, 1>(2 * j, q + 1) = -ev.membrane.normal.col(j);  // d/dkappa
+    }
     *J = Eigen::MatrixXd::Zero(m, m);
-    for (int j = 0; j <= n; ++j) {
-      for (int c = 0; c < 2; ++c) {
-        const int row = Reduced(j, c, n);
-        if (row < 0) continue;
-        J->row(row) = GD.row(2 * j + c);
-        if (c == 0) {
-          (*J)(row, 2 * n) = -1.0;
-          const int rcol = Reduced(j, 1, n);
-          if (rcol >= 0) (*J)(row, rcol) += -4.0 * X(1, j);  // d u_P,x / dr
-        }
-        (*J)(row, 2 * n + 1) = -ev.membrane.normal(c, j);
-      }
-    }
-    const Eigen::VectorXd gV = MembraneBoundary(X, sp).VolumeGradient() / pr.V0;
-    for (int j = 0; j <= n; ++j)
-      for (int c = 0; c < 2; ++c) {
-        const int col = Reduced(j, c, n);
-        if (col >= 0) (*J)(2 * n, col) = gV[2 * j + c];
-      }
-    (*J)(2 * n + 1, 0) = 0.5;
-    (*J)(2 * n + 1, n) = 0.5;
+    J->topRows(q) = project * dv;
+    J->block(q, 0, 1, q) = (MembraneBoundary(X, sp).VolumeGradient() / pr.V0).transpose() * basis;
+    for (int k = 0; k <= modes; ++k) (*J)(q + 1, k) = (k % 2 == 0) ? 1.0 : 0.0;  // (x_0 + x_N)/2
     return true;
   }
 
@@ -272,11 +263,11 @@ struct CapsuleSolver::Impl {
   // differences of the full residual (one operator evaluation per unknown coordinate).
   bool GeometricTerm(const Problem& pr, const Eigen::VectorXd& Z, double eps,
                      const Evaluation& ev, const Eigen::MatrixXd& J_frozen, Eigen::MatrixXd* E) {
-    const int n = this->n(), m = 2 * n + 2;
+    const int m = shape_unknowns() + 2;
     const double h = 1e-7 * pr.p.size;
     *E = Eigen::MatrixXd::Zero(m, m);
     Evaluation e2;
-    for (int c = 0; c < 2 * n; ++c) {
+    for (int c = 0; c < shape_unknowns(); ++c) {
       Eigen::VectorXd Zp = Z;
       Zp[c] += h;
       if (!Evaluate(pr, Zp, eps, &e2)) return false;
@@ -286,9 +277,9 @@ struct CapsuleSolver::Impl {
   }
 
   bool Converged(const Evaluation& ev, double tolerance) const {
-    const int n = this->n();
-    return ev.ok && ev.velocity_residual <= tolerance &&
-           std::abs(ev.F[2 * n]) <= 1e-12 && std::abs(ev.F[2 * n + 1]) <= 1e-12;
+    const int q = shape_unknowns();
+    return ev.ok && ev.velocity_residual <= tolerance && std::abs(ev.F[q]) <= 1e-12 &&
+           std::abs(ev.F[q + 1]) <= 1e-12;
   }
 
   // Pseudo-transient Newton (Kelley & Keyes 1998, SIAM J. Numer. Anal. 35, 508): steps solve
@@ -299,7 +290,7 @@ struct CapsuleSolver::Impl {
   // becomes Newton near it. J is the frozen-operator Jacobian with Broyden corrections.
   bool Newton(const Problem& pr, double eps, double tolerance, double dtau, Eigen::VectorXd* Z,
               Evaluation* ev, std::string* why) {
-    const int n = this->n(), m = 2 * n + 2;
+    const int q = shape_unknowns(), m = q + 2;
     if (!Evaluate(pr, *Z, eps, ev)) {
       *why = ev->error;
       return false;
@@ -310,7 +301,7 @@ struct CapsuleSolver::Impl {
       *why = "degenerate shape in the Jacobian";
       return false;
     }
-    auto velocity_norm = [n](const Evaluation& e) { return e.F.head(2 * n).norm(); };
+    auto velocity_norm = [q](const Evaluation& e) { return e.F.head(q).norm(); };
     std::vector<double> history;
     for (int it = 0; it < options.max_newton_iterations; ++it) {
       if (Converged(*ev, tolerance)) return true;
@@ -337,13 +328,14 @@ struct CapsuleSolver::Impl {
       }
       ++iterations;
       Eigen::MatrixXd A = J + correction;
-      A.topLeftCorner(2 * n, 2 * n).diagonal().array() -= 1.0 / dtau;
+      A.topLeftCorner(q, q).diagonal().array() -= 1.0 / dtau;
       Eigen::VectorXd step = A.partialPivLu().solve(-ev->F);
       if (!step.allFinite()) {
         *why = "singular Newton system";
         return false;
       }
-      const double max_move = step.head(2 * n).cwiseAbs().maxCoeff();
+      // Largest node displacement is at most the sum of the coefficient changes.
+      const double max_move = step.head(q).cwiseAbs().sum();
       const double limit = 0.1 * pr.p.size;
       if (max_move > limit) step *= limit / max_move;
       Evaluation trial;
@@ -433,12 +425,12 @@ double MaxOver(const std::function<double(double)>& f, int n) {
 void CapsuleSolver::Impl::Describe(const Problem& pr, const Eigen::VectorXd& Z, double eps,
                                    const Evaluation& ev, CapsuleSolution* out) const {
   const int n = this->n();
-  const Eigen::Matrix2Xd X = NodesOf(Z, n);
+  const Eigen::Matrix2Xd X = NodesOf(Z);
   const MembraneBoundary m(X, sp);
   const MembraneState& s = ev.membrane;
   out->nodes = X;
   out->membrane = s;
-  out->U = Z[2 * n];
+  out->U = Z[shape_unknowns()];
   out->eps = eps;
   out->Lx = MaxOver([&](double t) { return m.At(t).x.x(); }, n) +
             MaxOver([&](double t) { return -m.At(t).x.x(); }, n);
@@ -561,9 +553,8 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   out.continuation_steps = steps;
   if (have_solution && eps_c == target) {
     const int n = this->n();
-    const Eigen::Matrix2Xd X = NodesOf(Z, n);
-    const double tail_x = SpectralTail(sp.Coefficients(X.row(0).transpose(), Parity::kEven));
-    const double tail_r = SpectralTail(sp.Coefficients(X.row(1).transpose(), Parity::kOdd));
+    const double tail_x = SpectralTail(Z.head(modes + 1));
+    const double tail_r = SpectralTail(Z.segment(modes + 1, modes - 1));
     const double tail_t = SpectralTail(sp.Coefficients(ev.membrane.T1, Parity::kEven));
     if (std::max(tail_x, tail_r) > options.max_geometry_tail || tail_t > options.max_tension_tail) {
       char buf[256];
@@ -625,8 +616,9 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     const bool warm = start.status == SolveStatus::kSteady && start.nodes.cols() == n + 1 &&
                       start.parameters.size == p.size && start.parameters.alpha == p.alpha &&
                       LawLabel(start.parameters.law) == LawLabel(p.law) && start.eps > 0.0;
-    const Eigen::VectorXd Z = warm ? Pack(start.nodes, start.U, 0.0)
-                                   : Pack(SphereNodes(p.size, impl_->sp), 2.0 * (1.0 - 0.5 * p.size * p.size), 0.0);
+    const Eigen::VectorXd Z =
+        warm ? impl_->Pack(start.nodes, start.U, 0.0)
+             : impl_->Pack(SphereNodes(p.size, impl_->sp), 2.0 * (1.0 - 0.5 * p.size * p.size), 0.0);
     out = impl_->Continue(pr, Z, warm ? start.eps : 0.0);
   }
   out.parameters = p;

@@ -16,7 +16,7 @@ struct Resolution {
 
 bool Lookup(const std::string& name, Resolution* r, std::string* error) {
   if (name == "fast") {
-    *r = {8, 24, 0.2, 0.6};
+    *r = {8, 32, 0.2, 0.6};
   } else if (name == "standard") {
     *r = {16, 48, 0.1, 0.5};
   } else if (name == "fine") {

@@ -1,7 +1,7 @@
 // The steady capsule solver (capsule.h) against the rigid limit, exact limits, its own
 // convergence, and the qualitative findings of Lefebvre & Barthes-Biesel (2007). Most cases use
-// N = 24 (the fast preset): descriptors other than the rear curvature are converged to about
-// 1e-3 there (docs/accuracy.md).
+// N = 32 (the fast preset): descriptors other than the rear curvature are converged to about
+// 1e-4 there (docs/accuracy.md).
 #include "forward/capsule.h"
 
 #include <gtest/gtest.h>
@@ -14,7 +14,7 @@
 namespace capfit {
 namespace {
 
-CapsuleSolverOptions Options(int n = 24) {
+CapsuleSolverOptions Options(int n = 32) {
   CapsuleSolverOptions o;
   o.membrane_intervals = n;
   return o;
@@ -29,7 +29,7 @@ CapsuleParameters Skalak(double alpha, double size, double eps) {
   return p;
 }
 
-CapsuleSolution SolveSteady(const CapsuleParameters& p, int n = 24) {
+CapsuleSolution SolveSteady(const CapsuleParameters& p, int n = 32) {
   CapsuleSolver solver(Options(n));
   CapsuleSolution s = solver.Solve(p);
   EXPECT_EQ(s.status, SolveStatus::kSteady) << s.message;
@@ -79,19 +79,24 @@ TEST(Capsule, IndependentOfTruncation) {
 }
 
 // Spectral convergence with the number of membrane nodes (Sk C = 1, alpha = 2.5%, a/R = 0.8,
-// eps = 0.03): against N = 48, the errors of Lx and Cr fall by more than 10x per step
-// N = 16 -> 24 -> 32 (measured: Lx 3.0e-5, 1.2e-6, 5e-8; Cr 6.3e-3, 2.9e-4, 1.4e-5).
+// eps = 0.03): against N = 64, the errors of Lx and Cr fall by more than 10x from N = 24 to 32
+// and Cr keeps falling to N = 40, while Lx reaches the floor set by the solver tolerance
+// (measured: Lx 8.2e-6, 1.5e-8, 5.0e-9; Cr 6.2e-3, 2.8e-4, 4.9e-5).
 TEST(Capsule, SpectralConvergenceInNodes) {
   const CapsuleParameters p = Skalak(0.025, 0.8, 0.03);
-  const CapsuleSolution ref = SolveSteady(p, 48);
+  const CapsuleSolution ref = SolveSteady(p, 64);
   double previous_lx = 1.0, previous_cr = 1.0;
-  for (int n : {16, 24, 32}) {
+  for (int n : {24, 32, 40}) {
     const CapsuleSolution s = SolveSteady(p, n);
     const double elx = std::abs(s.Lx - ref.Lx), ecr = std::abs(s.Cr - ref.Cr);
     std::printf("N = %d: |dLx| = %.2e, |dCr| = %.2e\n", n, elx, ecr);
-    if (n > 16) {
+    if (n == 32) {
       EXPECT_LT(elx, previous_lx / 10.0);
       EXPECT_LT(ecr, previous_cr / 10.0);
+    }
+    if (n == 40) {
+      EXPECT_LT(elx, 1e-7);
+      EXPECT_LT(ecr, previous_cr / 2.0);
     }
     previous_lx = elx;
     previous_cr = ecr;
@@ -160,10 +165,11 @@ TEST(Capsule, WarmStartIsCheaper) {
   EXPECT_EQ(b.continuation_steps, 1);
 }
 
-// A parachute too sharp for the nodes is reported, not printed as steady: at eps = 0.2 the
-// tension spectrum of the N = 24 solution keeps 13% of its amplitude in the top modes.
+// A parachute too sharp for the nodes is reported, not printed as steady (at eps = 0.2 the
+// geometry and tension spectra of the N = 32 solution keep more than 5e-4 and 5e-3 of their
+// amplitude in the top third of the modes).
 TEST(Capsule, UnderResolvedShapeIsNotSteady) {
-  CapsuleSolver solver(Options(24));
+  CapsuleSolver solver(Options(32));
   const CapsuleSolution s = solver.Solve(Skalak(0.025, 0.8, 0.2));
   EXPECT_EQ(s.status, SolveStatus::kNotConverged);
   EXPECT_NE(s.message.find("under-resolved"), std::string::npos) << s.message;

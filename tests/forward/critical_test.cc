@@ -23,12 +23,12 @@ CriticalResult Find(double alpha, double size, int n) {
 
 // The bracket is tight and really brackets the sign change of Cr.
 TEST(Critical, BracketsTheSignChangeOfRearCurvature) {
-  const CriticalResult r = Find(0.025, 0.8, 24);
+  const CriticalResult r = Find(0.025, 0.8, 32);
   EXPECT_LE(r.eps_lo, r.eps_c);
   EXPECT_LE(r.eps_c, r.eps_hi);
   EXPECT_LT(r.eps_hi - r.eps_lo, 2e-4);
   CapsuleSolverOptions o;
-  o.membrane_intervals = 24;
+  o.membrane_intervals = 32;
   CapsuleSolver solver(o);
   CapsuleParameters p;
   p.alpha = 0.025;
