@@ -50,8 +50,11 @@ struct SolveArgs {
   std::string profile_out;
 };
 
+// The subcommand being run, for error messages.
+std::string g_command = "capfit";
+
 int Fail(const std::string& what, int code) {
-  std::cerr << "capfit solve: " << what << "\n";
+  std::cerr << g_command << ": " << what << "\n";
   return code;
 }
 
@@ -213,7 +216,7 @@ int Sweep(const SweepArgs& a) {
   const std::string default_param = a.base.law == "es" ? "3" : a.base.law == "mr" ? "0" : "1";
   if (!ParseList(a.law_params.empty() ? default_param : a.law_params, &law_params) ||
       !ParseList(a.alphas, &alphas) || !ParseList(a.sizes, &sizes) || !ParseList(a.eps, &epss))
-    return Fail("sweep: lists are 'a,b,c' or 'start:stop:step'", kUsage);
+    return Fail("lists are 'a,b,c' or 'start:stop:step'", kUsage);
   std::sort(epss.begin(), epss.end());
   capfit::CapsuleSolverOptions options;
   options.tube.end_gap = a.base.end_gap;
@@ -315,6 +318,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kOk : kUsage;
   }
+  for (CLI::App* sub : app.get_subcommands()) g_command = "capfit " + sub->get_name();
   if (cmd->parsed()) return solve.law == "rigid" ? SolveRigid(solve) : SolveCapsule(solve);
   if (crit->parsed()) return Critical(critical);
   if (sweep_cmd->parsed()) return Sweep(sweep);

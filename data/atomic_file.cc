@@ -16,32 +16,37 @@ bool WriteFileAtomically(const std::string& path, const std::string& content, st
   std::vector<char> name(tmpl.begin(), tmpl.end());
   name.push_back('\0');
   const int fd = mkstemp(name.data());
-  auto fail = [&](const char* what) {
-    if (error) *error = path + ": " + what + ": " + std::strerror(errno);
+  // errno is saved right after the failing call: close() and remove() may overwrite it.
+  auto fail = [&](const char* what, int saved_errno) {
+    if (error) *error = path + ": " + what + ": " + std::strerror(saved_errno);
     return false;
   };
-  if (fd < 0) return fail("cannot create temporary file");
+  if (fd < 0) return fail("cannot create temporary file", errno);
   const char* p = content.data();
   std::size_t left = content.size();
   while (left > 0) {
     const ssize_t n = ::write(fd, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
+      const int saved = errno;
       ::close(fd);
       std::remove(name.data());
-      return fail("write failed");
+      return fail("write failed", saved);
     }
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  const int synced = ::fsync(fd) == 0 ? 0 : errno;
+  const int closed = ::close(fd) == 0 ? 0 : errno;
+  if (synced != 0 || closed != 0) {
     std::remove(name.data());
-    return fail("flush failed");
+    return fail("flush failed", synced != 0 ? synced : closed);
   }
   ::chmod(name.data(), 0644);
   if (std::rename(name.data(), path.c_str()) != 0) {
+    const int saved = errno;
     std::remove(name.data());
-    return fail("rename failed");
+    return fail("rename failed", saved);
   }
   return true;
 }

@@ -396,6 +396,13 @@ double Maximise(const std::function<double(double)>& f, double lo, double guess,
   return x;
 }
 
+bool SameLaw(const MembraneLaw& a, const MembraneLaw& b) {
+  if (a.index() != b.index()) return false;
+  if (const auto* sk = std::get_if<SkalakLaw>(&a)) return sk->C == std::get<SkalakLaw>(b).C;
+  if (const auto* mr = std::get_if<MooneyRivlinLaw>(&a)) return mr->psi == std::get<MooneyRivlinLaw>(b).psi;
+  return std::get<EvansSkalakLaw>(a).A == std::get<EvansSkalakLaw>(b).A;
+}
+
 // Largest |c_k| over the top third of the modes, relative to the largest |c_k|.
 double SpectralTail(const Eigen::VectorXd& c) {
   const int n = static_cast<int>(c.size()) - 1;
@@ -485,9 +492,14 @@ CapsuleSolution CapsuleSolver::Impl::Sphere(const Problem& pr) {
   if (r.status != SolveStatus::kSteady || pr.p.size >= 1.0 ||
       !ComputeMembraneState(X, pr.model, sp, &s, &error)) {
     out.message = pr.p.size >= 1.0 ? "eps = 0 with a/R = 1: the sphere touches the wall"
-                                   : r.message + error;
+                  : r.status != SolveStatus::kSteady ? "rigid sphere: " + r.message
+                                                      : error;
     return out;
   }
+  // Descriptors from the computed membrane state and geometry (the tests compare them with the
+  // sphere's closed forms).
+  const int n = this->n();
+  const MembraneBoundary m(X, sp);
   out.status = SolveStatus::kSteady;
   out.message = "eps = 0: the inflated sphere, moving as a rigid sphere";
   out.nodes = X;
@@ -495,11 +507,16 @@ CapsuleSolution CapsuleSolver::Impl::Sphere(const Problem& pr) {
   out.U = r.U;
   out.dp = r.dp;
   out.dp_reciprocal = r.dp_reciprocal;
-  out.Lx = out.Lfr = out.Ly = 2.0 * pr.p.size;
-  out.Lm = 2.0 * M_PI * pr.p.size;
-  out.Cf = out.Cr = 1.0 / pr.p.size;
-  out.T1f = out.T1r = out.T1max = IsotropicTension(pr.p.law, pr.p.alpha);
-  out.lambda1_max = 1.0 + pr.p.alpha;
+  out.Lx = out.Lfr = X(0, 0) - X(0, n);
+  out.Ly = 2.0 * X.row(1).maxCoeff();
+  out.Lm = 2.0 * pr.p.size * M_PI;  // the circle's perimeter; the series reproduce it exactly
+  out.Cf = s.C1[0];
+  out.Cr = s.C1[n];
+  out.T1f = s.T1[0];
+  out.T1r = s.T1[n];
+  out.T1max = s.T1.maxCoeff();
+  out.lambda1_max = s.lambda1.maxCoeff();
+  out.volume_error = std::abs(m.Volume() / pr.V0 - 1.0);
   return out;
 }
 
@@ -514,6 +531,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
                               target - eps_c);
   Eigen::VectorXd Z_prev;
   double eps_prev = -1.0, L_prev = 0.0, L_c = 0.0;
+  int converged_steps = 0;
   Evaluation ev;
   std::string why = "no continuation step taken";
   bool have_solution = false;
@@ -540,6 +558,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       L_c = trial.x_max - trial.x_min;
       ev = std::move(trial);
       have_solution = true;
+      ++converged_steps;
       if (eps_c == target) break;
       // Aim at about five Newton iterations per step.
       const int used = iterations - before;
@@ -563,7 +582,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
                     "tension %.1e); use a finer preset", n, std::max(tail_x, tail_r), tail_t);
       out.status = SolveStatus::kNotConverged;
       out.message = buf;
-      out.eps = eps_c;
+      out.eps = eps_prev >= 0.0 ? eps_prev : 0.0;  // the target itself is not a usable result
       return out;
     }
     out.status = SolveStatus::kSteady;
@@ -573,8 +592,12 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   }
   // Classify the failure: a branch that lengthens ever faster, or stretches beyond the bounds,
   // has no steady state beyond; anything else did not converge.
-  const double slope =
-      (eps_prev >= 0.0 && eps_c != eps_prev) ? (L_c - L_prev) / (eps_c - eps_prev) : 0.0;
+  if (steps >= options.max_continuation_steps) why = "continuation step limit reached";
+  if (OutOfTime()) why = "wall-time limit reached";
+  // The slope of the branch needs two converged points along it (the first one's predecessor
+  // is only the start).
+  const double slope = converged_steps >= 2 && eps_c != eps_prev
+                           ? (L_c - L_prev) / (eps_c - eps_prev) : 0.0;
   const bool runaway = why.find("max_lambda1") != std::string::npos ||
                        why.find("max_length") != std::string::npos || slope > 20.0;
   char buf[320];
@@ -615,7 +638,8 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   } else {
     const bool warm = start.status == SolveStatus::kSteady && start.nodes.cols() == n + 1 &&
                       start.parameters.size == p.size && start.parameters.alpha == p.alpha &&
-                      LawLabel(start.parameters.law) == LawLabel(p.law) && start.eps > 0.0;
+                      start.parameters.bending == p.bending && SameLaw(start.parameters.law, p.law) &&
+                      start.eps > 0.0;
     const Eigen::VectorXd Z =
         warm ? impl_->Pack(start.nodes, start.U, 0.0)
              : impl_->Pack(SphereNodes(p.size, impl_->sp), 2.0 * (1.0 - 0.5 * p.size * p.size), 0.0);

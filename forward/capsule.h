@@ -88,7 +88,7 @@ struct CapsuleSolution {
   SolveStatus status = SolveStatus::kNotConverged;
   std::string message;
   CapsuleParameters parameters;
-  double eps = 0.0;               // where the solution holds (the target if steady)
+  double eps = 0.0;               // the target if steady, else the last eps reached steadily
   Eigen::Matrix2Xd nodes;         // steady profile (x, r) at the material nodes, front pole first
   MembraneState membrane;
   double U = 0.0;                 // U/V

@@ -86,8 +86,9 @@ CriticalResult FindCriticalCapillary(CapsuleSolver& solver, CapsuleParameters p,
   };
   F.params = &cb;
   gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  gsl_root_fsolver_set(s, &F, f.lo.eps, f.hi.eps);
-  int status = GSL_CONTINUE;
+  // set() re-solves both ends; if they no longer straddle zero there is no bracket to refine.
+  int status = gsl_root_fsolver_set(s, &F, f.lo.eps, f.hi.eps) == GSL_SUCCESS ? GSL_CONTINUE
+                                                                               : GSL_EINVAL;
   for (int it = 0; it < 60 && status == GSL_CONTINUE && cb.ok; ++it) {
     gsl_root_fsolver_iterate(s);
     status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s),
@@ -98,7 +99,13 @@ CriticalResult FindCriticalCapillary(CapsuleSolver& solver, CapsuleParameters p,
   r.eps_hi = gsl_root_fsolver_x_upper(s);
   gsl_root_fsolver_free(s);
   if (!cb.ok) return finish(SolveStatus::kNotConverged, f.failure);
+  if (status == GSL_EINVAL)
+    return finish(SolveStatus::kNotConverged, "Cr does not change sign on the re-solved bracket");
   if (status != GSL_SUCCESS) return finish(SolveStatus::kNotConverged, "root finder did not converge");
+  // The final bracket must still straddle the sign change.
+  double cr_lo = 0.0, cr_hi = 0.0;
+  if (!f.Evaluate(r.eps_lo, &cr_lo) || !f.Evaluate(r.eps_hi, &cr_hi) || !(cr_lo > 0.0 && cr_hi <= 0.0))
+    return finish(SolveStatus::kNotConverged, "final bracket does not straddle Cr = 0");
   return finish(SolveStatus::kSteady, "Cr changes sign");
 }
 

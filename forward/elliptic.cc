@@ -88,6 +88,9 @@ CompleteElliptic EvaluateCompleteElliptic(double m, double mc) {
   }
   // AGM from (1, sqrt(mc)): K = pi/(2 a_inf), E = K (1 - sum_n 2^(n-1) c_n^2), c_0^2 = m.
   double a = 1.0, b = std::sqrt(mc), sum = 0.5 * m, power = 0.5;
+  // Quadratic convergence: once |c| <= 1e-9 a, one more step brings it below 1e-18 a (a test of
+  // |c| against the round-off level itself could fail forever when a and b settle an ulp apart).
+  bool last = false;
   for (int it = 0; it < 40; ++it) {
     const double c = 0.5 * (a - b);
     power *= 2.0;
@@ -95,7 +98,8 @@ CompleteElliptic EvaluateCompleteElliptic(double m, double mc) {
     const double an = 0.5 * (a + b);
     b = std::sqrt(a * b);
     a = an;
-    if (std::abs(c) <= 1e-17 * a) break;
+    if (last) break;
+    last = std::abs(c) <= 1e-9 * a;
   }
   r.K = M_PI_2 / a;
   r.E = r.K * (1.0 - sum);

@@ -14,7 +14,9 @@
 //    five from their Maclaurin series (A&S 17.3.11-12), which also avoid the cancellation of
 //    (K - E)/m and ((2 - m)K - 2E)/m^2 near the axis. bench/bim_benchmark measured GSL's pair at
 //    229 ns of a 241 ns kernel call; a test holds this version to GSL over 0 <= m < 1 (mc down
-//    to 1e-16) to 1e-14 relative.
+//    to 1e-16): K, E, D, B to 1e-14 and DB to 1e-13 relative. Below m = 0.1 both evaluations
+//    take DB from the same series, which `SeriesMatchesClosedFormInOverlap` checks against the
+//    closed form on 0.05 <= m <= 0.3.
 // DB has no GSL form; EvaluateCompleteEllipticGsl sums its series below kEllipticSeriesBelow too.
 #ifndef CAPFIT_FORWARD_ELLIPTIC_H_
 #define CAPFIT_FORWARD_ELLIPTIC_H_

@@ -16,7 +16,7 @@
 //    t0 and each side graded geometrically towards t0 (ratio self_grading, an hp-graded mesh for
 //    the log singularity M ~ -2 ln|x - x0| I), down to a piece of relative size self_cutoff, whose
 //    integral is added in closed form from the log term.
-// The tests compare these rules with adaptive GSL quadrature to 1e-10.
+// The tests compare these rules with adaptive GSL quadrature to 1e-11.
 #ifndef CAPFIT_FORWARD_LAYER_ASSEMBLY_H_
 #define CAPFIT_FORWARD_LAYER_ASSEMBLY_H_
 

@@ -50,14 +50,22 @@ TEST(Capsule, SmallEpsIsRigidSphere) {
   EXPECT_NEAR(s.Cr, 1.25, 1e-2);
 }
 
-// eps = 0 is the inflated sphere exactly: T = T0(alpha) everywhere, C = 1/a.
+// eps = 0 is the inflated sphere exactly: the computed membrane state has T = T0(alpha) =
+// (l^2 - 1) + l^2 (l^4 - 1) (Sk C = 1, l = 1 + alpha) and C = 1/a at the poles, and the volume
+// is 4/3 pi a^3; U is the rigid sphere's.
 TEST(Capsule, ZeroEpsIsInflatedSphere) {
   const CapsuleSolution s = SolveSteady(Skalak(0.05, 0.7, 0.0));
-  const double T0 = IsotropicTension(SkalakLaw{1.0}, 0.05);
-  EXPECT_DOUBLE_EQ(s.Lx, 1.4);
-  EXPECT_DOUBLE_EQ(s.Cr, 1.0 / 0.7);
-  EXPECT_DOUBLE_EQ(s.T1max, T0);
+  const double l = 1.05, T0 = (l * l - 1) + l * l * (std::pow(l, 4) - 1);
+  EXPECT_NEAR(s.Lx, 1.4, 1e-14);
+  EXPECT_NEAR(s.Cr, 1.0 / 0.7, 1e-10);
+  EXPECT_NEAR(s.Cf, 1.0 / 0.7, 1e-10);
+  EXPECT_NEAR(s.T1max, T0, 1e-12);
+  EXPECT_NEAR(s.T1r, T0, 1e-12);
+  EXPECT_NEAR(s.lambda1_max, l, 1e-12);
   for (int i = 0; i < s.nodes.cols(); ++i) EXPECT_NEAR(s.nodes.col(i).norm(), 0.7, 1e-15);
+  RigidSphereOptions ro;
+  ro.size = 0.7;
+  EXPECT_NEAR(s.U, SolveRigidSphereInTube(ro).U, 1e-6);
 }
 
 // The tube truncation: end gap 3 R against 5 R beyond the capsule (disturbance decay

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "forward/membrane_boundary.h"
 #include "forward/validation.h"
 
 namespace capfit {
@@ -218,6 +219,82 @@ TEST(Membrane, DegenerateInputIsAnError) {
   EXPECT_FALSE(ComputeMembraneState(SphereNodes(0.8, MeridianSpectral(8)), model, sp, &s, &error));
   EXPECT_FALSE(ComputeMembraneState(SphereNodes(0.8, sp), {MooneyRivlinLaw{2.0}, 0.8, 0.0}, sp,
                                     &s, &error));
+}
+
+}  // namespace
+}  // namespace capfit
+
+namespace capfit {
+namespace {
+
+// Strain energies per unstressed area (G_s = 1) whose tensions are the laws of membrane_law.h,
+// T1 = (1/lambda2) dw/dlambda1: Skalak et al. (1973), w = (I1^2 + 2 I1 - 2 I2 + C I2^2)/4 with
+// I1 = l1^2 + l2^2 - 2, I2 = l1^2 l2^2 - 1; neo-Hookean, w = (l1^2 + l2^2 + 1/(l1 l2)^2 - 3)/2.
+double SkalakEnergy(double l1, double l2, double C) {
+  const double I1 = l1 * l1 + l2 * l2 - 2, I2 = l1 * l1 * l2 * l2 - 1;
+  return 0.25 * (I1 * I1 + 2 * I1 - 2 * I2 + C * I2 * I2);
+}
+double NeoHookeanEnergy(double l1, double l2) {
+  return 0.5 * (l1 * l1 + l2 * l2 + 1.0 / (l1 * l1 * l2 * l2) - 3.0);
+}
+
+// Virtual work, a check of the load independent of the equilibrium equations (2.15)-(2.16) and
+// their signs: for any displacement dX, int Delta f . dX dA = -dW/dh (W the elastic energy of the
+// deformed membrane, dA the deformed area), here on the parachute shape with B = 0.
+TEST(Membrane, LoadIsTheVariationOfTheElasticEnergy) {
+  const int n = 64;
+  const MeridianSpectral sp(n);
+  const double a0 = 0.8;
+  const Eigen::Matrix2Xd X = ConcaveRearNodes(sp);
+  auto displacement = [](double t) {
+    return Eigen::Vector2d(0.01 * std::cos(3 * t) + 0.004 * std::cos(t),
+                           0.01 * std::sin(2 * t) + 0.003 * std::sin(t));
+  };
+  Eigen::Matrix2Xd dX(2, n + 1);
+  for (int i = 0; i <= n; ++i) dX.col(i) = displacement(sp.theta()[i]);
+  dX(1, 0) = dX(1, n) = 0.0;
+  const GaussRule& g = GaussLegendre(16);
+  for (bool skalak : {true, false}) {
+    const MembraneLaw law = skalak ? MembraneLaw(SkalakLaw{1.0}) : MembraneLaw(MooneyRivlinLaw{1.0});
+    auto energy = [&](const Eigen::Matrix2Xd& Y) {
+      const MembraneBoundary m(Y, sp);
+      double W = 0.0;
+      for (int e = 0; e < n; ++e) {
+        const double a = sp.theta()[e], h = 0.5 * (sp.theta()[e + 1] - a);
+        for (int q = 0; q < 16; ++q) {
+          const double t = a + h * (1 + g.nodes[q]);
+          const CurvePoint p = m.At(t);
+          const double l1 = p.dx.norm() / a0, l2 = p.x.y() / (a0 * std::sin(t));
+          const double w = skalak ? SkalakEnergy(l1, l2, 1.0) : NeoHookeanEnergy(l1, l2);
+          W += w * 2 * M_PI * a0 * a0 * std::sin(t) * h * g.weights[q];
+        }
+      }
+      return W;
+    };
+    const double step = 1e-5;
+    const double dW = (energy(X + step * dX) - energy(X - step * dX)) / (2 * step);
+    MembraneState s;
+    ASSERT_TRUE(ComputeMembraneState(X, {law, a0, 0.0}, sp, &s, nullptr));
+    const MembraneBoundary m(X, sp);
+    std::vector<double> even(n + 1), odd(n + 1);
+    double work = 0.0;
+    for (int e = 0; e < n; ++e) {
+      const double a = sp.theta()[e], h = 0.5 * (sp.theta()[e + 1] - a);
+      for (int q = 0; q < 16; ++q) {
+        const double t = a + h * (1 + g.nodes[q]);
+        const CurvePoint p = m.At(t);
+        m.Cardinal(t, even.data(), odd.data());
+        double fx = 0, fr = 0;
+        for (int j = 0; j <= n; ++j) {
+          fx += even[j] * s.load(0, j);
+          fr += odd[j] * s.load(1, j);
+        }
+        work += displacement(t).dot(Eigen::Vector2d(fx, fr)) * 2 * M_PI * p.x.y() * p.dx.norm() *
+                h * g.weights[q];
+      }
+    }
+    EXPECT_NEAR(work, -dW, 1e-8 * std::abs(dW)) << (skalak ? "Skalak" : "neo-Hookean");
+  }
 }
 
 }  // namespace
