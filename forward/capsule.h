@@ -10,11 +10,15 @@
 // round-off out of the residual.
 //
 // Steady state: the material points are at rest relative to the capsule, whose velocity U is an
-// unknown. Unknowns: x at the N + 1 nodes, r at the N - 1 interior nodes, U, and a uniform normal
-// velocity kappa that carries the volume constraint (zero at a solution). Equations:
-//   u(X_i) = U e_x + kappa n_i (x at every node, r at interior nodes),
+// unknown. Unknowns: the first M = 2N/3 Chebyshev coefficients of x (cos k theta, k = 0..M) and
+// of r (sin k theta, k = 1..M-1) (the 2/3 rule against aliasing: the mechanics and integrals run
+// on all N + 1 nodes), U, and a uniform normal velocity kappa that carries the volume constraint
+// (zero at a solution). Equations, the node velocities projected on the same modes:
+//   P [u(X_i) - U e_x - kappa n_i] = 0,
 //   V(X) = V0 = 4/3 pi a^3 (the inflated sphere's volume; the steady equations do not fix it),
 //   (x_0 + x_N)/2 = 0 (translation gauge).
+// Without the projection the nodal collocation admits odd-even (sawtooth) equilibria at larger
+// eps, which the load hardly resists.
 // Solver: pseudo-transient Newton. The Jacobian's membrane part is exact and cheap,
 //   J_frozen = du_P/dX + (1/eps) G dDelta f/dX   (G frozen at the current shape, dDelta f/dX by
 // finite differences of the O(N^2) membrane state); the shape sensitivity of the operator,
