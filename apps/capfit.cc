@@ -98,19 +98,24 @@ capfit::MembraneLaw MakeLaw(const SolveArgs& a) {
   return capfit::SkalakLaw{a.C};
 }
 
+// Maps the flags onto the solver options and the capsule parameters, both validated.
+bool CapsuleSetup(const SolveArgs& args, double eps, capfit::CapsuleSolverOptions* options,
+                  capfit::CapsuleParameters* p, std::string* error) {
+  options->tube.end_gap = args.end_gap;
+  p->law = MakeLaw(args);
+  p->alpha = args.alpha;
+  p->size = args.size;
+  p->eps = eps;
+  p->bending = args.bending;
+  return capfit::ApplyPreset(args.preset, options, error) && options->IsValid(error) &&
+         p->IsValid(error);
+}
+
 int SolveCapsule(const SolveArgs& args) {
   capfit::CapsuleSolverOptions options;
-  options.tube.end_gap = args.end_gap;
   capfit::CapsuleParameters p;
-  p.law = MakeLaw(args);
-  p.alpha = args.alpha;
-  p.size = args.size;
-  p.eps = args.eps;
-  p.bending = args.bending;
   std::string error;
-  if (!capfit::ApplyPreset(args.preset, &options, &error) || !options.IsValid(&error) ||
-      !p.IsValid(&error))
-    return Fail(error, kUsage);
+  if (!CapsuleSetup(args, args.eps, &options, &p, &error)) return Fail(error, kUsage);
   capfit::CapsuleSolver solver(options);
   const capfit::CapsuleSolution s = solver.Solve(p);
   if (args.json) {
@@ -136,16 +141,9 @@ int SolveCapsule(const SolveArgs& args) {
 
 int Critical(const SolveArgs& args) {
   capfit::CapsuleSolverOptions options;
-  options.tube.end_gap = args.end_gap;
   capfit::CapsuleParameters p;
-  p.law = MakeLaw(args);
-  p.alpha = args.alpha;
-  p.size = args.size;
-  p.eps = capfit::CriticalOptions{}.eps_start;
-  p.bending = args.bending;
   std::string error;
-  if (!capfit::ApplyPreset(args.preset, &options, &error) || !options.IsValid(&error) ||
-      !p.IsValid(&error))
+  if (!CapsuleSetup(args, capfit::CriticalOptions{}.eps_start, &options, &p, &error))
     return Fail(error, kUsage);
   capfit::CapsuleSolver solver(options);
   const capfit::CriticalResult r = capfit::FindCriticalCapillary(solver, p);
@@ -219,23 +217,17 @@ int Sweep(const SweepArgs& a) {
     return Fail("lists are 'a,b,c' or 'start:stop:step'", kUsage);
   std::sort(epss.begin(), epss.end());
   capfit::CapsuleSolverOptions options;
-  options.tube.end_gap = a.base.end_gap;
   std::string error;
-  if (!capfit::ApplyPreset(a.base.preset, &options, &error) || !options.IsValid(&error))
-    return Fail(error, kUsage);
   std::vector<capfit::CapsuleParameters> grid;
   for (double lp : law_params)
     for (double alpha : alphas)
       for (double size : sizes) {
         SolveArgs s = a.base;
         s.C = s.A = s.psi = lp;
+        s.alpha = alpha;
+        s.size = size;
         capfit::CapsuleParameters p;
-        p.law = MakeLaw(s);
-        p.alpha = alpha;
-        p.size = size;
-        p.bending = a.base.bending;
-        p.eps = epss.front();
-        if (!p.IsValid(&error)) return Fail(error, kUsage);
+        if (!CapsuleSetup(s, epss.front(), &options, &p, &error)) return Fail(error, kUsage);
         grid.push_back(p);
       }
   if (mkdir(a.out.c_str(), 0755) != 0 && errno != EEXIST)
