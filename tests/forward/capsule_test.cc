@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "forward/presets.h"
 #include "forward/rigid_sphere.h"
@@ -181,6 +182,35 @@ TEST(Capsule, UnderResolvedShapeIsNotSteady) {
   const CapsuleSolution s = solver.Solve(Skalak(0.025, 0.8, 0.2));
   EXPECT_EQ(s.status, SolveStatus::kNotConverged);
   EXPECT_NE(s.message.find("under-resolved"), std::string::npos) << s.message;
+}
+
+// The extremes the issue lists, at eps = 0.05 and N = 32: large pre-inflation (10%, 15%), a
+// small capsule (a/R = 0.5), a nearly area-incompressible Skalak membrane (C = 10), Evans-Skalak
+// with A = 10, extreme Mooney-Rivlin (Psi = 0) and neo-Hookean (Psi = 1). Each reaches a steady,
+// resolved shape with its volume kept; more pre-inflation makes the rear more convex, and a
+// stiffer area modulus keeps Lx closer to the sphere's 2a.
+TEST(Capsule, StableAtTheExtremes) {
+  struct Case {
+    MembraneLaw law;
+    double alpha, size;
+  };
+  const std::vector<Case> cases = {
+      {SkalakLaw{1.0}, 0.10, 0.8},       {SkalakLaw{1.0}, 0.15, 0.8},
+      {SkalakLaw{1.0}, 0.025, 0.5},      {SkalakLaw{10.0}, 0.025, 0.8},
+      {EvansSkalakLaw{10.0}, 0.025, 0.8}, {MooneyRivlinLaw{0.0}, 0.025, 0.8},
+      {MooneyRivlinLaw{1.0}, 0.025, 0.8}, {SkalakLaw{1.0}, 0.025, 0.8}};
+  std::vector<CapsuleSolution> out;
+  for (const Case& c : cases) {
+    CapsuleParameters p = Skalak(c.alpha, c.size, 0.05);
+    p.law = c.law;
+    out.push_back(SolveSteady(p));
+    const CapsuleSolution& s = out.back();
+    EXPECT_TRUE(std::isfinite(s.Lx) && std::isfinite(s.Cr) && std::isfinite(s.dp));
+    EXPECT_LT(s.Ly, 2.0);
+    EXPECT_GT(s.T1max, 0.0);
+  }
+  EXPECT_GT(out[1].Cr, out[0].Cr);  // 15% vs 10% pre-inflation
+  EXPECT_LT(std::abs(out[3].Lx - 1.6), std::abs(out[7].Lx - 1.6));  // C = 10 vs C = 1
 }
 
 TEST(Capsule, RejectsParametersOutOfRange) {
