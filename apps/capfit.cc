@@ -45,6 +45,7 @@ struct SolveArgs {
   double C = 1.0, A = 3.0, psi = 0.0;
   double alpha = 0.0, size = 0.0, eps = 0.0, bending = 1e-5;
   std::string preset = "standard";
+  std::string method = "newton";
   double end_gap = 4.0;
   bool json = false;
   std::string profile_out;
@@ -102,6 +103,8 @@ capfit::MembraneLaw MakeLaw(const SolveArgs& a) {
 bool CapsuleSetup(const SolveArgs& args, double eps, capfit::CapsuleSolverOptions* options,
                   capfit::CapsuleParameters* p, std::string* error) {
   options->tube.end_gap = args.end_gap;
+  options->method = args.method == "explicit" ? capfit::SteadyMethod::kExplicit
+                                              : capfit::SteadyMethod::kNewton;
   p->law = MakeLaw(args);
   p->alpha = args.alpha;
   p->size = args.size;
@@ -284,6 +287,9 @@ int main(int argc, char** argv) {
   CLI::App* cmd = app.add_subcommand("solve", "One forward solve: a capsule (or rigid sphere) in the tube");
   AddCapsuleOptions(cmd, solve, {"sk", "mr", "nh", "es", "rigid"});
   cmd->add_option("--eps", solve.eps, "Capillary number eps = mu Q/(pi R^2 G_s)");
+  cmd->add_option("--method", solve.method,
+                  "newton (default) or explicit (the paper's time integration, slow reference)")
+      ->check(CLI::IsMember({"newton", "explicit"}));
   cmd->add_option("--profile-out", solve.profile_out, "Write the steady profile (or sphere tractions) as CSV");
 
   SolveArgs critical;

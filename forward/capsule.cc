@@ -43,6 +43,8 @@ bool CapsuleSolverOptions::IsValid(std::string* error) const {
   if (!(min_eps_step > 0.0 && min_eps_step <= initial_eps_step && initial_eps_step <= max_eps_step))
     return fail("need 0 < min_eps_step <= initial_eps_step <= max_eps_step");
   if (max_continuation_steps < 1) return fail("max_continuation_steps must be >= 1");
+  if (!(explicit_step_factor > 0.0 && explicit_window > 0.0 && max_time_steps >= 1))
+    return fail("explicit_step_factor, explicit_window and max_time_steps must be > 0");
   return tube.IsValid(error) && quadrature.IsValid(error);
 }
 
@@ -84,6 +86,13 @@ struct Evaluation {
   double x_min = 0.0, x_max = 0.0;
   double velocity_residual = 0.0;
 };
+
+// Largest |c_k| over the top third of the modes, relative to the largest |c_k|.
+double SpectralTail(const Eigen::VectorXd& c) {
+  const int n = static_cast<int>(c.size()) - 1;
+  const int first = (2 * n) / 3;
+  return c.tail(n + 1 - first).cwiseAbs().maxCoeff() / c.cwiseAbs().maxCoeff();
+}
 
 }  // namespace
 
@@ -276,6 +285,21 @@ struct CapsuleSolver::Impl {
     return true;
   }
 
+  // Resolution check of a converged shape (CapsuleSolverOptions::max_geometry_tail).
+  bool Resolved(const Eigen::VectorXd& Z, const Evaluation& ev, std::string* why) const {
+    const double tail_x = SpectralTail(Z.head(modes + 1));
+    const double tail_r = SpectralTail(Z.segment(modes + 1, modes - 1));
+    const double tail_t = SpectralTail(sp.Coefficients(ev.membrane.T1, Parity::kEven));
+    if (std::max(tail_x, tail_r) <= options.max_geometry_tail && tail_t <= options.max_tension_tail)
+      return true;
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "under-resolved with N = %d (spectral tail: geometry %.1e, tension %.1e); use a "
+                  "finer preset", n(), std::max(tail_x, tail_r), tail_t);
+    *why = buf;
+    return false;
+  }
+
   bool Converged(const Evaluation& ev, double tolerance) const {
     const int q = shape_unknowns();
     return ev.ok && ev.velocity_residual <= tolerance && std::abs(ev.F[q]) <= 1e-12 &&
@@ -369,6 +393,7 @@ struct CapsuleSolver::Impl {
 
   CapsuleSolution Continue(const Problem& pr, Eigen::VectorXd Z, double eps_start);
   CapsuleSolution Sphere(const Problem& pr);
+  CapsuleSolution Explicit(const Problem& pr, Eigen::VectorXd Z);
 };
 
 namespace {
@@ -401,13 +426,6 @@ bool SameLaw(const MembraneLaw& a, const MembraneLaw& b) {
   if (const auto* sk = std::get_if<SkalakLaw>(&a)) return sk->C == std::get<SkalakLaw>(b).C;
   if (const auto* mr = std::get_if<MooneyRivlinLaw>(&a)) return mr->psi == std::get<MooneyRivlinLaw>(b).psi;
   return std::get<EvansSkalakLaw>(a).A == std::get<EvansSkalakLaw>(b).A;
-}
-
-// Largest |c_k| over the top third of the modes, relative to the largest |c_k|.
-double SpectralTail(const Eigen::VectorXd& c) {
-  const int n = static_cast<int>(c.size()) - 1;
-  const int first = (2 * n) / 3;
-  return c.tail(n + 1 - first).cwiseAbs().maxCoeff() / c.cwiseAbs().maxCoeff();
 }
 
 // Largest value of f(theta) on [0, pi]: dense samples, then Brent around the best one.
@@ -571,17 +589,10 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   }
   out.continuation_steps = steps;
   if (have_solution && eps_c == target) {
-    const int n = this->n();
-    const double tail_x = SpectralTail(Z.head(modes + 1));
-    const double tail_r = SpectralTail(Z.segment(modes + 1, modes - 1));
-    const double tail_t = SpectralTail(sp.Coefficients(ev.membrane.T1, Parity::kEven));
-    if (std::max(tail_x, tail_r) > options.max_geometry_tail || tail_t > options.max_tension_tail) {
-      char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "converged but under-resolved with N = %d (spectral tail: geometry %.1e, "
-                    "tension %.1e); use a finer preset", n, std::max(tail_x, tail_r), tail_t);
+    std::string why_not;
+    if (!Resolved(Z, ev, &why_not)) {
       out.status = SolveStatus::kNotConverged;
-      out.message = buf;
+      out.message = "converged but " + why_not;
       out.eps = eps_prev >= 0.0 ? eps_prev : 0.0;  // the target itself is not a usable result
       return out;
     }
@@ -607,6 +618,77 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   out.status = runaway ? SolveStatus::kNoSteadyState : SolveStatus::kNotConverged;
   out.message = buf;
   out.eps = eps_c;
+  return out;
+}
+
+CapsuleSolution CapsuleSolver::Impl::Explicit(const Problem& pr, Eigen::VectorXd Z) {
+  CapsuleSolution out;
+  const int n = this->n(), q = shape_unknowns();
+  const double eps = pr.p.eps;
+  // Node velocity in the frame of the poles' mean axial velocity, stacked; false on failure.
+  auto rate = [&](const Eigen::VectorXd& Zs, Evaluation* ev, Eigen::VectorXd* v, double* U) {
+    if (!Evaluate(pr, Zs, eps, ev)) return false;
+    *U = 0.5 * (ev->velocity[0] + ev->velocity[2 * n]);
+    *v = ev->velocity;
+    for (int j = 0; j <= n; ++j) (*v)[2 * j] -= *U;
+    return true;
+  };
+  double h_min = 1e300;
+  {
+    const Eigen::Matrix2Xd X = NodesOf(Z);
+    for (int j = 0; j < n; ++j) h_min = std::min(h_min, (X.col(j + 1) - X.col(j)).norm());
+  }
+  const double dt = options.explicit_step_factor * eps * h_min;
+  const int window = std::max(1, static_cast<int>(std::ceil(options.explicit_window / dt)));
+  Evaluation ev, ev2;
+  Eigen::VectorXd v1, v2;
+  double U = 0.0, U2 = 0.0, t1_prev = 0.0, dp_prev = 0.0;
+  auto pressure_drop = [&](const Evaluation& e) {
+    return ContainerPressureDrop(container->container(), e.response * (-e.load / eps));
+  };
+  for (int step = 0; step < options.max_time_steps; ++step) {
+    if (OutOfTime()) {
+      out.message = "wall-time limit reached before the steady criteria held";
+      return out;
+    }
+    if (!rate(Z, &ev, &v1, &U)) {
+      out.message = "explicit step failed: " + ev.error;
+      return out;
+    }
+    if (step % window == 0) {
+      const double t1 = ev.membrane.T1.maxCoeff(), dp = pressure_drop(ev);
+      const double time = window * dt;
+      if (step > 0 && std::abs(t1 - t1_prev) / time < 1e-2 &&
+          std::abs(dp - dp_prev) / time < 1e-2 / eps) {
+        iterations = step;
+        Z[q] = U;
+        std::string why_not;
+        if (!Resolved(Z, ev, &why_not)) {
+          out.message = "steady criteria met but " + why_not;
+          return out;
+        }
+        out.status = SolveStatus::kSteady;
+        out.message = "paper's steady criteria met";
+        Describe(pr, Z, eps, ev, &out);
+        return out;
+      }
+      t1_prev = t1;
+      dp_prev = dp;
+    }
+    // Heun: predictor with the rate at X, corrector with the average of both rates; then the
+    // shape is projected on the resolved modes (the same 2/3 rule as the Newton unknowns).
+    const Eigen::Matrix2Xd X = NodesOf(Z);
+    const Eigen::Map<const Eigen::Matrix2Xd> V1(v1.data(), 2, n + 1);
+    const Eigen::VectorXd Zp = Pack(X + dt * V1, U, 0.0);
+    if (!rate(Zp, &ev2, &v2, &U2)) {
+      out.message = "explicit step failed: " + ev2.error;
+      return out;
+    }
+    const Eigen::Map<const Eigen::Matrix2Xd> V2(v2.data(), 2, n + 1);
+    Z = Pack(X + 0.5 * dt * (V1 + V2), 0.5 * (U + U2), 0.0);
+    iterations = step + 1;
+  }
+  out.message = "time-step limit reached before the steady criteria held";
   return out;
 }
 
@@ -643,7 +725,8 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     const Eigen::VectorXd Z =
         warm ? impl_->Pack(start.nodes, start.U, 0.0)
              : impl_->Pack(SphereNodes(p.size, impl_->sp), 2.0 * (1.0 - 0.5 * p.size * p.size), 0.0);
-    out = impl_->Continue(pr, Z, warm ? start.eps : 0.0);
+    out = options_.method == SteadyMethod::kExplicit ? impl_->Explicit(pr, Z)
+                                                     : impl_->Continue(pr, Z, warm ? start.eps : 0.0);
   }
   out.parameters = p;
   out.iterations = impl_->iterations;

@@ -30,6 +30,11 @@
 // neighbouring solution) with a secant predictor and steps adapted to the iteration count.
 // docs/model.md and docs/numerics.md discuss why (the rear-inversion transition is very sharp).
 //
+// Explicit (SteadyMethod::kExplicit, the paper's reference): dX/dt = u(X) - U_f e_x from the
+// inflated sphere, U_f the mean axial velocity of the two poles (keeping the gauge), Heun steps,
+// the shape projected on the same 2N/3 modes after each step, until the paper's steady criteria
+// hold; `iterations` then counts time steps.
+//
 // Status: kSteady (converged, and resolved by the N material nodes: see max_tension_tail);
 // kNoSteadyState when the continuation cannot pass an eps below the target
 // while the capsule keeps lengthening (turning point of the steady branch, or stretch/length
@@ -64,6 +69,11 @@ struct CapsuleParameters {
   bool IsValid(std::string* error) const;
 };
 
+enum class SteadyMethod {
+  kNewton,    // pseudo-transient Newton with continuation (the default)
+  kExplicit,  // the paper's time integration from the inflated sphere (reference method)
+};
+
 struct CapsuleSolverOptions {
   int membrane_intervals = 48;   // N; N + 1 material nodes (the standard preset)
   TubeOptions tube;
@@ -77,6 +87,13 @@ struct CapsuleSolverOptions {
   double max_lambda1 = 6.0;          // a larger meridian stretch means no steady state
   double max_length = 10.0;          // likewise for Lx, in R
   double max_wall_seconds = 600.0;
+  SteadyMethod method = SteadyMethod::kNewton;
+  // Explicit method: Heun steps dt = explicit_step_factor * eps * (smallest node spacing), until
+  // the paper's criteria |dT1max/dt| < 1e-2 G_s Q/(pi R^3) and |d Delta p/dt| < 1e-2 G_s Q/(pi R^4)
+  // (in solver units |d dp/dt| < 1e-2/eps) hold over a window of explicit_window time units.
+  double explicit_step_factor = 0.5;
+  double explicit_window = 0.1;
+  int max_time_steps = 200000;
   // Resolution check of a converged shape: the largest Chebyshev coefficient among the top third
   // of modes, relative to the largest, of x and r (geometry) and of T1. Above these the shape is
   // under-resolved (a parachute rim too sharp for N) and is not reported as steady. Calibrated on
@@ -102,7 +119,7 @@ struct CapsuleSolution {
          lambda1_max = 0;
   double volume_error = 0.0;      // |V - V0|/V0
   double residual = 0.0;          // final max velocity residual, in V
-  int iterations = 0;             // Newton iterations, all continuation steps
+  int iterations = 0;             // Newton iterations (time steps for kExplicit)
   int operator_evaluations = 0;   // boundary-integral operator assemblies
   int continuation_steps = 0;
   double wall_seconds = 0.0;

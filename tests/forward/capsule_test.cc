@@ -213,6 +213,23 @@ TEST(Capsule, StableAtTheExtremes) {
   EXPECT_LT(std::abs(out[3].Lx - 1.6), std::abs(out[7].Lx - 1.6));  // C = 10 vs C = 1
 }
 
+// The paper's explicit time integration from the inflated sphere, stopped by its steady
+// criteria, reaches the shape Newton finds (eps = 0.03, N = 32): measured |dLx| = 4e-3,
+// |dCr| = 1.3e-3, dp within 1%, the criteria being loose (a rate of 1e-2 G_s per time unit).
+TEST(Capsule, ExplicitReferenceAgreesWithNewton) {
+  const CapsuleParameters p = Skalak(0.025, 0.8, 0.03);
+  const CapsuleSolution newton = SolveSteady(p);
+  CapsuleSolverOptions o = Options();
+  o.method = SteadyMethod::kExplicit;
+  CapsuleSolver solver(o);
+  const CapsuleSolution expl = solver.Solve(p);
+  ASSERT_EQ(expl.status, SolveStatus::kSteady) << expl.message;
+  EXPECT_NEAR(expl.Lx, newton.Lx, 1e-2);
+  EXPECT_NEAR(expl.Cr, newton.Cr, 1e-2);
+  EXPECT_NEAR(expl.dp, newton.dp, 0.02 * newton.dp);
+  EXPECT_GT(expl.operator_evaluations, 10 * newton.operator_evaluations);
+}
+
 TEST(Capsule, RejectsParametersOutOfRange) {
   CapsuleSolver solver(Options());
   for (CapsuleParameters p : {Skalak(-0.01, 0.8, 0.1), Skalak(0.0, 0.8, -1.0), Skalak(0.0, 1.2, 0.1)}) {
