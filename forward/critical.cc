@@ -22,7 +22,7 @@ namespace {
 
 // Cr(eps) by steady solves warm-started from the nearest steady solution seen so far.
 struct RearCurvature {
-  CapsuleSolver* solver;
+  CapsuleSolver* solver = nullptr;
   CapsuleParameters p;
   CapsuleSolution lo, hi;  // last solutions with Cr > 0 and Cr < 0
   int solves = 0;
@@ -54,7 +54,9 @@ CriticalResult FindCriticalCapillary(CapsuleSolver& solver, CapsuleParameters p,
   CriticalResult r;
   p.eps = o.eps_start;
   if (!o.IsValid(&r.message) || !p.IsValid(&r.message)) return r;
-  RearCurvature f{&solver, p};
+  RearCurvature f;
+  f.solver = &solver;
+  f.p = p;
   auto finish = [&](SolveStatus status, const std::string& message) {
     r.status = status;
     r.message = message;

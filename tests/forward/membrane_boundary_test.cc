@@ -29,7 +29,9 @@ TEST(MembraneBoundary, CardinalFunctionsAndGeometry) {
         fo += odd[j] * std::sin(k * sp.theta()[j]);
       }
       EXPECT_NEAR(fe, std::cos(k * t), 1e-12) << "k " << k << " t " << t;
-      if (k < n) EXPECT_NEAR(fo, std::sin(k * t), 1e-12) << "k " << k << " t " << t;
+      if (k < n) {
+        EXPECT_NEAR(fo, std::sin(k * t), 1e-12) << "k " << k << " t " << t;
+      }
     }
     const CurvePoint p = m.At(t);
     EXPECT_NEAR(p.x.x(), 0.85 * (std::cos(t) + 0.35 * std::cos(2 * t)), 1e-13);

@@ -117,7 +117,9 @@ TEST(MembraneLaw, SameSmallDeformationResponse) {
         spread = std::max(spread, std::abs(t.T1 - Tensions(laws[0], l1, l2).T1));
         EXPECT_NEAR(AreaModulusRatio(law), 3.0, 1e-15);
       }
-      if (previous > 0.0) EXPECT_NEAR(previous / spread, 100.0, 5.0) << "eps " << eps;
+      if (previous > 0.0) {
+        EXPECT_NEAR(previous / spread, 100.0, 5.0) << "eps " << eps;
+      }
       previous = spread;
     }
   }

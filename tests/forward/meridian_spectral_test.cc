@@ -53,8 +53,12 @@ TEST(MeridianSpectral, SpectralConvergence) {
     double err = 0.0;
     for (int i = 0; i <= n; ++i)
       err = std::max(err, std::abs(d[i] + std::sin(sp.theta()[i]) * f[i]));
-    if (n == 12) EXPECT_LT(err, 1e-3 * previous);
-    if (n == 24) EXPECT_LT(err, 1e-13);
+    if (n == 12) {
+      EXPECT_LT(err, 1e-3 * previous);
+    }
+    if (n == 24) {
+      EXPECT_LT(err, 1e-13);
+    }
     previous = err;
   }
 }
