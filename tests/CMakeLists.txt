@@ -45,3 +45,11 @@ set_tests_properties(capfit_sweep_smoke PROPERTIES PASS_REGULAR_EXPRESSION "2 of
 add_test(NAME capfit_sweep_bad_list
          COMMAND capfit sweep --size 0.8 --eps 0.1:0.01:x --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
 set_tests_properties(capfit_sweep_bad_list PROPERTIES WILL_FAIL TRUE)
+# An under-resolved shape is reported (exit 3), not printed as steady.
+add_test(NAME capfit_solve_under_resolved
+         COMMAND capfit solve --law sk --alpha 0.025 --size 0.8 --eps 0.3 --preset fast)
+set_tests_properties(capfit_solve_under_resolved PROPERTIES WILL_FAIL TRUE)
+add_test(NAME capfit_solve_unwritable_profile
+         COMMAND capfit solve --law sk --alpha 0.025 --size 0.8 --eps 0.02 --preset fast
+                 --profile-out /nonexistent-capfit-dir/profile.csv)
+set_tests_properties(capfit_solve_unwritable_profile PROPERTIES WILL_FAIL TRUE)
