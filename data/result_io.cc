@@ -74,7 +74,9 @@ nlohmann::json ToJson(const CapsuleSolution& s) {
     j["U"] = s.U;
     j["volume_error"] = s.volume_error;
     j["residual"] = s.residual;
+    if (std::isfinite(s.max_growth_rate)) j["max_growth_rate"] = s.max_growth_rate;
   } else {
+    if (std::isfinite(s.max_growth_rate)) j["max_growth_rate"] = s.max_growth_rate;
     j["last_steady_eps"] = s.eps;
   }
   j["iterations"] = s.iterations;

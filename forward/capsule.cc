@@ -4,7 +4,9 @@
 #include <gsl/gsl_min.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -298,6 +300,30 @@ struct CapsuleSolver::Impl {
                   "finer preset", n(), std::max(tail_x, tail_r), tail_t);
     *why = buf;
     return false;
+  }
+
+  // Largest real part of the eigenvalues of the shape dynamics dZ/dt = F(Z) linearised at a
+  // converged state, with U and kappa eliminated through the volume and gauge constraints
+  // (an index-2 system: the tangent space of the constraints, projected dynamics). Uses the full
+  // Jacobian (frozen part plus the measured shape sensitivity). False if it cannot be formed.
+  bool GrowthRate(const Problem& pr, const Eigen::VectorXd& Z, double eps, const Evaluation& ev,
+                  double* rate) {
+    Eigen::MatrixXd J, E;
+    if (!FrozenJacobian(pr, Z, eps, ev, &J) || !GeometricTerm(pr, Z, eps, ev, J, &E)) return false;
+    geometric = E;
+    geometric_iteration = iterations;
+    const Eigen::MatrixXd Jt = J + E;
+    const int d = shape_unknowns();
+    const Eigen::MatrixXd Jxx = Jt.topLeftCorner(d, d), Jxa = Jt.topRightCorner(d, 2);
+    const Eigen::MatrixXd C = Jt.bottomLeftCorner(2, d);
+    const Eigen::MatrixXd P =
+        Eigen::MatrixXd::Identity(d, d) - Jxa * (C * Jxa).partialPivLu().solve(C);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(C, Eigen::ComputeFullV);
+    const Eigen::MatrixXd Q = svd.matrixV().rightCols(d - 2);
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(Q.transpose() * P * Jxx * Q, false);
+    if (es.info() != Eigen::Success) return false;
+    *rate = es.eigenvalues().real().maxCoeff();
+    return std::isfinite(*rate);
   }
 
   bool Converged(const Evaluation& ev, double tolerance) const {
@@ -596,9 +622,31 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       out.eps = eps_prev >= 0.0 ? eps_prev : 0.0;  // the target itself is not a usable result
       return out;
     }
+    const bool compressed = std::min(ev.membrane.T1.minCoeff(), ev.membrane.T2.minCoeff()) < 0.0;
+    double rate = std::numeric_limits<double>::quiet_NaN();
+    if (options.check_stability && compressed) {
+      if (!GrowthRate(pr, Z, eps_c, ev, &rate)) {
+        out.status = SolveStatus::kNotConverged;
+        out.message = "converged, but the stability of the compressed shape could not be checked";
+        out.eps = eps_prev >= 0.0 ? eps_prev : 0.0;
+        return out;
+      }
+      if (rate > 0.0) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "converged to an unstable equilibrium (compressive tension, growth rate "
+                      "%.3g V/R): the physical shape buckles away from it", rate);
+        out.status = SolveStatus::kNotConverged;
+        out.message = buf;
+        out.max_growth_rate = rate;
+        out.eps = eps_prev >= 0.0 ? eps_prev : 0.0;
+        return out;
+      }
+    }
     out.status = SolveStatus::kSteady;
     out.message = "converged";
     Describe(pr, Z, eps_c, ev, &out);
+    out.max_growth_rate = rate;
     return out;
   }
   // Classify the failure: a branch that lengthens ever faster, or stretches beyond the bounds,

@@ -35,7 +35,8 @@
 // the shape projected on the same 2N/3 modes after each step, until the paper's steady criteria
 // hold; `iterations` then counts time steps.
 //
-// Status: kSteady (converged, and resolved by the N material nodes: see max_tension_tail);
+// Status: kSteady (converged, resolved by the N material nodes (see max_tension_tail) and, where
+// some tension is compressive, linearly stable (see check_stability));
 // kNoSteadyState when the continuation cannot pass an eps below the target
 // while the capsule keeps lengthening (turning point of the steady branch, or stretch/length
 // beyond the set bounds: the neo-Hookean case at large eps); kNotConverged otherwise. Every loop
@@ -48,6 +49,7 @@
 #define CAPFIT_FORWARD_CAPSULE_H_
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -101,6 +103,11 @@ struct CapsuleSolverOptions {
   // with 11% (docs/accuracy.md).
   double max_geometry_tail = 5e-4;
   double max_tension_tail = 5e-3;
+  // Linear stability of a converged shape where some tension is compressive (a membrane under
+  // tension everywhere was stable in every case checked): eigenvalues of the full Jacobian of the
+  // shape dynamics restricted to the volume and gauge constraints. A growing mode means the
+  // equilibrium would buckle away (the alpha = 0 rear), so it is not reported as steady.
+  bool check_stability = true;
 
   bool IsValid(std::string* error) const;
 };
@@ -119,6 +126,8 @@ struct CapsuleSolution {
          lambda1_max = 0;
   double volume_error = 0.0;      // |V - V0|/V0
   double residual = 0.0;          // final max velocity residual, in V
+  double max_growth_rate = std::numeric_limits<double>::quiet_NaN();  // largest Re(eigenvalue),
+                                  // in V/R, when the stability check ran
   int iterations = 0;             // Newton iterations (time steps for kExplicit)
   int operator_evaluations = 0;   // boundary-integral operator assemblies
   int continuation_steps = 0;

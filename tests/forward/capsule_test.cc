@@ -230,6 +230,19 @@ TEST(Capsule, ExplicitReferenceAgreesWithNewton) {
   EXPECT_GT(expl.operator_evaluations, 10 * newton.operator_evaluations);
 }
 
+// Without pre-inflation the rear is compressed (paper section 4.1): at a/R = 0.8, eps = 0.005 the
+// iteration converges to a convex-rear equilibrium with negative rear tension, whose linearised
+// shape dynamics has growing modes (largest rate measured 17.9 V/R at N = 32), while the
+// pre-inflated shapes of the other tests have all rates negative. It is reported, not printed as
+// steady.
+TEST(Capsule, UnstableCompressedEquilibriumIsNotSteady) {
+  CapsuleSolver solver(Options());
+  const CapsuleSolution s = solver.Solve(Skalak(0.0, 0.8, 0.005));
+  EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+  EXPECT_NE(s.message.find("unstable"), std::string::npos) << s.message;
+  EXPECT_GT(s.max_growth_rate, 0.0);
+}
+
 TEST(Capsule, RejectsParametersOutOfRange) {
   CapsuleSolver solver(Options());
   for (CapsuleParameters p : {Skalak(-0.01, 0.8, 0.1), Skalak(0.0, 0.8, -1.0), Skalak(0.0, 1.2, 0.1)}) {
