@@ -495,25 +495,20 @@ void CapsuleSolver::Impl::Describe(const Problem& pr, const Eigen::VectorXd& Z, 
   const Eigen::VectorXd cL1 = sp.Coefficients(s.lambda1, Parity::kEven);
   out->T1max = MaxOver([&](double t) { return MeridianSpectral::Evaluate(cT1, Parity::kEven, t, 0); }, n);
   out->lambda1_max = MaxOver([&](double t) { return MeridianSpectral::Evaluate(cL1, Parity::kEven, t, 0); }, n);
-  // Lm: the closed meridian (both halves), 2 int |X'| dtheta.
-  const GaussRule& rule = GaussLegendre(16);
+  // Lm: the closed meridian (both halves), 2 int |X'| dtheta; the reciprocal identity's
+  // integral of u_P . f dS with the nodal values interpolated by the even cardinal functions.
   double half_length = 0.0, reciprocal = 0.0;
   std::vector<double> even(n + 1), odd(n + 1);
   Eigen::VectorXd power(n + 1);  // u_P . f at the nodes, f = -load/eps the fluid traction
   for (int j = 0; j <= n; ++j)
     power[j] = -PoiseuilleVelocity(X.col(j)).dot(ev.load.segment<2>(2 * j)) / eps;
-  for (int e = 0; e < n; ++e) {
-    const double a = sp.theta()[e], half = 0.5 * (sp.theta()[e + 1] - a);
-    for (int q = 0; q < 16; ++q) {
-      const double t = a + half * (1.0 + rule.nodes[q]);
-      const CurvePoint p = m.At(t);
-      half_length += p.dx.norm() * half * rule.weights[q];
-      m.Cardinal(t, even.data(), odd.data());
-      double g = 0.0;
-      for (int j = 0; j <= n; ++j) g += even[j] * power[j];
-      reciprocal += 2.0 * M_PI * p.x.y() * g * p.dx.norm() * half * rule.weights[q];
-    }
-  }
+  m.ForEachQuadraturePoint([&](double t, const CurvePoint& p, double w) {
+    half_length += p.dx.norm() * w;
+    m.Cardinal(t, even.data(), odd.data());
+    double g = 0.0;
+    for (int j = 0; j <= n; ++j) g += even[j] * power[j];
+    reciprocal += 2.0 * M_PI * p.x.y() * g * p.dx.norm() * w;
+  });
   out->Lm = 2.0 * half_length;
   out->dp_reciprocal = reciprocal / M_PI;
   out->dp = ContainerPressureDrop(container->container(), ev.response * (-ev.load / eps));

@@ -118,43 +118,26 @@ void MembraneBoundary::Cardinal(double theta, double* even, double* odd) const {
     odd[j] = (hit >= 0 ? (j == hit ? 1.0 : 0.0) : odd[j] / sum) * s / sin_theta_[j];
 }
 
-namespace {
-// Gauss-Legendre points per element for volume integrals (trigonometric degree <= 3N over an
-// element of width pi/N: 16 points leave an error below 1e-14).
-constexpr int kVolumePoints = 16;
-}  // namespace
-
 double MembraneBoundary::Volume() const {
-  const GaussRule& rule = GaussLegendre(kVolumePoints);
   double v = 0.0;
-  for (int e = 0; e < n_; ++e) {
-    const double half = 0.5 * (theta_[e + 1] - theta_[e]);
-    for (int q = 0; q < kVolumePoints; ++q) {
-      const CurvePoint p = At(theta_[e] + half * (1.0 + rule.nodes[q]));
-      v -= M_PI * p.x.y() * p.x.y() * p.dx.x() * half * rule.weights[q];
-    }
-  }
+  ForEachQuadraturePoint([&](double, const CurvePoint& p, double w) {
+    v -= M_PI * p.x.y() * p.x.y() * p.dx.x() * w;
+  });
   return v;
 }
 
 Eigen::VectorXd MembraneBoundary::VolumeGradient() const {
-  const GaussRule& rule = GaussLegendre(kVolumePoints);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(2 * (n_ + 1));
   std::vector<double> even(n_ + 1), odd(n_ + 1);
-  for (int e = 0; e < n_; ++e) {
-    const double half = 0.5 * (theta_[e + 1] - theta_[e]);
-    for (int q = 0; q < kVolumePoints; ++q) {
-      const double theta = theta_[e] + half * (1.0 + rule.nodes[q]);
-      const CurvePoint p = At(theta);
-      Cardinal(theta, even.data(), odd.data());
-      // dV = 2 pi int r (dx r_theta - dr x_theta) dtheta.
-      const double w = 2.0 * M_PI * p.x.y() * half * rule.weights[q];
-      for (int j = 0; j <= n_; ++j) {
-        g[2 * j] += w * p.dx.y() * even[j];
-        g[2 * j + 1] -= w * p.dx.x() * odd[j];
-      }
+  ForEachQuadraturePoint([&](double theta, const CurvePoint& p, double weight) {
+    Cardinal(theta, even.data(), odd.data());
+    // dV = 2 pi int r (dx r_theta - dr x_theta) dtheta.
+    const double w = 2.0 * M_PI * p.x.y() * weight;
+    for (int j = 0; j <= n_; ++j) {
+      g[2 * j] += w * p.dx.y() * even[j];
+      g[2 * j + 1] -= w * p.dx.x() * odd[j];
     }
-  }
+  });
   return g;
 }
 

@@ -33,6 +33,22 @@ class MembraneBoundary {
   // `even` for even fields (all nodes) and `odd` for odd fields (pole weights zero).
   void Cardinal(double theta, double* even, double* odd) const;
 
+  // Calls f(theta, point, weight) at the Gauss-Legendre points of every element (16 per element:
+  // the integrands here have trigonometric degree <= 3N over a width pi/N, error below 1e-14);
+  // sum of weight * integrand(theta) approximates int_0^pi integrand dtheta.
+  template <class F>
+  void ForEachQuadraturePoint(F&& f) const {
+    const GaussRule& rule = GaussLegendre(kQuadraturePoints);
+    for (int e = 0; e < n_; ++e) {
+      const double half = 0.5 * (theta_[e + 1] - theta_[e]);
+      for (int q = 0; q < kQuadraturePoints; ++q) {
+        const double theta = theta_[e] + half * (1.0 + rule.nodes[q]);
+        f(theta, At(theta), half * rule.weights[q]);
+      }
+    }
+  }
+  static constexpr int kQuadraturePoints = 16;
+
   // Enclosed volume pi int r^2 |dx|, and its gradient with respect to the nodal coordinates
   // (stacked (x_j, r_j); exact for this discretisation: dV = 2 pi int r (dX . n) dl).
   double Volume() const;

@@ -253,22 +253,15 @@ TEST(Membrane, LoadIsTheVariationOfTheElasticEnergy) {
   Eigen::Matrix2Xd dX(2, n + 1);
   for (int i = 0; i <= n; ++i) dX.col(i) = displacement(sp.theta()[i]);
   dX(1, 0) = dX(1, n) = 0.0;
-  const GaussRule& g = GaussLegendre(16);
   for (bool skalak : {true, false}) {
     const MembraneLaw law = skalak ? MembraneLaw(SkalakLaw{1.0}) : MembraneLaw(MooneyRivlinLaw{1.0});
     auto energy = [&](const Eigen::Matrix2Xd& Y) {
-      const MembraneBoundary m(Y, sp);
       double W = 0.0;
-      for (int e = 0; e < n; ++e) {
-        const double a = sp.theta()[e], h = 0.5 * (sp.theta()[e + 1] - a);
-        for (int q = 0; q < 16; ++q) {
-          const double t = a + h * (1 + g.nodes[q]);
-          const CurvePoint p = m.At(t);
-          const double l1 = p.dx.norm() / a0, l2 = p.x.y() / (a0 * std::sin(t));
-          const double w = skalak ? SkalakEnergy(l1, l2, 1.0) : NeoHookeanEnergy(l1, l2);
-          W += w * 2 * M_PI * a0 * a0 * std::sin(t) * h * g.weights[q];
-        }
-      }
+      MembraneBoundary(Y, sp).ForEachQuadraturePoint([&](double t, const CurvePoint& p, double w) {
+        const double l1 = p.dx.norm() / a0, l2 = p.x.y() / (a0 * std::sin(t));
+        const double e = skalak ? SkalakEnergy(l1, l2, 1.0) : NeoHookeanEnergy(l1, l2);
+        W += e * 2 * M_PI * a0 * a0 * std::sin(t) * w;
+      });
       return W;
     };
     const double step = 1e-5;
@@ -278,21 +271,15 @@ TEST(Membrane, LoadIsTheVariationOfTheElasticEnergy) {
     const MembraneBoundary m(X, sp);
     std::vector<double> even(n + 1), odd(n + 1);
     double work = 0.0;
-    for (int e = 0; e < n; ++e) {
-      const double a = sp.theta()[e], h = 0.5 * (sp.theta()[e + 1] - a);
-      for (int q = 0; q < 16; ++q) {
-        const double t = a + h * (1 + g.nodes[q]);
-        const CurvePoint p = m.At(t);
-        m.Cardinal(t, even.data(), odd.data());
-        double fx = 0, fr = 0;
-        for (int j = 0; j <= n; ++j) {
-          fx += even[j] * s.load(0, j);
-          fr += odd[j] * s.load(1, j);
-        }
-        work += displacement(t).dot(Eigen::Vector2d(fx, fr)) * 2 * M_PI * p.x.y() * p.dx.norm() *
-                h * g.weights[q];
+    m.ForEachQuadraturePoint([&](double t, const CurvePoint& p, double w) {
+      m.Cardinal(t, even.data(), odd.data());
+      double fx = 0, fr = 0;
+      for (int j = 0; j <= n; ++j) {
+        fx += even[j] * s.load(0, j);
+        fr += odd[j] * s.load(1, j);
       }
-    }
+      work += displacement(t).dot(Eigen::Vector2d(fx, fr)) * 2 * M_PI * p.x.y() * p.dx.norm() * w;
+    });
     EXPECT_NEAR(work, -dW, 1e-8 * std::abs(dW)) << (skalak ? "Skalak" : "neo-Hookean");
   }
 }
