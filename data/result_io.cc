@@ -100,7 +100,8 @@ std::string CapsuleProfileCsv(const CapsuleSolution& s) {
   for (int i = 0; i <= n; ++i) {
     const MembraneState& m = s.membrane;
     std::snprintf(line, sizeof line, "%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
-                  M_PI * i / n, s.nodes(0, i), s.nodes(1, i), m.lambda1[i], m.lambda2[i], m.T1[i],
+                  s.map.MaterialAngle(M_PI * i / n), s.nodes(0, i), s.nodes(1, i), m.lambda1[i],
+                  m.lambda2[i], m.T1[i],
                   m.T2[i], m.C1[i]);
     out << line;
   }

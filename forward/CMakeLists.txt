@@ -6,6 +6,7 @@ add_library(capfit_forward
   presets.cc
   elliptic.cc
   layer_assembly.cc
+  material_map.cc
   membrane.cc
   membrane_boundary.cc
   membrane_law.cc

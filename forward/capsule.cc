@@ -133,6 +133,7 @@ struct CapsuleSolver::Impl {
   Eigen::MatrixXd geometric;  // last measured (dG/dX) load/eps, reused while shapes are close
   int geometric_iteration = -1000;  // value of `iterations` when it was measured
   static constexpr int kRefreshInterval = 12;
+  double rejected_score = 0.0;  // TailScore at the last rejected remap of this solve
   Clock::time_point start;
 
   int n() const { return sp.intervals(); }
@@ -152,6 +153,96 @@ struct CapsuleSolver::Impl {
   }
 
   bool OutOfTime() const { return Seconds(start) > options.max_wall_seconds; }
+
+  // Uses the material nodes of `map` from now on; the measured shape sensitivity belongs to the
+  // old nodes and is dropped.
+  void SetMap(const MaterialMap& map) {
+    if (map.strength == sp.map().strength && map.center == sp.map().center &&
+        map.width == sp.map().width)
+      return;
+    sp = MeridianSpectral(n(), map);
+    geometric.resize(0, 0);
+    geometric_iteration = -1000;
+  }
+
+  // The shape Z (on the current nodes) re-interpolated at the material angles of `map`'s nodes
+  // and projected on the shape modes there; U and kappa unchanged.
+  Eigen::VectorXd Reexpress(const Eigen::VectorXd& Z, const MaterialMap& map) const {
+    const int n = this->n(), q = shape_unknowns();
+    const Eigen::VectorXd a = Z.head(modes + 1);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(modes);
+    b.tail(modes - 1) = Z.segment(modes + 1, modes - 1);
+    Eigen::Matrix2Xd X(2, n + 1);
+    for (int j = 0; j <= n; ++j) {
+      const double phi = sp.map().SpectralAngle(map.MaterialAngle(M_PI * j / n));
+      X(0, j) = MeridianSpectral::Evaluate(a, Parity::kEven, phi, 0);
+      X(1, j) = (j == 0 || j == n) ? 0.0 : MeridianSpectral::Evaluate(b, Parity::kOdd, phi, 0);
+    }
+    return Pack(X, Z[q], Z[q + 1]);
+  }
+
+  // Spectral tails of a converged shape (geometry, tension), relative to their largest mode.
+  void Tails(const Eigen::VectorXd& Z, const Evaluation& ev, double* geometry,
+             double* tension) const {
+    *geometry = std::max(SpectralTail(Z.head(modes + 1)), SpectralTail(Z.segment(modes + 1, modes - 1)));
+    *tension = SpectralTail(sp.Coefficients(ev.membrane.T1, Parity::kEven));
+  }
+  // The larger of the two tails relative to its threshold (1: at the resolution limit).
+  double TailScore(const Eigen::VectorXd& Z, const Evaluation& ev) const {
+    double geometry, tension;
+    Tails(Z, ev, &geometry, &tension);
+    return std::max(geometry / options.max_geometry_tail, tension / options.max_tension_tail);
+  }
+
+  // The next node map for a converged shape whose tails approach the resolution thresholds:
+  // centred on the largest meridian curvature behind the equator (a parachute's rim), with the
+  // node spacing there halved relative to the current map. False when no denser map is wanted
+  // or allowed.
+  bool DenserMap(const Eigen::VectorXd& Z, const Evaluation& ev, MaterialMap* map) const {
+    static constexpr double kMaxStrength = 0.95;
+    if (!options.adapt_nodes) return false;
+    const double score = TailScore(Z, ev);
+    if (score <= options.adapt_tail_fraction || score <= 1.5 * rejected_score) return false;
+    const double s = sp.map().strength;
+    if (s >= kMaxStrength) return false;
+    // The map's own modes decay as q^k = (1 - width)^k: keep them below 1e-5 at the last shape
+    // mode, or the map itself is under-resolved.
+    const double width = std::max(0.3, 1.0 - std::pow(1e-5, 1.0 / modes));
+    const Eigen::VectorXd& theta = sp.material_angle();
+    int rim = n();
+    for (int j = 0; j <= n(); ++j)
+      if (theta[j] > M_PI / 2 && ev.membrane.C1[j] > ev.membrane.C1[rim]) rim = j;
+    *map = MaterialMap::ClusteredAt(theta[rim], std::min(kMaxStrength, 1.0 - 0.5 * (1.0 - s)), width);
+    return true;
+  }
+
+  // Clusters the nodes while the converged shape Z at eps asks for it (DenserMap), re-converging
+  // after each remap; a remap that does not re-converge, or does not lower the tails, is undone
+  // (and not retried before the tails have grown by half). `previous` (the last continuation
+  // point, for the secant predictor) follows the nodes.
+  void AdaptNodes(const Problem& pr, double eps, double tolerance, Eigen::VectorXd* Z,
+                  Evaluation* ev, Eigen::VectorXd* previous, int* remaps) {
+    MaterialMap map;
+    while (*remaps < options.max_remaps && DenserMap(*Z, *ev, &map)) {
+      ++*remaps;
+      const MaterialMap old = sp.map();
+      Eigen::VectorXd Zr = Reexpress(*Z, map);
+      const Eigen::VectorXd Pr = previous->size() ? Reexpress(*previous, map) : Eigen::VectorXd();
+      SetMap(map);
+      Evaluation trial;
+      std::string why;
+      const double score = TailScore(*Z, *ev);
+      if (!Newton(pr, eps, tolerance, 100.0, &Zr, &trial, &why) ||
+          TailScore(Zr, trial) > 0.9 * score) {
+        SetMap(old);
+        rejected_score = score;
+        return;
+      }
+      *Z = Zr;
+      *ev = std::move(trial);
+      *previous = Pr;
+    }
+  }
 
   // Axial extent of the meridian from the series (dense sampling).
   static void Extent(const MembraneBoundary& m, double* lo, double* hi) {
@@ -289,15 +380,15 @@ struct CapsuleSolver::Impl {
 
   // Resolution check of a converged shape (CapsuleSolverOptions::max_geometry_tail).
   bool Resolved(const Eigen::VectorXd& Z, const Evaluation& ev, std::string* why) const {
-    const double tail_x = SpectralTail(Z.head(modes + 1));
-    const double tail_r = SpectralTail(Z.segment(modes + 1, modes - 1));
-    const double tail_t = SpectralTail(sp.Coefficients(ev.membrane.T1, Parity::kEven));
-    if (std::max(tail_x, tail_r) <= options.max_geometry_tail && tail_t <= options.max_tension_tail)
-      return true;
-    char buf[256];
+    double tail_g, tail_t;
+    Tails(Z, ev, &tail_g, &tail_t);
+    if (tail_g <= options.max_geometry_tail && tail_t <= options.max_tension_tail) return true;
+    char buf[320];
+    const MaterialMap& map = sp.map();
     std::snprintf(buf, sizeof buf,
-                  "under-resolved with N = %d (spectral tail: geometry %.1e, tension %.1e); use a "
-                  "finer preset", n(), std::max(tail_x, tail_r), tail_t);
+                  "under-resolved with N = %d (spectral tail: geometry %.1e, tension %.1e; nodes "
+                  "%.1f times denser at theta = %.2f); use a finer preset", n(), tail_g, tail_t,
+                  1.0 / map.MaterialAngleRate(map.center), map.MaterialAngle(map.center));
     *why = buf;
     return false;
   }
@@ -480,6 +571,7 @@ void CapsuleSolver::Impl::Describe(const Problem& pr, const Eigen::VectorXd& Z, 
   const MembraneBoundary m(X, sp);
   const MembraneState& s = ev.membrane;
   out->nodes = X;
+  out->map = sp.map();
   out->membrane = s;
   out->U = Z[shape_unknowns()];
   out->eps = eps;
@@ -570,7 +662,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
                               target - eps_c);
   Eigen::VectorXd Z_prev;
   double eps_prev = -1.0, L_prev = 0.0, L_c = 0.0;
-  int converged_steps = 0;
+  int converged_steps = 0, remaps = 0;
   Evaluation ev;
   std::string why = "no continuation step taken";
   bool have_solution = false;
@@ -598,6 +690,8 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       ev = std::move(trial);
       have_solution = true;
       ++converged_steps;
+      AdaptNodes(pr, eps_c, eps_c == target ? options.velocity_tolerance : loose, &Z, &ev,
+                 &Z_prev, &remaps);
       if (eps_c == target) break;
       // Aim at about five Newton iterations per step.
       const int used = iterations - before;
@@ -749,6 +843,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   impl_->operator_evaluations = 0;
   impl_->iterations = 0;
   impl_->geometric_iteration = -1000;
+  impl_->rejected_score = 0.0;
   CapsuleSolution out;
   std::string error;
   if (!p.IsValid(&error) || !options_.IsValid(&error)) {
@@ -759,12 +854,14 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   const Problem pr = MakeProblem(p);
   const int n = impl_->n();
   if (p.eps == 0.0) {
+    impl_->SetMap(MaterialMap{});
     out = impl_->Sphere(pr);
   } else {
     const bool warm = start.status == SolveStatus::kSteady && start.nodes.cols() == n + 1 &&
                       start.parameters.size == p.size && start.parameters.alpha == p.alpha &&
                       start.parameters.bending == p.bending && SameLaw(start.parameters.law, p.law) &&
                       start.eps > 0.0;
+    impl_->SetMap(warm ? start.map : MaterialMap{});
     const Eigen::VectorXd Z =
         warm ? impl_->Pack(start.nodes, start.U, 0.0)
              : impl_->Pack(SphereNodes(p.size, impl_->sp), 2.0 * (1.0 - 0.5 * p.size * p.size), 0.0);

@@ -28,6 +28,8 @@
 // switched evolution relaxation, so that far from the solution the iteration follows the physical
 // relaxation dX/dt = u - U e_x. Continuation in eps from the inflated sphere (or from a
 // neighbouring solution) with a secant predictor and steps adapted to the iteration count.
+// When a parachute's rim sharpens, the material nodes are clustered there (material_map.h): the
+// converged shape is re-interpolated onto the new nodes and re-converged.
 // docs/model.md and docs/numerics.md discuss why (the rear-inversion transition is very sharp).
 //
 // Explicit (SteadyMethod::kExplicit, the paper's reference): dX/dt = u(X) - U_f e_x from the
@@ -103,6 +105,13 @@ struct CapsuleSolverOptions {
   // with 11% (docs/accuracy.md).
   double max_geometry_tail = 5e-4;
   double max_tension_tail = 5e-3;
+  // Node clustering at a parachute's rim (material_map.h): after a converged continuation step
+  // whose spectral tails exceed adapt_tail_fraction of the thresholds above, the material nodes
+  // are redistributed towards the rim (the rear curvature maximum) with a denser map and the
+  // step is re-converged; at most max_remaps times per solve, up to 1/g' of about 14 at N = 48.
+  bool adapt_nodes = true;
+  double adapt_tail_fraction = 0.2;
+  int max_remaps = 6;
   // Linear stability of a converged shape where some tension is compressive (a membrane under
   // tension everywhere was stable in every case checked): eigenvalues of the full Jacobian of the
   // shape dynamics restricted to the volume and gauge constraints. A growing mode means the
@@ -118,6 +127,7 @@ struct CapsuleSolution {
   CapsuleParameters parameters;
   double eps = 0.0;               // the target if steady, else the last eps reached steadily
   Eigen::Matrix2Xd nodes;         // steady profile (x, r) at the material nodes, front pole first
+  MaterialMap map;                // the nodes' material angles: theta_i = map.MaterialAngle(pi i/N)
   MembraneState membrane;
   double U = 0.0;                 // U/V
   double dp = 0.0;                // Delta p pi R^3/(mu Q), from the end discs

@@ -19,7 +19,7 @@ bool MembraneModel::IsValid(std::string* error) const {
 }
 
 Eigen::Matrix2Xd SphereNodes(double a, const MeridianSpectral& spectral) {
-  const Eigen::VectorXd& t = spectral.theta();
+  const Eigen::VectorXd& t = spectral.material_angle();
   Eigen::Matrix2Xd X(2, t.size());
   for (int i = 0; i < t.size(); ++i) X.col(i) = a * Eigen::Vector2d(std::cos(t[i]), std::sin(t[i]));
   X(1, 0) = X(1, t.size() - 1) = 0.0;
@@ -63,16 +63,16 @@ bool ComputeMembraneState(const Eigen::Matrix2Xd& X, const MembraneModel& model,
   const int n = sp.intervals();
   if (!model.IsValid(error) || !CheckNodes(X, n, error)) return false;
   const Eigen::VectorXd x = X.row(0).transpose(), r = X.row(1).transpose();
-  const Eigen::VectorXd& theta = sp.theta();
-  // theta-derivatives of the geometry.
+  const Eigen::VectorXd& theta = sp.material_angle();
+  // phi-derivatives of the geometry (phi the spectral angle; d theta/d phi = g').
   const Eigen::VectorXd xt = sp.Derivative(x, Parity::kEven, 1);
   const Eigen::VectorXd xtt = sp.Derivative(x, Parity::kEven, 2);
   const Eigen::VectorXd rt = sp.Derivative(r, Parity::kOdd, 1);
   const Eigen::VectorXd rtt = sp.Derivative(r, Parity::kOdd, 2);
-  const Eigen::VectorXd J = (xt.array().square() + rt.array().square()).sqrt();  // ds/dtheta
+  const Eigen::VectorXd J = (xt.array().square() + rt.array().square()).sqrt();  // ds/dphi
 
   const int m = n + 1;
-  s->lambda1 = J / model.a0;
+  s->lambda1 = J.cwiseQuotient(sp.material_angle_rate()) / model.a0;  // ds/dxi, xi = a0 theta
   s->lambda2.resize(m);
   s->C1.resize(m);
   s->C2.resize(m);

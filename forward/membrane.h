@@ -2,13 +2,14 @@
 // from the positions of the membrane's material points on a meridian to stretches, curvatures,
 // tensions, bending moments and the load Delta f the membrane exerts on the fluid.
 //
-// Material points: node i sits at polar angle theta_i = pi i/N on the unstressed sphere of radius
-// a0 = a/(1 + alpha) (reference arc length xi = a0 theta; node 0 the front (downstream) pole,
-// node N the rear pole). X is 2 x (N + 1), rows (x, r), with r = 0 at both poles. Geometry and
+// Material points: node i sits at polar angle theta_i = g(phi_i), phi_i = pi i/N, on the
+// unstressed sphere of radius a0 = a/(1 + alpha) (reference arc length xi = a0 theta; g the
+// clustering map of meridian_spectral.h, the identity by default; node 0 the front (downstream)
+// pole, node N the rear pole). X is 2 x (N + 1), rows (x, r), with r = 0 at both poles. Geometry and
 // fields are interpolated spectrally with the parity of an axisymmetric surface
 // (meridian_spectral.h); the poles take the finite limits of the 0/0 terms.
 //
-//   lambda1 = ds/dxi,  lambda2 = r/rho  (rho = a0 sin theta)                          (2.7)
+//   lambda1 = ds/dxi = (ds/dphi)/(a0 g'),  lambda2 = r/rho  (rho = a0 sin theta)      (2.7)
 //   C1 = -dtau/ds . n,  C2 = n_r/r  (C2 -> C1 and lambda2 -> lambda1 at the poles)    (2.8)
 //   T1, T2 from the law (membrane_law.h), in units of G_s                  (2.9)-(2.13)
 //   m1 = B/lambda2 [lambda1 C1 - C0 + nu (lambda2 C2 - C0)], m2 likewise (1 <-> 2),

@@ -3,16 +3,23 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace capfit {
 
-MeridianSpectral::MeridianSpectral(int n) : n_(n) {
+MeridianSpectral::MeridianSpectral(int n, const MaterialMap& map) : n_(n), map_(map) {
   if (n < 2) throw std::invalid_argument("MeridianSpectral needs at least 2 intervals");
+  std::string error;
+  if (!map.IsValid(&error)) throw std::invalid_argument("MeridianSpectral: " + error);
   theta_.resize(n + 1);
+  material_angle_.resize(n + 1);
+  material_rate_.resize(n + 1);
   cos_.resize(n + 1, n + 1);
   sin_.resize(n + 1, n + 1);
   for (int i = 0; i <= n; ++i) {
     theta_[i] = M_PI * i / n;
+    material_angle_[i] = (i == 0 || i == n) ? theta_[i] : map.MaterialAngle(theta_[i]);
+    material_rate_[i] = map.MaterialAngleRate(theta_[i]);
     for (int k = 0; k <= n; ++k) {
       // Exact values at the poles and for k i multiples of N keep parities exact.
       const long ki = static_cast<long>(k) * i;

@@ -1,7 +1,10 @@
 // Trigonometric (Chebyshev) interpolation along a capsule meridian in the material polar angle.
 //
-// The membrane's material points sit at theta_i = pi i/N, i = 0..N, on the unstressed sphere
-// (theta = 0 the front pole, theta = pi the rear pole). Mirrored about the axis, the meridian is a
+// The series live on the spectral angle phi, with nodes phi_i = pi i/N, i = 0..N. The membrane's
+// material points sit at polar angles theta_i = g(phi_i) on the unstressed sphere (theta = 0 the
+// front pole, theta = pi the rear pole), g a smooth clustering map (material_map.h; the identity
+// by default, theta = phi). Every interpolant and derivative below is in phi; membrane.h applies
+// the chain rule where the material angle enters. Mirrored about the axis, the meridian is a
 // closed 2 pi-periodic curve on which an axisymmetric surface makes x and every scalar field
 // (stretches, tensions, curvatures, moments) even about both poles and r odd:
 //   even:  f(theta) = sum_{k=0}^{N}   a_k cos(k theta)   (a DCT-I of the N + 1 nodal values),
@@ -19,16 +22,21 @@
 
 #include <Eigen/Core>
 
+#include "forward/material_map.h"
+
 namespace capfit {
 
 enum class Parity { kEven, kOdd };
 
 class MeridianSpectral {
  public:
-  explicit MeridianSpectral(int intervals);  // N >= 2
+  explicit MeridianSpectral(int intervals, const MaterialMap& map = {});  // N >= 2
 
   int intervals() const { return n_; }
-  const Eigen::VectorXd& theta() const { return theta_; }
+  const MaterialMap& map() const { return map_; }
+  const Eigen::VectorXd& theta() const { return theta_; }  // spectral angles phi_i
+  const Eigen::VectorXd& material_angle() const { return material_angle_; }  // g(phi_i)
+  const Eigen::VectorXd& material_angle_rate() const { return material_rate_; }  // g'(phi_i)
 
   // Coefficients (size N + 1) of the interpolant of nodal values (size N + 1; for odd fields the
   // pole values are ignored, since they are zero by parity).
@@ -42,7 +50,8 @@ class MeridianSpectral {
 
  private:
   int n_;
-  Eigen::VectorXd theta_;
+  MaterialMap map_;
+  Eigen::VectorXd theta_, material_angle_, material_rate_;
   Eigen::MatrixXd cos_;  // cos(k theta_i), rows i, columns k
   Eigen::MatrixXd sin_;
 };

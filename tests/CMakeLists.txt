@@ -7,6 +7,7 @@ capfit_add_test(forward_tests
     forward/convergence_test.cc
     forward/membrane_law_test.cc
     forward/meridian_spectral_test.cc
+    forward/material_map_test.cc
     forward/membrane_test.cc
     forward/membrane_boundary_test.cc
   LIBS capfit::forward)
@@ -47,7 +48,7 @@ add_test(NAME capfit_sweep_bad_list
 set_tests_properties(capfit_sweep_bad_list PROPERTIES WILL_FAIL TRUE)
 # An under-resolved shape is reported (exit 3), not printed as steady.
 add_test(NAME capfit_solve_under_resolved
-         COMMAND capfit solve --law sk --alpha 0.025 --size 0.8 --eps 0.3 --preset fast)
+         COMMAND capfit solve --law sk --alpha 0.025 --size 0.8 --eps 0.6 --preset fast)
 set_tests_properties(capfit_solve_under_resolved PROPERTIES WILL_FAIL TRUE)
 add_test(NAME capfit_solve_unwritable_profile
          COMMAND capfit solve --law sk --alpha 0.025 --size 0.8 --eps 0.02 --preset fast

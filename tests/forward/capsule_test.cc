@@ -15,9 +15,10 @@
 namespace capfit {
 namespace {
 
-CapsuleSolverOptions Options(int n = 32) {
+CapsuleSolverOptions Options(int n = 32, bool adapt_nodes = true) {
   CapsuleSolverOptions o;
   o.membrane_intervals = n;
+  o.adapt_nodes = adapt_nodes;
   return o;
 }
 
@@ -30,8 +31,8 @@ CapsuleParameters Skalak(double alpha, double size, double eps) {
   return p;
 }
 
-CapsuleSolution SolveSteady(const CapsuleParameters& p, int n = 32) {
-  CapsuleSolver solver(Options(n));
+CapsuleSolution SolveSteady(const CapsuleParameters& p, int n = 32, bool adapt_nodes = true) {
+  CapsuleSolver solver(Options(n, adapt_nodes));
   CapsuleSolution s = solver.Solve(p);
   EXPECT_EQ(s.status, SolveStatus::kSteady) << s.message;
   EXPECT_LT(s.volume_error, 1e-10);
@@ -90,13 +91,14 @@ TEST(Capsule, IndependentOfTruncation) {
 // Spectral convergence with the number of membrane nodes (Sk C = 1, alpha = 2.5%, a/R = 0.8,
 // eps = 0.03): against N = 64, the errors of Lx and Cr fall by more than 10x from N = 24 to 32
 // and Cr keeps falling to N = 40, while Lx reaches the floor set by the solver tolerance
-// (measured: Lx 8.2e-6, 1.5e-8, 5.0e-9; Cr 6.2e-3, 2.8e-4, 4.9e-5).
+// (measured: Lx 8.2e-6, 1.5e-8, 5.0e-9; Cr 6.2e-3, 2.8e-4, 4.9e-5). Uniform material nodes
+// (no clustering), so that N alone sets the resolution.
 TEST(Capsule, SpectralConvergenceInNodes) {
   const CapsuleParameters p = Skalak(0.025, 0.8, 0.03);
-  const CapsuleSolution ref = SolveSteady(p, 64);
+  const CapsuleSolution ref = SolveSteady(p, 64, false);
   double previous_lx = 1.0, previous_cr = 1.0;
   for (int n : {24, 32, 40}) {
-    const CapsuleSolution s = SolveSteady(p, n);
+    const CapsuleSolution s = SolveSteady(p, n, false);
     const double elx = std::abs(s.Lx - ref.Lx), ecr = std::abs(s.Cr - ref.Cr);
     std::printf("N = %d: |dLx| = %.2e, |dCr| = %.2e\n", n, elx, ecr);
     if (n == 32) {
@@ -174,14 +176,63 @@ TEST(Capsule, WarmStartIsCheaper) {
   EXPECT_EQ(b.continuation_steps, 1);
 }
 
-// A parachute too sharp for the nodes is reported, not printed as steady (at eps = 0.2 the
-// geometry and tension spectra of the N = 32 solution keep more than 5e-4 and 5e-3 of their
-// amplitude in the top third of the modes).
+// A parachute too sharp for the nodes is reported, not printed as steady (at eps = 0.6 the
+// N = 32 solution keeps more than 5e-4 of its geometry and 5e-3 of its tension spectrum in the
+// top third of the modes, even with its nodes clustered at the rim).
 TEST(Capsule, UnderResolvedShapeIsNotSteady) {
   CapsuleSolver solver(Options(32));
-  const CapsuleSolution s = solver.Solve(Skalak(0.025, 0.8, 0.2));
+  const CapsuleSolution s = solver.Solve(Skalak(0.025, 0.8, 0.6));
   EXPECT_EQ(s.status, SolveStatus::kNotConverged);
   EXPECT_NE(s.message.find("under-resolved"), std::string::npos) << s.message;
+}
+
+// Clustered material nodes resolve a parachute's rim that uniform ones cannot (Sk C = 1,
+// alpha = 2.5%, a/R = 0.8, eps = 0.12). Reference: uniform N = 96 (Lx 1.5911947, Cr -0.958779,
+// dp 6.833568); clustered N = 48 agrees with it to 2e-6 in Lx and 3e-4 in Cr, clustered N = 32
+// to 3e-5 and 1.7e-3 (measured), hence the tolerances, about 3 times those.
+TEST(Capsule, ClusteredNodesResolveTheRim) {
+  const CapsuleParameters p = Skalak(0.025, 0.8, 0.12);
+  CapsuleSolver uniform(Options(32, false));
+  const CapsuleSolution u = uniform.Solve(p);
+  EXPECT_EQ(u.status, SolveStatus::kNotConverged);
+  EXPECT_NE(u.message.find("under-resolved"), std::string::npos) << u.message;
+  const CapsuleSolution s = SolveSteady(p);
+  EXPECT_GT(s.map.strength, 0.0);
+  EXPECT_GT(s.map.MaterialAngle(s.map.center), M_PI / 2);  // behind the equator: the rim
+  EXPECT_NEAR(s.Lx, 1.5911947, 1e-4);
+  EXPECT_NEAR(s.Cr, -0.958779, 5e-3);
+  EXPECT_NEAR(s.dp, 6.833568, 1e-4);
+}
+
+// Large deformation at the standard resolution (N = 48): steady, resolved parachutes up to
+// eps = 0.375, the largest capillary number of the paper's experimental profiles; the capsule
+// keeps lengthening and its rear stays concave.
+TEST(Capsule, LargeDeformationIsResolved) {
+  CapsuleSolver solver(Options(48));
+  CapsuleSolution previous;
+  for (double eps : {0.2, 0.375}) {
+    const CapsuleSolution s = solver.Solve(Skalak(0.025, 0.8, eps), previous);
+    ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+    EXPECT_LT(s.volume_error, 1e-10);
+    EXPECT_LT(s.Cr, 0.0);
+    if (previous.status == SolveStatus::kSteady) {
+      EXPECT_GT(s.Lx, previous.Lx + 0.05);
+    }
+    previous = s;
+  }
+}
+
+// The paper (section 5): a neo-Hookean capsule with alpha = 3%, a/R = 0.83 has no steady shape
+// for eps >= 0.24; the solver says so (status no_steady_state, in bounded time), after steady
+// shapes at smaller eps.
+TEST(Capsule, NeoHookeanHasNoSteadyStateAtLargeFlow) {
+  CapsuleParameters p = Skalak(0.03, 0.83, 0.24);
+  p.law = MooneyRivlinLaw{1.0};
+  CapsuleSolver solver(Options());
+  const CapsuleSolution s = solver.Solve(p);
+  EXPECT_EQ(s.status, SolveStatus::kNoSteadyState) << s.message;
+  EXPECT_GT(s.eps, 0.1);  // the last steady eps reached on the way
+  EXPECT_LT(s.eps, 0.24);
 }
 
 // The extremes the issue lists, at eps = 0.05 and N = 32: large pre-inflation (10%, 15%), a

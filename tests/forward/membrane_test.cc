@@ -51,31 +51,45 @@ TEST(Membrane, InflatedSphereIsInEquilibrium) {
 // Affine stretch of the unstressed sphere, X = a0 (s1 cos t, s2 sin t): a spheroid whose
 // stretches are l1 = sqrt(s1^2 sin^2 t + s2^2 cos^2 t), l2 = s2 and curvatures
 // C1 = s1 s2/(a0 W^3), C2 = s1/(a0 s2 W) with W = l1; tensions then follow from the law.
-TEST(Membrane, AffineStretchClosedForms) {
-  const MeridianSpectral sp(48);
+// With clustered material nodes (material_map.h, densest 1/g' = 6 at theta = 2.2) the same closed
+// forms hold at the nodes' material angles; x(phi) = a0 s1 cos g(phi) then carries the map's
+// modes, which decay as 0.7^k, so N = 128 is used.
+void CheckAffineStretch(const MeridianSpectral& sp, double tol1, double tol2) {
   const double a0 = 0.9;
+  const int n = sp.intervals();
   for (auto [s1, s2] : {std::pair{1.3, 0.9}, {0.85, 1.1}}) {
-    Eigen::Matrix2Xd X(2, 49);
-    for (int i = 0; i <= 48; ++i)
-      X.col(i) = a0 * Eigen::Vector2d(s1 * std::cos(sp.theta()[i]), s2 * std::sin(sp.theta()[i]));
-    X(1, 0) = X(1, 48) = 0.0;
+    Eigen::Matrix2Xd X(2, n + 1);
+    for (int i = 0; i <= n; ++i) {
+      const double t = sp.material_angle()[i];
+      X.col(i) = a0 * Eigen::Vector2d(s1 * std::cos(t), s2 * std::sin(t));
+    }
+    X(1, 0) = X(1, n) = 0.0;
     for (const MembraneLaw& law : Laws()) {
       MembraneState s;
       std::string error;
       ASSERT_TRUE(ComputeMembraneState(X, {law, a0, 0.0}, sp, &s, &error)) << error;
-      for (int i = 0; i <= 48; ++i) {
-        const double t = sp.theta()[i];
-        const double W = std::sqrt(s1 * s1 * std::sin(t) * std::sin(t) + s2 * s2 * std::cos(t) * std::cos(t));
-        EXPECT_NEAR(s.lambda1[i], W, 1e-12);
-        EXPECT_NEAR(s.lambda2[i], s2, 1e-12);
-        EXPECT_NEAR(s.C1[i], s1 * s2 / (a0 * W * W * W), 1e-10);
-        EXPECT_NEAR(s.C2[i], s1 / (a0 * s2 * W), 1e-10);
+      for (int i = 0; i <= n; ++i) {
+        const double t = sp.material_angle()[i];
+        const double W =
+            std::sqrt(s1 * s1 * std::sin(t) * std::sin(t) + s2 * s2 * std::cos(t) * std::cos(t));
+        EXPECT_NEAR(s.lambda1[i], W, 1e-12 * tol1);
+        EXPECT_NEAR(s.lambda2[i], s2, 1e-12 * tol1);
+        EXPECT_NEAR(s.C1[i], s1 * s2 / (a0 * W * W * W), 1e-10 * tol2);
+        EXPECT_NEAR(s.C2[i], s1 / (a0 * s2 * W), 1e-10 * tol2);
         const PrincipalTensions T = Tensions(law, W, s2);
-        EXPECT_NEAR(s.T1[i], T.T1, 1e-10 * (1 + std::abs(T.T1)));
-        EXPECT_NEAR(s.T2[i], T.T2, 1e-10 * (1 + std::abs(T.T2)));
+        EXPECT_NEAR(s.T1[i], T.T1, 1e-10 * tol1 * (1 + std::abs(T.T1)));
+        EXPECT_NEAR(s.T2[i], T.T2, 1e-10 * tol1 * (1 + std::abs(T.T2)));
       }
     }
   }
+}
+
+TEST(Membrane, AffineStretchClosedForms) { CheckAffineStretch(MeridianSpectral(48), 1.0, 1.0); }
+
+// Round-off of the k-th spectral derivative grows as (N/g')^k: (128/48 x 6)^k = 16 for the
+// stretches and tensions, 250 for the curvatures (measured: 1.4e-11 in lambda1, 3.8e-9 in C1).
+TEST(Membrane, AffineStretchClosedFormsOnClusteredNodes) {
+  CheckAffineStretch(MeridianSpectral(128, MaterialMap::ClusteredAt(2.2, 0.9, 0.3)), 16.0, 250.0);
 }
 
 // Reference states of scripts/reference/membrane_reference.py (40-digit mpmath, independent
