@@ -18,7 +18,11 @@ capfit_add_test(capsule_tests SOURCES forward/capsule_test.cc forward/critical_t
                 LIBS capfit::forward)
 target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
-capfit_add_test(data_tests SOURCES data/result_io_test.cc data/sweep_io_test.cc LIBS capfit::data)
+capfit_add_test(data_tests
+  SOURCES data/result_io_test.cc data/sweep_io_test.cc data/profile_reader_test.cc
+  LIBS capfit::data)
+target_compile_definitions(data_tests PRIVATE
+                           CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_include_directories(data_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(data_tests PRIVATE ${HDF5_LIBRARIES})
 
