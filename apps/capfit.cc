@@ -6,21 +6,25 @@
 //   capfit solve --law rigid --size 0.8 --json
 //   capfit critical --law sk --C 1 --alpha 0.025 --size 0.8 --json
 //   capfit sweep --law sk --alpha 0,0.025 --size 0.8 --eps 0.01:0.05:0.01 --out sweep1
+//   capfit import tests/data/capsules/good
 //
 // Description:
 //   solve     one forward solve; prints the result (one JSON object with --json).
 //   critical  the critical capillary number eps_c where the rear curvature changes sign.
 //   sweep     a grid over law parameter, alpha, a/R and eps, solved with continuation in eps;
 //             writes sweep.csv and sweep.h5 (descriptors, status, profiles, units) into --out.
+//   import    checks a capsule folder (capsule.toml and its profiles, docs/formats.md) and prints
+//             what it understood, in file units.
 //
 // Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
-// converge, 4 an output file could not be written, 5 no steady state exists (the capsule keeps
-// elongating).
+// converge, 4 an output file could not be written (or an input file read), 5 no steady state
+// exists (the capsule keeps elongating), 6 invalid input data (a manifest or profile file).
 #include <sys/stat.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -28,6 +32,7 @@
 #include <vector>
 
 #include "data/atomic_file.h"
+#include "data/manifest.h"
 #include "data/result_io.h"
 #include "data/sweep_io.h"
 #include "data/units.h"
@@ -38,7 +43,14 @@
 
 namespace {
 
-enum ExitCode { kOk = 0, kUsage = 2, kNotConverged = 3, kIoError = 4, kNoSteadyState = 5 };
+enum ExitCode {
+  kOk = 0,
+  kUsage = 2,
+  kNotConverged = 3,
+  kIoError = 4,
+  kNoSteadyState = 5,
+  kInvalidData = 6
+};
 
 struct SolveArgs {
   std::string law = "sk";
@@ -262,6 +274,69 @@ int Sweep(const SweepArgs& a) {
   return kOk;
 }
 
+// capfit import: everything in file units, as read; errors name file, line and manifest key.
+int RunImport(const std::string& folder) {
+  const capfit::CapsuleFolder f = capfit::LoadCapsuleFolder(folder);
+  const capfit::CapsuleManifest& m = f.manifest;
+  const char* unit = capfit::ToString(m.units);
+  if (!m.id.empty()) {
+    std::printf("capsule %s%s%s\n", m.id.c_str(), m.source.empty() ? "" : ": ", m.source.c_str());
+    std::printf("units %s", unit);
+    if (m.pixel_size.Given())
+      std::printf(" (pixel %g %s)", m.pixel_size.value, m.pixel_size.unit.c_str());
+    std::printf(", image y %s, flow %s\n", m.image_y_down ? "down" : "up",
+                m.flow_direction > 0 ? "+x" : "-x");
+    std::printf("tube R %g %s, axis y = %g %s", m.R, unit, m.axis, unit);
+    if (!std::isnan(m.wall_y[0])) std::printf(" (walls at y = %g and %g)", m.wall_y[0], m.wall_y[1]);
+    std::printf("\n");
+    if (!std::isnan(m.Ks_over_Gs)) std::printf("Ks/Gs %g\n", m.Ks_over_Gs);
+    if (!std::isnan(m.a)) std::printf("a %g %s\n", m.a, unit);
+    if (!std::isnan(m.sigma)) std::printf("sigma %g %s\n", m.sigma, unit);
+  }
+  long contours = 0, points = 0;
+  for (std::size_t i = 0; i < m.profiles.size(); ++i) {
+    const capfit::ProfileEntry& p = m.profiles[i];
+    const capfit::ProfileReadResult& r = f.profiles[i];
+    std::string flow;
+    auto add = [&flow](const char* format, auto... values) {
+      char buffer[160];
+      std::snprintf(buffer, sizeof buffer, format, values...);
+      flow += buffer;
+    };
+    if (!std::isnan(p.eps)) add(", eps %g", p.eps);
+    if (!std::isnan(p.Ca)) add(", Ca %g", p.Ca);
+    if (p.Q.Given()) add(", Q %g %s (%.4g m^3/s)", p.Q.value, p.Q.unit.c_str(), p.Q.si);
+    if (p.mu.Given()) add(", mu %g %s (%.4g Pa s)", p.mu.value, p.mu.unit.c_str(), p.mu.si);
+    std::printf("profile[%zu] %s: outline %s%s", i + 1, p.file.c_str(), capfit::ToString(p.outline),
+                flow.c_str());
+    if (!r.ok) {
+      std::printf("; not read (errors below)\n");
+      continue;
+    }
+    std::printf("\n  format %s (%s), %zu contour%s\n", capfit::ToString(r.format), r.layout.c_str(),
+                r.contours.size(), r.contours.size() == 1 ? "" : "s");
+    for (const capfit::RawContour& c : r.contours) {
+      const Eigen::Vector2d lo = c.points.rowwise().minCoeff(), hi = c.points.rowwise().maxCoeff();
+      std::printf("  contour '%s': %ld points, x %g .. %g, y %g .. %g %s\n", c.name.c_str(),
+                  static_cast<long>(c.points.cols()), lo.x(), hi.x(), lo.y(), hi.y(), unit);
+      ++contours;
+      points += c.points.cols();
+    }
+  }
+  bool io = false;
+  for (const capfit::ReadError& e : f.errors) {
+    std::cerr << g_command << ": " << e.ToString() << "\n";
+    io = io || e.io;
+  }
+  if (!f.ok) {
+    std::fprintf(stderr, "%s: %zu error%s in %s\n", g_command.c_str(), f.errors.size(),
+                 f.errors.size() == 1 ? "" : "s", folder.c_str());
+    return io ? kIoError : kInvalidData;
+  }
+  std::printf("ok: %zu profiles, %ld contours, %ld points\n", m.profiles.size(), contours, points);
+  return kOk;
+}
+
 void AddCapsuleOptions(CLI::App* cmd, SolveArgs& a, const std::vector<std::string>& laws) {
   cmd->add_option("--law", a.law, "Membrane law: sk (Skalak), mr (Mooney-Rivlin), nh, es, rigid")
       ->check(CLI::IsMember(laws));
@@ -310,6 +385,11 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--out", sweep.out, "Output folder")->required();
   sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress lines");
 
+  std::string import_folder;
+  CLI::App* import_cmd =
+      app.add_subcommand("import", "Check a capsule folder (capsule.toml and its profiles)");
+  import_cmd->add_option("folder", import_folder, "Folder with capsule.toml")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -320,5 +400,6 @@ int main(int argc, char** argv) {
   if (cmd->parsed()) return solve.law == "rigid" ? SolveRigid(solve) : SolveCapsule(solve);
   if (crit->parsed()) return Critical(critical);
   if (sweep_cmd->parsed()) return Sweep(sweep);
+  if (import_cmd->parsed()) return RunImport(import_folder);
   return kUsage;
 }

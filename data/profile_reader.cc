@@ -298,8 +298,8 @@ RawContour ReadDelimited(const std::vector<Line>& lines, const std::string& name
   if (decimal_comma) *layout += ", decimal comma accepted";
   if (headers.size()) *layout += ", " + Plural(headers.size(), "header row");
   if (header_line)
-    *layout += ", x and y from the header on line " + std::to_string(header_line) + " (fields " +
-               std::to_string(ix + 1) + " and " + std::to_string(iy + 1) + ")";
+    *layout += ", x and y are fields " + std::to_string(ix + 1) + " and " + std::to_string(iy + 1) +
+               " by the names on line " + std::to_string(header_line);
   if (index_column) *layout += ", leading index column dropped";
   return contour;
 }

@@ -58,3 +58,11 @@ add_test(NAME capfit_solve_unwritable_profile
          COMMAND capfit solve --law sk --alpha 0.025 --size 0.8 --eps 0.02 --preset fast
                  --profile-out /nonexistent-capfit-dir/profile.csv)
 set_tests_properties(capfit_solve_unwritable_profile PROPERTIES WILL_FAIL TRUE)
+# capfit import checks a capsule folder: the good sample is understood, the bad one refused (exit 6).
+add_test(NAME capfit_import_smoke
+         COMMAND capfit import ${CMAKE_CURRENT_SOURCE_DIR}/data/capsules/good)
+set_tests_properties(capfit_import_smoke PROPERTIES
+                     PASS_REGULAR_EXPRESSION "ok: 3 profiles, 3 contours, 21 points")
+add_test(NAME capfit_import_bad_folder
+         COMMAND capfit import ${CMAKE_CURRENT_SOURCE_DIR}/data/capsules/bad)
+set_tests_properties(capfit_import_bad_folder PROPERTIES WILL_FAIL TRUE)
