@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
 #include <string>
 
 namespace capfit {
@@ -225,6 +228,26 @@ TEST(CapsuleFolder, MissingManifest) {
   ASSERT_EQ(f.errors.size(), 1u);
   EXPECT_TRUE(f.errors[0].io);
   EXPECT_NE(f.errors[0].file.find("capsule.toml"), std::string::npos);
+}
+
+TEST(Manifest, MutatedManifestNeverThrows) {
+  std::ifstream in(kData + "/capsules/good/capsule.toml", std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::mt19937 rng(7);
+  const std::string pieces[] = {"=", "[", "]", "\"", "nan", "{", "}", "[[profile]]", "\n", "x", "-1"};
+  for (int trial = 0; trial < 400; ++trial) {
+    std::string text = buffer.str();
+    for (int edit = 0; edit < 1 + trial % 3; ++edit) {
+      const std::size_t at = rng() % text.size();
+      if (rng() % 2) text.insert(at, pieces[rng() % std::size(pieces)]);
+      else text.erase(at, 1 + rng() % 6);
+    }
+    ManifestResult r;
+    EXPECT_NO_THROW(r = ParseManifest(text, kData + "/capsules/good/capsule.toml"));
+    EXPECT_EQ(r.ok, r.errors.empty());
+    for (const ReadError& e : r.errors) EXPECT_FALSE(e.what.empty());
+  }
 }
 
 }  // namespace

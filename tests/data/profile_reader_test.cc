@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <random>
+#include <sstream>
 #include <string>
 
 namespace capfit {
@@ -204,6 +207,35 @@ TEST(ProfileReader, FormatNamesRoundTrip) {
   }
   ProfileFormat f;
   EXPECT_FALSE(ParseProfileFormat("xlsx", &f));
+}
+
+// Mutated sample files (bytes replaced, inserted, cut): the parser answers, it never throws or
+// crashes, and a refusal always says why.
+TEST(ProfileReader, MutatedInputNeverThrows) {
+  std::mt19937 rng(5);
+  for (const char* name : {"bom_crlf.csv", "semicolon_decimal_comma.csv", "imagej_table.csv",
+                           "wpd_all_ragged.csv", "wpd_project.json", "whitespace_exponent.dat"}) {
+    std::ifstream in(kDir + name, std::ios::binary);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    const std::string original = buffer.str();
+    for (int trial = 0; trial < 300; ++trial) {
+      std::string text = original;
+      for (int edit = 0; edit < 1 + trial % 4 && !text.empty(); ++edit) {
+        const std::size_t at = rng() % text.size();
+        const char byte = static_cast<char>(rng() % 256);
+        switch (rng() % 3) {
+          case 0: text[at] = byte; break;
+          case 1: text.insert(text.begin() + at, byte); break;
+          default: text.erase(at, 1 + rng() % 8); break;
+        }
+      }
+      ProfileReadResult r;
+      EXPECT_NO_THROW(r = ParseProfile(text, name));
+      EXPECT_TRUE(r.ok || !r.error.what.empty()) << name;
+      for (const RawContour& c : r.contours) EXPECT_GE(c.points.cols(), 3);
+    }
+  }
 }
 
 }  // namespace
