@@ -149,19 +149,39 @@ void ForEachRow(const std::vector<Line>& lines, char sep, Visit visit) {
     if (!IsBlank(line) && !IsComment(line)) visit(line, SplitFields(line.text, sep));
 }
 
-// Appends one point; shared by all the readers so that every contour is built the same way.
-void AddPoint(RawContour* c, double x, double y, int line) {
-  const Eigen::Index k = c->points.cols();
-  c->points.conservativeResize(2, k + 1);
-  c->points.col(k) << x, y;
-  c->lines.push_back(line);
-}
+// A contour being read (points appended in amortised constant time), shared by all the readers.
+struct PointList {
+  std::string name;
+  std::vector<double> xy;
+  std::vector<int> lines;
 
-void CheckSize(const RawContour& c, int min_points, const std::string& what_is_it) {
-  if (c.points.cols() >= min_points) return;
-  throw Failure{c.lines.empty() ? 0 : c.lines.back(),
-                what_is_it + " has " + Plural(c.points.cols(), "point") + ": expected at least " +
-                    std::to_string(min_points) + " points (x, y)"};
+  void Add(double x, double y, int line) {
+    xy.push_back(x);
+    xy.push_back(y);
+    lines.push_back(line);
+  }
+  std::size_t size() const { return lines.size(); }
+  // `what` names the contour in the error when it is too short to describe a shape.
+  RawContour Finish(int min_points, const std::string& what) const {
+    if (static_cast<int>(size()) < min_points)
+      throw Failure{lines.empty() ? 0 : lines.back(),
+                    what + " has " + Plural(size(), "point") + ": expected at least " +
+                        std::to_string(min_points) + " points (x, y)"};
+    RawContour c;
+    c.name = name;
+    c.points = Eigen::Map<const Eigen::Matrix2Xd>(xy.data(), 2, static_cast<Eigen::Index>(size()));
+    c.lines = lines;
+    return c;
+  }
+};
+
+// The non-empty lists as contours: each must be long enough, and one at least must exist.
+std::vector<RawContour> FinishDatasets(const std::vector<PointList>& lists, int min_points) {
+  std::vector<RawContour> contours;
+  for (const PointList& list : lists)
+    if (list.size() > 0) contours.push_back(list.Finish(min_points, "dataset " + Quote(list.name)));
+  if (contours.empty()) throw Failure{0, "no points in any dataset: expected points (x, y)"};
+  return contours;
 }
 
 // --- Delimited text ---------------------------------------------------------------------------
@@ -246,13 +266,12 @@ RawContour ReadDelimited(const std::vector<Line>& lines, const std::string& name
       ix = 1, iy = 2, index_column = true, check_index = headers.empty();
     } else {
       throw Failure{headers.empty() ? first_data->number : headers.back().line,
-                    "found " + std::to_string(n) + " columns: expected a header row naming the X "
+                    "found " + Plural(n, "column") + ": expected a header row naming the X "
                     "and Y columns"};
     }
   }
 
-  RawContour contour;
-  contour.name = name;
+  PointList contour{name, {}, {}};
   double next_index = 0.0;
   ForEachRow(lines, sep, [&](const Line& line, const std::vector<std::string_view>& fields) {
     if (line.number < first_data->number) return;
@@ -290,9 +309,8 @@ RawContour ReadDelimited(const std::vector<Line>& lines, const std::string& name
                                      std::to_string(columns[c] + 1) + " (" + (c ? "y" : "x") +
                                      "), found " + Quote(field)};
     }
-    AddPoint(&contour, xy[0], xy[1], line.number);
+    contour.Add(xy[0], xy[1], line.number);
   });
-  CheckSize(contour, min_points, "the contour");
 
   *layout = "separated by " + SeparatorName(sep);
   if (decimal_comma) *layout += ", decimal comma accepted";
@@ -301,7 +319,7 @@ RawContour ReadDelimited(const std::vector<Line>& lines, const std::string& name
     *layout += ", x and y are fields " + std::to_string(ix + 1) + " and " + std::to_string(iy + 1) +
                " by the names on line " + std::to_string(header_line);
   if (index_column) *layout += ", leading index column dropped";
-  return contour;
+  return contour.Finish(min_points, "the contour");
 }
 
 // --- WebPlotDigitizer "export all datasets" CSV -----------------------------------------------
@@ -350,7 +368,7 @@ std::optional<WpdHeader> ParseWpdHeader(const std::vector<Line>& lines, Failure*
 std::vector<RawContour> ReadWpdCsv(const std::vector<Line>& lines, const WpdHeader& header,
                                    int min_points) {
   const std::size_t m = header.names.size();
-  std::vector<RawContour> contours(m);
+  std::vector<PointList> contours(m);
   std::vector<int> ended(m, 0);  // line where the dataset's padding began
   for (std::size_t d = 0; d < m; ++d) contours[d].name = header.names[d];
   ForEachRow(lines, ',', [&](const Line& line, const std::vector<std::string_view>& fields) {
@@ -383,15 +401,10 @@ std::vector<RawContour> ReadWpdCsv(const std::vector<Line>& lines, const WpdHead
                                ? "finite numbers"
                                : "numbers") +
                           " (x, y)" + dataset + ", found " + Quote(kx == NumberKind::kNumber ? fy : fx)};
-      AddPoint(&contours[d], x, y, line.number);
+      contours[d].Add(x, y, line.number);
     }
   });
-  contours.erase(std::remove_if(contours.begin(), contours.end(),
-                                [](const RawContour& c) { return c.points.cols() == 0; }),
-                 contours.end());
-  if (contours.empty()) throw Failure{0, "no points in any dataset: expected points (x, y)"};
-  for (const RawContour& c : contours) CheckSize(c, min_points, "dataset " + Quote(c.name));
-  return contours;
+  return FinishDatasets(contours, min_points);
 }
 
 // --- WebPlotDigitizer project JSON ------------------------------------------------------------
@@ -425,13 +438,13 @@ std::vector<RawContour> ReadWpdJson(std::string_view text, int min_points, std::
   }
   if (!sets || !sets->is_array())
     throw Failure{0, "expected a WebPlotDigitizer project: an object with a 'datasetColl' array"};
-  std::vector<RawContour> contours;
+  std::vector<PointList> lists;
   for (std::size_t d = 0; d < sets->size(); ++d) {
     const nlohmann::json& set = (*sets)[d];
     const std::string at = path + "[" + std::to_string(d) + "]";
     if (!set.is_object() || !set.contains("data") || !set["data"].is_array())
       throw Failure{0, at + ": expected an object with a 'data' array"};
-    RawContour c;
+    PointList c;
     c.name = set.contains("name") && set["name"].is_string() ? set["name"].get<std::string>()
                                                               : "dataset " + std::to_string(d);
     const nlohmann::json& data = set["data"];
@@ -444,12 +457,11 @@ std::vector<RawContour> ReadWpdJson(std::string_view text, int min_points, std::
           !std::isfinite((*v)[1].get<double>()))
         throw Failure{0, at + ".data[" + std::to_string(k) +
                              "].value: expected [x, y], two finite numbers"};
-      AddPoint(&c, (*v)[0].get<double>(), (*v)[1].get<double>(), 0);
+      c.Add((*v)[0].get<double>(), (*v)[1].get<double>(), 0);
     }
-    if (c.points.cols() > 0) contours.push_back(std::move(c));
+    lists.push_back(std::move(c));
   }
-  if (contours.empty()) throw Failure{0, "no points in any dataset: expected points (x, y)"};
-  for (const RawContour& c : contours) CheckSize(c, min_points, "dataset " + Quote(c.name));
+  std::vector<RawContour> contours = FinishDatasets(lists, min_points);
   *layout = path + ", " + Plural(contours.size(), "dataset") + " with points";
   return contours;
 }
