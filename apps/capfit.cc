@@ -287,7 +287,8 @@ int RunImport(const std::string& folder) {
     std::printf(", image y %s, flow %s\n", m.image_y_down ? "down" : "up",
                 m.flow_direction > 0 ? "+x" : "-x");
     std::printf("tube R %g %s, axis y = %g %s", m.R, unit, m.axis, unit);
-    if (!std::isnan(m.wall_y[0])) std::printf(" (walls at y = %g and %g)", m.wall_y[0], m.wall_y[1]);
+    if (!std::isnan(m.wall_y[0]))
+      std::printf(" (walls at y = %g and %g)", m.wall_y[0], m.wall_y[1]);
     std::printf("\n");
     if (!std::isnan(m.Ks_over_Gs)) std::printf("Ks/Gs %g\n", m.Ks_over_Gs);
     if (!std::isnan(m.a)) std::printf("a %g %s\n", m.a, unit);

@@ -1,5 +1,7 @@
 #include "data/manifest.h"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <map>
 #include <optional>
 #include <set>
-#include <toml++/toml.h>
 
 namespace capfit {
 namespace {
@@ -24,11 +25,12 @@ struct UnitFactor {
 
 const std::vector<UnitFactor> kLengthUnits{{"nm", 1e-9}, {"um", 1e-6}, {"mm", 1e-3}, {"m", 1.0}};
 const std::vector<UnitFactor> kFlowRateUnits{
-    {"m3/s", 1.0},           {"ml/min", 1e-6 / 60},  {"ml/h", 1e-6 / 3600}, {"ul/s", 1e-9},
-    {"ul/min", 1e-9 / 60},   {"ul/h", 1e-9 / 3600},  {"nl/s", 1e-12},       {"nl/min", 1e-12 / 60}};
+    {"m3/s", 1.0},         {"ml/min", 1e-6 / 60}, {"ml/h", 1e-6 / 3600}, {"ul/s", 1e-9},
+    {"ul/min", 1e-9 / 60}, {"ul/h", 1e-9 / 3600}, {"nl/s", 1e-12},       {"nl/min", 1e-12 / 60}};
 const std::vector<UnitFactor> kViscosityUnits{{"pas", 1.0}, {"mpas", 1e-3}, {"cp", 1e-3}};
 
-// Lower case, micro sign as 'u', no spaces, dots or middle dots: "mPa s", "mPa.s" and "mPa·s" agree.
+// Lower case, micro sign as 'u', no spaces, dots or middle dots: "mPa s", "mPa.s" and "mPa·s"
+// agree.
 std::string NormaliseUnit(std::string_view unit) {
   std::string out;
   for (std::size_t i = 0; i < unit.size(); ++i) {
@@ -54,13 +56,20 @@ std::string UnitList(const std::vector<UnitFactor>& units) {
 
 const char* TypeName(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a floating-point number";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date or time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date or time";
   }
 }
 
@@ -83,18 +92,21 @@ std::vector<Issue> CheckRules(const CapsuleManifest& m) {
   if (m.pixel_size.Given() && !(m.pixel_size.si > 0.0))
     issues.push_back({"pixel_size", "expected a positive length per pixel"});
   if (!(m.R > 0.0 && std::isfinite(m.R)))
-    issues.push_back({"tube.R", "expected a positive tube radius (file units), or tube.wall_y"});
+    issues.push_back({"tube.R",
+                      "expected a positive tube radius (file units), or tube.wall_y",
+                      {"tube.R", "tube.wall_y"}});
   else if (m.units == LengthUnit::kTubeRadius && std::abs(m.R - 1.0) > 1e-12)
     issues.push_back({"tube.R", "expected 1: units = 'R' measures lengths in tube radii"});
   if (!std::isfinite(m.axis))
-    issues.push_back({"tube.axis", "expected the y of the tube axis (file units)"});
+    issues.push_back({"tube.axis",
+                      "expected the y of the tube axis (file units)",
+                      {"tube.axis", "tube.wall_y"}});
   if (m.flow_direction != 1 && m.flow_direction != -1)
     issues.push_back({"flow_direction", "expected +1 or -1"});
   positive_or_absent(m.Ks_over_Gs, "Ks_over_Gs", "expected a positive K_s/G_s");
   positive_or_absent(m.a, "a", "expected a positive capsule radius (file units)");
   positive_or_absent(m.sigma, "sigma", "expected a positive digitisation error (file units)");
-  if (m.profiles.empty())
-    issues.push_back({"profile", "expected at least one [[profile]] table"});
+  if (m.profiles.empty()) issues.push_back({"profile", "expected at least one [[profile]] table"});
   for (std::size_t i = 0; i < m.profiles.size(); ++i) {
     const ProfileEntry& p = m.profiles[i];
     const std::string at = "profile[" + std::to_string(i + 1) + "]";
@@ -102,8 +114,8 @@ std::vector<Issue> CheckRules(const CapsuleManifest& m) {
     const std::vector<FlowCondition> given = p.FlowConditions();
     const std::vector<std::string> flow_keys{at + ".eps", at + ".Ca", at + ".Q", at + ".mu"};
     if (given.empty())
-      issues.push_back({at, "expected a flow condition: eps, or Ca (with Ks_over_Gs), or Q with mu",
-                        flow_keys});
+      issues.push_back(
+          {at, "expected a flow condition: eps, or Ca (with Ks_over_Gs), or Q with mu", flow_keys});
     if (given.size() > 1)
       issues.push_back({at,
                         std::string("expected one flow condition, found ") + ToString(given[0]) +
@@ -112,15 +124,17 @@ std::vector<Issue> CheckRules(const CapsuleManifest& m) {
     positive_or_absent(p.eps, at + ".eps", "expected a positive capillary number");
     positive_or_absent(p.Ca, at + ".Ca", "expected a positive capillary number");
     if (!std::isnan(p.Ca) && std::isnan(m.Ks_over_Gs))
-      issues.push_back({at + ".Ca", "expected the capsule-level Ks_over_Gs that relates Ca to eps"});
+      issues.push_back(
+          {at + ".Ca", "expected the capsule-level Ks_over_Gs that relates Ca to eps"});
     if (p.Q.Given() != p.mu.Given())
       issues.push_back({at + (p.Q.Given() ? ".mu" : ".Q"),
                         "expected both the flow rate Q and the viscosity mu"});
     positive_or_absent(p.Q.si, at + ".Q", "expected a positive flow rate");
     positive_or_absent(p.mu.si, at + ".mu", "expected a positive viscosity");
     if (p.Q.Given() && std::isnan(m.RadiusInMetres()))
-      issues.push_back({at + ".Q", "a flow rate needs the tube radius in metres: expected units "
-                                   "'um' or 'mm', or units 'px' with pixel_size"});
+      issues.push_back({at + ".Q",
+                        "a flow rate needs the tube radius in metres: expected units "
+                        "'um' or 'mm', or units 'px' with pixel_size"});
   }
   return issues;
 }
@@ -185,7 +199,8 @@ class Keys {
   }
   void Missing(std::string_view key, const std::string& expected) {
     // A key missing from the top level has no line to point at.
-    loader_->Error(Path(key), prefix_.empty() ? 0 : TableLine(), "missing key: expected " + expected);
+    loader_->Error(Path(key), prefix_.empty() ? 0 : TableLine(),
+                   "missing key: expected " + expected);
   }
   void Invalid(std::string_view key, const toml::node& n, const std::string& what) {
     loader_->Error(Path(key), LineOf(n), what);
@@ -302,8 +317,12 @@ void ReadTube(Keys* top, CapsuleManifest* m, Loader* loader) {
   m->axis = tube.Number("axis", "the y of the tube axis (file units)");
   if (const toml::node* w = tube.Take("wall_y")) {
     const toml::array* a = w->as_array();
-    if (!a || a->size() != 2) {
-      tube.WrongType("wall_y", *w, "an array of the two walls' y, [y1, y2]");
+    if (!a) {
+      tube.WrongType("wall_y", *w, "the two walls' y, [y1, y2]");
+    } else if (a->size() != 2) {
+      tube.Invalid(
+          "wall_y", *w,
+          "expected the two walls' y, [y1, y2], found " + std::to_string(a->size()) + " values");
     } else {
       const double y1 = tube.ToNumber("wall_y", (*a)[0], "numbers [y1, y2]");
       const double y2 = tube.ToNumber("wall_y", (*a)[1], "numbers [y1, y2]");
@@ -323,13 +342,13 @@ void ReadTube(Keys* top, CapsuleManifest* m, Loader* loader) {
   tube.RejectUnknown();
 }
 
-const ProfileFormat kFormats[] = {ProfileFormat::kAuto, ProfileFormat::kDelimited,
-                                  ProfileFormat::kWpdCsv, ProfileFormat::kWpdJson};
-
-std::vector<std::string> FormatNames() {
+// An enumerated key spelt as ToString spells the values; *out is left alone unless it matches.
+template <typename Enum, std::size_t N>
+void ReadEnum(Keys* keys, std::string_view key, const Enum (&values)[N], bool required, Enum* out) {
   std::vector<std::string> names;
-  for (ProfileFormat f : kFormats) names.push_back(ToString(f));
-  return names;
+  for (Enum v : values) names.push_back(ToString(v));
+  const int k = keys->Choice(key, names, required);
+  if (k >= 0) *out = values[k];
 }
 
 void ReadProfiles(Keys* top, const fs::path& folder, CapsuleManifest* m, Loader* loader) {
@@ -349,16 +368,18 @@ void ReadProfiles(Keys* top, const fs::path& folder, CapsuleManifest* m, Loader*
       p.path = (folder / p.file).string();
       std::error_code ec;
       if (!fs::exists(p.path, ec))
-        loader->Error(keys.Path("file"), LineOf(*keys.Get("file")),
-                      "no such file '" + p.path + "': expected a profile file next to the manifest");
+        loader->Error(
+            keys.Path("file"), LineOf(*keys.Get("file")),
+            "no such file '" + p.path + "': expected a profile file next to the manifest");
       else if (!fs::is_regular_file(p.path, ec))
         loader->Error(keys.Path("file"), LineOf(*keys.Get("file")),
                       "'" + p.path + "' is not a file: expected a profile file");
     }
-    const int format = keys.Choice("format", FormatNames(), false);
-    if (format >= 0) p.format = kFormats[format];
-    const int outline = keys.Choice("outline", {"full", "half"}, true);
-    if (outline >= 0) p.outline = outline == 0 ? Outline::kFull : Outline::kHalf;
+    ReadEnum(&keys, "format",
+             {ProfileFormat::kAuto, ProfileFormat::kDelimited, ProfileFormat::kWpdCsv,
+              ProfileFormat::kWpdJson},
+             false, &p.format);
+    ReadEnum(&keys, "outline", {Outline::kFull, Outline::kHalf}, true, &p.outline);
     p.eps = keys.Number("eps", "a positive capillary number");
     p.Ca = keys.Number("Ca", "a positive capillary number");
     p.Q = keys.GetQuantity("Q", kFlowRateUnits);
@@ -372,10 +393,14 @@ void ReadProfiles(Keys* top, const fs::path& folder, CapsuleManifest* m, Loader*
 
 const char* ToString(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::kPixel: return "px";
-    case LengthUnit::kMicrometre: return "um";
-    case LengthUnit::kMillimetre: return "mm";
-    case LengthUnit::kTubeRadius: return "R";
+    case LengthUnit::kPixel:
+      return "px";
+    case LengthUnit::kMicrometre:
+      return "um";
+    case LengthUnit::kMillimetre:
+      return "mm";
+    case LengthUnit::kTubeRadius:
+      return "R";
   }
   return "?";
 }
@@ -384,9 +409,12 @@ const char* ToString(Outline outline) { return outline == Outline::kFull ? "full
 
 const char* ToString(FlowCondition condition) {
   switch (condition) {
-    case FlowCondition::kEps: return "eps";
-    case FlowCondition::kCa: return "Ca";
-    case FlowCondition::kFlowRate: return "Q";
+    case FlowCondition::kEps:
+      return "eps";
+    case FlowCondition::kCa:
+      return "Ca";
+    case FlowCondition::kFlowRate:
+      return "Q";
   }
   return "?";
 }
@@ -401,10 +429,14 @@ std::vector<FlowCondition> ProfileEntry::FlowConditions() const {
 
 double CapsuleManifest::RadiusInMetres() const {
   switch (units) {
-    case LengthUnit::kMicrometre: return R * 1e-6;
-    case LengthUnit::kMillimetre: return R * 1e-3;
-    case LengthUnit::kPixel: return pixel_size.Given() ? R * pixel_size.si : kNaN;
-    case LengthUnit::kTubeRadius: return kNaN;
+    case LengthUnit::kMicrometre:
+      return R * 1e-6;
+    case LengthUnit::kMillimetre:
+      return R * 1e-3;
+    case LengthUnit::kPixel:
+      return pixel_size.Given() ? R * pixel_size.si : kNaN;
+    case LengthUnit::kTubeRadius:
+      return kNaN;
   }
   return kNaN;
 }
@@ -430,9 +462,12 @@ ManifestResult ParseManifest(std::string_view text, const std::string& file) {
   Loader loader(&r);
   Keys top(root, "", &loader);
   m.id = top.String("id", "the capsule id (a string)", true).value_or("");
-  m.source = top.String("source", "free text saying where the profiles come from", false).value_or("");
-  const int units = top.Choice("units", {"px", "um", "mm", "R"}, true);
-  if (units >= 0) m.units = static_cast<LengthUnit>(units);
+  m.source =
+      top.String("source", "free text saying where the profiles come from", false).value_or("");
+  ReadEnum(&top, "units",
+           {LengthUnit::kPixel, LengthUnit::kMicrometre, LengthUnit::kMillimetre,
+            LengthUnit::kTubeRadius},
+           true, &m.units);
   m.pixel_size = top.GetQuantity("pixel_size", kLengthUnits);
   m.image_y_down = top.Bool("image_y_down").value_or(m.units == LengthUnit::kPixel);
   const int direction = top.Choice("flow_direction", {"+x", "-x"}, true);
@@ -460,7 +495,8 @@ ManifestResult LoadManifest(const std::string& file) {
   if (!in || fs::is_directory(file, ec)) {
     ManifestResult r;
     r.manifest.file = file;
-    r.errors.push_back({file, 0, "cannot be read: expected a capsule manifest (docs/formats.md)", true});
+    r.errors.push_back(
+        {file, 0, "cannot be read: expected a capsule manifest (docs/formats.md)", true});
     return r;
   }
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

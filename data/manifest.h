@@ -24,7 +24,7 @@ inline constexpr const char* kManifestName = "capsule.toml";
 enum class LengthUnit { kPixel, kMicrometre, kMillimetre, kTubeRadius };
 const char* ToString(LengthUnit unit);  // "px", "um", "mm", "R"
 
-enum class Outline { kFull, kHalf };  // the whole contour, or one side of the axis
+enum class Outline { kFull, kHalf };    // the whole contour, or one side of the axis
 const char* ToString(Outline outline);  // "full", "half"
 
 enum class FlowCondition { kEps, kCa, kFlowRate };
@@ -45,8 +45,8 @@ struct ProfileEntry {
   Outline outline = Outline::kFull;
   double eps = std::numeric_limits<double>::quiet_NaN();  // mu V / G_s
   double Ca = std::numeric_limits<double>::quiet_NaN();   // needs the capsule's Ks_over_Gs
-  Quantity Q;   // flow rate, si in m^3/s (with mu: G_s becomes a fit parameter)
-  Quantity mu;  // suspending-fluid viscosity, si in Pa s
+  Quantity Q;    // flow rate, si in m^3/s (with mu: G_s becomes a fit parameter)
+  Quantity mu;   // suspending-fluid viscosity, si in Pa s
   int line = 0;  // of the [[profile]] header in the manifest
   // The conditions given; a valid entry has exactly one (Q and mu count as one, kFlowRate).
   std::vector<FlowCondition> FlowConditions() const;
@@ -62,10 +62,10 @@ struct CapsuleManifest {
   double axis = std::numeric_limits<double>::quiet_NaN();  // y of the tube axis, file units
   std::array<double, 2> wall_y{std::numeric_limits<double>::quiet_NaN(),
                                std::numeric_limits<double>::quiet_NaN()};  // when given
-  int flow_direction = +1;  // +1: the flow goes towards +x
+  int flow_direction = +1;                                       // +1: the flow goes towards +x
   double Ks_over_Gs = std::numeric_limits<double>::quiet_NaN();  // optional
-  double a = std::numeric_limits<double>::quiet_NaN();      // known capsule radius, file units
-  double sigma = std::numeric_limits<double>::quiet_NaN();  // digitisation error, file units
+  double a = std::numeric_limits<double>::quiet_NaN();           // known capsule radius, file units
+  double sigma = std::numeric_limits<double>::quiet_NaN();       // digitisation error, file units
   std::vector<ProfileEntry> profiles;
 
   // The tube radius in metres; NaN when the file units are not physical (R, or px without size).

@@ -266,8 +266,9 @@ RawContour ReadDelimited(const std::vector<Line>& lines, const std::string& name
       ix = 1, iy = 2, index_column = true, check_index = headers.empty();
     } else {
       throw Failure{headers.empty() ? first_data->number : headers.back().line,
-                    "found " + Plural(n, "column") + ": expected a header row naming the X "
-                    "and Y columns"};
+                    "found " + Plural(n, "column") +
+                        ": expected a header row naming the X "
+                        "and Y columns"};
     }
   }
 
@@ -279,19 +280,21 @@ RawContour ReadDelimited(const std::vector<Line>& lines, const std::string& name
       if (n == 2)
         throw Failure{line.number, "expected two numbers (x, y) separated by " +
                                        SeparatorName(sep) + ", found " + Quote(Trim(line.text))};
-      throw Failure{line.number, "expected " + std::to_string(n) + " fields separated by " +
-                                     SeparatorName(sep) + " as on line " +
-                                     std::to_string(first_data->number) + ", found " +
-                                     std::to_string(fields.size()) + " in " +
-                                     Quote(Trim(line.text))};
+      throw Failure{line.number,
+                    "expected " + std::to_string(n) + " fields separated by " + SeparatorName(sep) +
+                        " as on line " + std::to_string(first_data->number) + ", found " +
+                        std::to_string(fields.size()) + " in " + Quote(Trim(line.text))};
     }
     if (check_index) {
       double index;
       const bool first = line.number == first_data->number;
       if (ParseNumber(fields[0], decimal_comma, &index) != NumberKind::kNumber ||
-          index != std::floor(index) || (first ? index != 0.0 && index != 1.0 : index != next_index))
-        throw Failure{line.number, "three columns without a header: expected an index column "
-                                   "counting up by 1 first, found " + Quote(fields[0])};
+          index != std::floor(index) ||
+          (first ? index != 0.0 && index != 1.0 : index != next_index))
+        throw Failure{line.number,
+                      "three columns without a header: expected an index column "
+                      "counting up by 1 first, found " +
+                          Quote(fields[0])};
       next_index = index + 1.0;
     }
     double xy[2];
@@ -300,8 +303,7 @@ RawContour ReadDelimited(const std::vector<Line>& lines, const std::string& name
       const std::string_view field = fields[columns[c]];
       const NumberKind kind = ParseNumber(field, decimal_comma, &xy[c]);
       if (kind == NumberKind::kNumber) continue;
-      const std::string expected =
-          kind == NumberKind::kNotFinite ? "finite numbers" : "numbers";
+      const std::string expected = kind == NumberKind::kNotFinite ? "finite numbers" : "numbers";
       if (n == 2)
         throw Failure{line.number, "expected two " + expected + " (x, y) separated by " +
                                        SeparatorName(sep) + ", found " + Quote(field)};
@@ -358,8 +360,9 @@ std::optional<WpdHeader> ParseWpdHeader(const std::vector<Line>& lines, Failure*
   for (std::size_t k = 0; xy_ok && k < xy.size(); ++k)
     xy_ok = ColumnRole(xy[k]) == (k % 2 ? "y" : "x");
   if (!xy_ok) {
-    *why = {header.xy_line, "expected X,Y for each of the " + Plural(header.names.size(), "dataset") +
-                                ", found " + Quote(Trim(rows[1]->text))};
+    *why = {header.xy_line, "expected X,Y for each of the " +
+                                Plural(header.names.size(), "dataset") + ", found " +
+                                Quote(Trim(rows[1]->text))};
     return std::nullopt;
   }
   return header;
@@ -395,12 +398,12 @@ std::vector<RawContour> ReadWpdCsv(const std::vector<Line>& lines, const WpdHead
       double x, y;
       const NumberKind kx = ParseNumber(fx, false, &x), ky = ParseNumber(fy, false, &y);
       if (kx != NumberKind::kNumber || ky != NumberKind::kNumber)
-        throw Failure{line.number,
-                      std::string("expected two ") +
-                          (kx == NumberKind::kNotFinite || ky == NumberKind::kNotFinite
-                               ? "finite numbers"
-                               : "numbers") +
-                          " (x, y)" + dataset + ", found " + Quote(kx == NumberKind::kNumber ? fy : fx)};
+        throw Failure{
+            line.number,
+            std::string("expected two ") +
+                (kx == NumberKind::kNotFinite || ky == NumberKind::kNotFinite ? "finite numbers"
+                                                                              : "numbers") +
+                " (x, y)" + dataset + ", found " + Quote(kx == NumberKind::kNumber ? fy : fx)};
       contours[d].Add(x, y, line.number);
     }
   });
@@ -446,17 +449,15 @@ std::vector<RawContour> ReadWpdJson(std::string_view text, int min_points, std::
       throw Failure{0, at + ": expected an object with a 'data' array"};
     PointList c;
     c.name = set.contains("name") && set["name"].is_string() ? set["name"].get<std::string>()
-                                                              : "dataset " + std::to_string(d);
+                                                             : "dataset " + std::to_string(d);
     const nlohmann::json& data = set["data"];
     for (std::size_t k = 0; k < data.size(); ++k) {
-      const nlohmann::json* v = data[k].is_object() && data[k].contains("value")
-                                    ? &data[k]["value"]
-                                    : nullptr;
-      if (!v || !v->is_array() || v->size() != 2 || !(*v)[0].is_number() ||
-          !(*v)[1].is_number() || !std::isfinite((*v)[0].get<double>()) ||
-          !std::isfinite((*v)[1].get<double>()))
-        throw Failure{0, at + ".data[" + std::to_string(k) +
-                             "].value: expected [x, y], two finite numbers"};
+      const nlohmann::json* v =
+          data[k].is_object() && data[k].contains("value") ? &data[k]["value"] : nullptr;
+      if (!v || !v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number() ||
+          !std::isfinite((*v)[0].get<double>()) || !std::isfinite((*v)[1].get<double>()))
+        throw Failure{
+            0, at + ".data[" + std::to_string(k) + "].value: expected [x, y], two finite numbers"};
       c.Add((*v)[0].get<double>(), (*v)[1].get<double>(), 0);
     }
     lists.push_back(std::move(c));
@@ -476,10 +477,14 @@ bool StartsWithBrace(std::string_view text) {
 
 const char* ToString(ProfileFormat format) {
   switch (format) {
-    case ProfileFormat::kAuto: return "auto";
-    case ProfileFormat::kDelimited: return "delimited";
-    case ProfileFormat::kWpdCsv: return "wpd-csv";
-    case ProfileFormat::kWpdJson: return "wpd-json";
+    case ProfileFormat::kAuto:
+      return "auto";
+    case ProfileFormat::kDelimited:
+      return "delimited";
+    case ProfileFormat::kWpdCsv:
+      return "wpd-csv";
+    case ProfileFormat::kWpdJson:
+      return "wpd-json";
   }
   return "?";
 }
@@ -499,9 +504,12 @@ std::string ReadError::ToString() const {
 }
 
 bool ProfileReadOptions::IsValid(std::string* error) const {
-  if (min_points < 1) *error = "min_points must be at least 1";
-  else if (max_bytes < 1) *error = "max_bytes must be positive";
-  else return true;
+  if (min_points < 1)
+    *error = "min_points must be at least 1";
+  else if (max_bytes < 1)
+    *error = "max_bytes must be positive";
+  else
+    return true;
   return false;
 }
 
@@ -515,7 +523,8 @@ ProfileReadResult ParseProfile(std::string_view text, const std::string& file,
       throw Failure{0, "file of " + std::to_string(text.size()) + " bytes: expected at most " +
                            std::to_string(options.max_bytes)};
     r.format = options.format;
-    if (r.format == ProfileFormat::kAuto && StartsWithBrace(text)) r.format = ProfileFormat::kWpdJson;
+    if (r.format == ProfileFormat::kAuto && StartsWithBrace(text))
+      r.format = ProfileFormat::kWpdJson;
     if (r.format == ProfileFormat::kWpdJson) {
       r.contours = ReadWpdJson(text, options.min_points, &r.layout);
     } else {
@@ -562,8 +571,10 @@ ProfileReadResult ReadProfile(const std::string& path, const ProfileReadOptions&
     return r;
   }
   if (size > static_cast<std::uintmax_t>(options.max_bytes)) {
-    r.error = {path, 0, "file of " + std::to_string(size) + " bytes: expected at most " +
-                            std::to_string(options.max_bytes), false};
+    r.error = {path, 0,
+               "file of " + std::to_string(size) + " bytes: expected at most " +
+                   std::to_string(options.max_bytes),
+               false};
     return r;
   }
   std::ifstream in(path, std::ios::binary);

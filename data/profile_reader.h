@@ -35,24 +35,24 @@ struct RawContour {
 
 struct ReadError {
   std::string file;
-  int line = 0;        // 1-based; 0 when the error concerns the whole file
-  std::string what;    // what was expected, and what was found
-  bool io = false;     // the file could not be read at all (as opposed to invalid content)
+  int line = 0;      // 1-based; 0 when the error concerns the whole file
+  std::string what;  // what was expected, and what was found
+  bool io = false;   // the file could not be read at all (as opposed to invalid content)
   std::string ToString() const;  // "file:line: what" (no line part when line is 0)
 };
 
 struct ProfileReadOptions {
   ProfileFormat format = ProfileFormat::kAuto;
-  int min_points = 3;  // per contour; fewer cannot describe a shape
+  int min_points = 3;          // per contour; fewer cannot describe a shape
   long max_bytes = 64L << 20;  // larger files are refused rather than read into memory
   bool IsValid(std::string* error) const;
 };
 
 struct ProfileReadResult {
   bool ok = false;
-  ReadError error;  // set when !ok
+  ReadError error;                              // set when !ok
   ProfileFormat format = ProfileFormat::kAuto;  // the format used (detected or requested)
-  std::string layout;  // how the file was understood, e.g. "',' separated, header line 1, ..."
+  std::string layout;  // how it was understood: "separated by ';', decimal comma accepted, ..."
   std::vector<RawContour> contours;
 };
 

@@ -36,7 +36,9 @@ void ExpectVariant(const std::string& name, int line, const std::string& phrase)
 }
 
 // A manifest written in the test, resolved against tests/data/manifests (where outline.csv is).
-ManifestResult Parse(const std::string& text) { return ParseManifest(text, kManifests + "inline.toml"); }
+ManifestResult Parse(const std::string& text) {
+  return ParseManifest(text, kManifests + "inline.toml");
+}
 
 const std::string kHead =
     "id = \"m\"\nunits = \"um\"\nflow_direction = \"+x\"\n[tube]\nR = 50\naxis = 0\n";
@@ -88,9 +90,9 @@ TEST(Manifest, CaNeedsKsOverGs) {
 }
 
 TEST(Manifest, WallsGiveRadiusAndAxis) {
-  const ManifestResult r = Parse(
-      "id = \"w\"\nunits = \"px\"\nflow_direction = \"+x\"\n[tube]\nwall_y = [220, 20]\n" +
-      kProfile + "eps = 0.1\n");
+  const ManifestResult r =
+      Parse("id = \"w\"\nunits = \"px\"\nflow_direction = \"+x\"\n[tube]\nwall_y = [220, 20]\n" +
+            kProfile + "eps = 0.1\n");
   ASSERT_TRUE(r.ok) << Messages(r.errors);
   EXPECT_EQ(r.manifest.R, 100);
   EXPECT_EQ(r.manifest.axis, 120);
@@ -102,7 +104,18 @@ TEST(Manifest, WallsAndRadiusContradict) {
   const ManifestResult r = Parse(
       "id = \"w\"\nunits = \"px\"\nflow_direction = \"+x\"\n[tube]\nR = 100\nwall_y = [220, 20]\n" +
       kProfile + "eps = 0.1\n");
-  ExpectOneError(r.errors, kManifests + "inline.toml", 6, "tube: expected either wall_y or R with axis, found both");
+  ExpectOneError(r.errors, kManifests + "inline.toml", 6,
+                 "tube: expected either wall_y or R with axis, found both");
+}
+
+TEST(Manifest, BadWallsGiveOneError) {
+  const std::string head = "id = \"w\"\nunits = \"px\"\nflow_direction = \"+x\"\n[tube]\n";
+  ExpectOneError(Parse(head + "wall_y = [1, 2, 3]\n" + kProfile + "eps = 0.1\n").errors,
+                 kManifests + "inline.toml", 5,
+                 "tube.wall_y: expected the two walls' y, [y1, y2], found 3");
+  ExpectOneError(Parse(head + "wall_y = [1, \"2\"]\n" + kProfile + "eps = 0.1\n").errors,
+                 kManifests + "inline.toml", 5,
+                 "tube.wall_y: expected numbers [y1, y2], found a string");
 }
 
 TEST(Manifest, FlowRateQuantitiesInSi) {
@@ -119,9 +132,9 @@ TEST(Manifest, FlowRateQuantitiesInSi) {
 }
 
 TEST(Manifest, FlowRateNeedsPhysicalLengths) {
-  const ManifestResult r = Parse(
-      "id = \"m\"\nunits = \"px\"\nflow_direction = \"+x\"\n[tube]\nR = 50\naxis = 0\n" + kProfile +
-      "Q = { value = 6, unit = \"uL/min\" }\nmu = { value = 1, unit = \"cP\" }\n");
+  const ManifestResult r =
+      Parse("id = \"m\"\nunits = \"px\"\nflow_direction = \"+x\"\n[tube]\nR = 50\naxis = 0\n" +
+            kProfile + "Q = { value = 6, unit = \"uL/min\" }\nmu = { value = 1, unit = \"cP\" }\n");
   ExpectOneError(r.errors, kManifests + "inline.toml", 10, "profile[1].Q: a flow rate needs");
 }
 
@@ -136,24 +149,30 @@ TEST(Manifest, UnknownFlowRateUnitAndMissingViscosity) {
 }
 
 TEST(Manifest, NanAndMissingKeys) {
-  const ManifestResult r = Parse("units = \"R\"\n[tube]\nR = 1\naxis = nan\n" + kProfile + "eps = 0.1\n");
+  const ManifestResult r =
+      Parse("units = \"R\"\n[tube]\nR = 1\naxis = nan\n" + kProfile + "eps = 0.1\n");
   EXPECT_EQ(Messages(r.errors),
             kManifests + "inline.toml: id: missing key: expected the capsule id (a string)\n" +
-                kManifests + "inline.toml: flow_direction: missing key: expected one of '+x', '-x'\n" +
-                kManifests + "inline.toml:4: tube.axis: expected the y of the tube axis (file units), "
-                             "found nan or inf\n");
+                kManifests +
+                "inline.toml: flow_direction: missing key: expected one of '+x', '-x'\n" +
+                kManifests +
+                "inline.toml:4: tube.axis: expected the y of the tube axis (file units), "
+                "found nan or inf\n");
 }
 
 TEST(Manifest, UnitsOfTubeRadiiNeedRadiusOne) {
-  const ManifestResult r = Parse("id = \"m\"\nunits = \"R\"\nflow_direction = \"+x\"\n[tube]\n"
-                                 "R = 2\naxis = 0\n" + kProfile + "eps = 0.1\n");
+  const ManifestResult r = Parse(
+      "id = \"m\"\nunits = \"R\"\nflow_direction = \"+x\"\n[tube]\n"
+      "R = 2\naxis = 0\n" +
+      kProfile + "eps = 0.1\n");
   ExpectOneError(r.errors, kManifests + "inline.toml", 5, "tube.R: expected 1");
 }
 
 TEST(Manifest, PixelSizeOnlyWithPixels) {
-  const ManifestResult r = Parse("pixel_size = { value = 1, unit = \"um\" }\n" + kHead + kProfile +
-                                 "eps = 0.1\n");
-  ExpectOneError(r.errors, kManifests + "inline.toml", 1, "pixel_size: expected only with units = 'px'");
+  const ManifestResult r =
+      Parse("pixel_size = { value = 1, unit = \"um\" }\n" + kHead + kProfile + "eps = 0.1\n");
+  ExpectOneError(r.errors, kManifests + "inline.toml", 1,
+                 "pixel_size: expected only with units = 'px'");
 }
 
 TEST(Manifest, NoProfiles) {
@@ -176,7 +195,8 @@ TEST(Manifest, IsValidOnAHandMadeManifest) {
   m.profiles.push_back(p);
   std::string error;
   EXPECT_FALSE(m.IsValid(&error));
-  EXPECT_EQ(error, "profile[1]: expected a flow condition: eps, or Ca (with Ks_over_Gs), or Q with mu");
+  EXPECT_EQ(error,
+            "profile[1]: expected a flow condition: eps, or Ca (with Ks_over_Gs), or Q with mu");
   m.profiles[0].eps = 0.05;
   EXPECT_TRUE(m.IsValid(&error)) << error;
 }
@@ -218,7 +238,8 @@ TEST(CapsuleFolder, BadFolderCollectsErrorsPerFile) {
             std::string::npos);
   EXPECT_EQ(f.errors[3].file, dir + "frame010.csv");
   EXPECT_EQ(f.errors[3].line, 3);
-  EXPECT_NE(f.errors[3].what.find("expected two numbers (x, y) separated by ','"), std::string::npos);
+  EXPECT_NE(f.errors[3].what.find("expected two numbers (x, y) separated by ','"),
+            std::string::npos);
   ASSERT_EQ(f.profiles.size(), 2u);
   EXPECT_FALSE(f.profiles[1].ok);  // not read: the manifest entry names no existing file
 }
@@ -235,13 +256,16 @@ TEST(Manifest, MutatedManifestNeverThrows) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   std::mt19937 rng(7);
-  const std::string pieces[] = {"=", "[", "]", "\"", "nan", "{", "}", "[[profile]]", "\n", "x", "-1"};
+  const std::string pieces[] = {"=", "[",           "]",  "\"", "nan", "{",
+                                "}", "[[profile]]", "\n", "x",  "-1"};
   for (int trial = 0; trial < 400; ++trial) {
     std::string text = buffer.str();
     for (int edit = 0; edit < 1 + trial % 3; ++edit) {
       const std::size_t at = rng() % text.size();
-      if (rng() % 2) text.insert(at, pieces[rng() % std::size(pieces)]);
-      else text.erase(at, 1 + rng() % 6);
+      if (rng() % 2)
+        text.insert(at, pieces[rng() % std::size(pieces)]);
+      else
+        text.erase(at, 1 + rng() % 6);
     }
     ManifestResult r;
     EXPECT_NO_THROW(r = ParseManifest(text, kData + "/capsules/good/capsule.toml"));

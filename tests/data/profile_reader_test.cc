@@ -59,7 +59,8 @@ TEST(ProfileReader, DecimalCommaOnlyWithSemicolons) {
   ASSERT_FALSE(r.ok);
   EXPECT_EQ(r.error.line, 1);
   EXPECT_NE(r.error.what.find("expected a header row naming the X and Y columns"),
-            std::string::npos) << r.error.ToString();
+            std::string::npos)
+      << r.error.ToString();
 }
 
 TEST(ProfileReader, PandasIndexColumn) {
@@ -186,8 +187,9 @@ TEST(ProfileReader, MissingFileIsAnIoError) {
 TEST(ProfileReader, MoreThanTwoHeaderRows) {
   const ProfileReadResult r = ParseProfile("a,b\nc,d\ne,f\n1,2\n", "h.csv");
   ASSERT_FALSE(r.ok);
-  EXPECT_EQ(r.error.ToString(), "h.csv:3: expected numbers (x, y) after at most two header rows, "
-                                "found 'e,f'");
+  EXPECT_EQ(r.error.ToString(),
+            "h.csv:3: expected numbers (x, y) after at most two header rows, "
+            "found 'e,f'");
 }
 
 TEST(ProfileReader, ParsesFromStringAndRejectsInfinity) {
@@ -225,9 +227,15 @@ TEST(ProfileReader, MutatedInputNeverThrows) {
         const std::size_t at = rng() % text.size();
         const char byte = static_cast<char>(rng() % 256);
         switch (rng() % 3) {
-          case 0: text[at] = byte; break;
-          case 1: text.insert(text.begin() + at, byte); break;
-          default: text.erase(at, 1 + rng() % 8); break;
+          case 0:
+            text[at] = byte;
+            break;
+          case 1:
+            text.insert(text.begin() + at, byte);
+            break;
+          default:
+            text.erase(at, 1 + rng() % 8);
+            break;
         }
       }
       ProfileReadResult r;
