@@ -1,5 +1,7 @@
-# The inverse module (profile residuals, NLopt and Ceres fits) arrives with the fitting issue; the
-# target exists now so that apps and tests can link it under its final name.
-add_library(capfit_inverse INTERFACE)
+# Profile geometry and distances (profile readers and the NLopt and Ceres fits follow).
+add_library(capfit_inverse
+  profile_geometry.cc)
 add_library(capfit::inverse ALIAS capfit_inverse)
-target_link_libraries(capfit_inverse INTERFACE capfit::forward)
+target_include_directories(capfit_inverse PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(capfit_inverse PUBLIC capfit::forward Eigen3::Eigen GSL::gsl)
+target_compile_features(capfit_inverse PUBLIC cxx_std_17)

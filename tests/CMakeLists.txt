@@ -53,3 +53,8 @@ add_test(NAME capfit_solve_unwritable_profile
          COMMAND capfit solve --law sk --alpha 0.025 --size 0.8 --eps 0.02 --preset fast
                  --profile-out /nonexistent-capfit-dir/profile.csv)
 set_tests_properties(capfit_solve_unwritable_profile PROPERTIES WILL_FAIL TRUE)
+
+capfit_add_test(inverse_tests
+  SOURCES inverse/profile_geometry_test.cc
+  LIBS capfit::inverse)
+target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,435 @@
+#include "inverse/profile_geometry.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_spline.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+
+#include "forward/gsl_errors.h"
+#include "inverse/segments.h"
+
+namespace capfit {
+namespace {
+
+void SetMessage(std::string* message, const std::string& text) {
+  if (message) *message = text;
+}
+
+// Squared distances are compared in the nearest-neighbour chain; 2-opt needs true lengths.
+double Distance(const Eigen::Matrix2Xd& p, int i, int j) { return (p.col(i) - p.col(j)).norm(); }
+
+std::vector<int> NearestNeighbourChain(const Eigen::Matrix2Xd& p, int start) {
+  const int n = static_cast<int>(p.cols());
+  std::vector<int> chain{start};
+  std::vector<bool> used(n, false);
+  used[start] = true;
+  for (int k = 1; k < n; ++k) {
+    const int last = chain.back();
+    int best = -1;
+    double best_d2 = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (used[j]) continue;
+      const double d2 = (p.col(j) - p.col(last)).squaredNorm();
+      if (best < 0 || d2 < best_d2) best = j, best_d2 = d2;
+    }
+    used[best] = true;
+    chain.push_back(best);
+  }
+  return chain;
+}
+
+// 2-opt on a closed tour of tour.size() nodes; node `free_node` (if >= 0) is a dummy at zero
+// distance from every point, which turns the open-path problem into a tour.
+void TwoOpt(const Eigen::Matrix2Xd& p, int free_node, std::vector<int>* tour) {
+  std::vector<int>& t = *tour;
+  const int m = static_cast<int>(t.size());
+  const auto d = [&](int a, int b) {
+    return (a == free_node || b == free_node) ? 0.0 : Distance(p, a, b);
+  };
+  // Each improving move shortens the tour, so the loop ends; the pass cap only bounds the cost
+  // on pathological input.
+  for (int pass = 0; pass < m; ++pass) {
+    bool improved = false;
+    for (int i = 0; i + 2 < m; ++i) {
+      for (int j = i + 2; j < m; ++j) {
+        const int a = t[i], b = t[i + 1], c = t[j], e = t[(j + 1) % m];
+        if (e == a) continue;  // the two edges are adjacent through a
+        const double old_length = d(a, b) + d(c, e);
+        if (d(a, c) + d(b, e) < old_length * (1.0 - 1e-12)) {
+          std::reverse(t.begin() + i + 1, t.begin() + j + 1);
+          improved = true;
+        }
+      }
+    }
+    if (!improved) break;
+  }
+}
+
+int IndexOfLargestX(const Eigen::Matrix2Xd& p) {
+  Eigen::Index i = 0;
+  p.row(0).maxCoeff(&i);
+  return static_cast<int>(i);
+}
+
+Eigen::Matrix2Xd Gather(const Eigen::Matrix2Xd& p, const std::vector<int>& order) {
+  Eigen::Matrix2Xd out(2, order.size());
+  for (size_t k = 0; k < order.size(); ++k) out.col(k) = p.col(order[k]);
+  return out;
+}
+
+Eigen::Matrix2Xd Mirrored(Eigen::Matrix2Xd p) {
+  p.row(1) = -p.row(1);
+  return p;
+}
+
+// The axis crossing on the segment from `inside` (r != 0) to `outside`: `outside` itself when it
+// is on the axis, else the linear interpolation to r = 0.
+Eigen::Vector2d AxisCap(const Eigen::Vector2d& inside, const Eigen::Vector2d& outside) {
+  if (outside.y() == 0.0) return outside;
+  const double t = inside.y() / (inside.y() - outside.y());
+  return inside + t * (outside - inside);
+}
+
+struct Fold {
+  ProfileStatus status = ProfileStatus::kBadOutline;
+  std::string message;
+  Eigen::Matrix2Xd upper, lower;  // both front pole first, lower mirrored to r >= 0
+};
+
+// Splits a closed ordered outline (signed r) at its two axis crossings.
+Fold SplitAtAxis(const Eigen::Matrix2Xd& ring) {
+  Fold f;
+  const int m = static_cast<int>(ring.cols());
+  const auto sign = [&](int i) {
+    const double r = ring(1, ((i % m) + m) % m);
+    return r > 0 ? 1 : (r < 0 ? -1 : 0);
+  };
+  std::vector<int> nonzero;
+  for (int i = 0; i < m; ++i)
+    if (sign(i) != 0) nonzero.push_back(sign(i));
+  int changes = 0;
+  for (size_t k = 0; k < nonzero.size(); ++k)
+    changes += nonzero[k] != nonzero[(k + 1) % nonzero.size()];
+  if (changes != 2) {
+    f.message = "a full outline must cross the axis exactly twice; this one changes side " +
+                std::to_string(changes) + " times (noise at a pole, or a misplaced axis)";
+    return f;
+  }
+  const auto previous_nonzero_sign = [&](int i) {
+    do --i;
+    while (sign(i) == 0);
+    return sign(i);
+  };
+  // Each side: from its first point after the other side's last one to its last point (points
+  // on the axis between them stay in).
+  const auto side = [&](int s) {
+    int first = 0;
+    while (!(sign(first) == s && previous_nonzero_sign(first) == -s)) ++first;
+    int last = first;
+    for (int i = first; sign(i) != -s; ++i)
+      if (sign(i) == s) last = i;
+    Eigen::Matrix2Xd out(2, last - first + 3);
+    out.col(0) = AxisCap(ring.col(first % m), ring.col((first - 1 + m) % m));
+    for (int i = first; i <= last; ++i) out.col(i - first + 1) = ring.col(i % m);
+    out.col(last - first + 2) = AxisCap(ring.col(last % m), ring.col((last + 1) % m));
+    return out;
+  };
+  f.upper = OrientFrontFirst(side(1));
+  f.lower = OrientFrontFirst(Mirrored(side(-1)));
+  f.status = ProfileStatus::kOk;
+  return f;
+}
+
+}  // namespace
+
+bool FrameTransform::IsValid(std::string* error) const {
+  if (!(scale > 0) || !std::isfinite(scale)) {
+    SetMessage(error, "FrameTransform: scale (file units per R) must be positive and finite");
+    return false;
+  }
+  if (!std::isfinite(axis_y)) {
+    SetMessage(error, "FrameTransform: axis_y must be finite");
+    return false;
+  }
+  if (flow_direction != 1 && flow_direction != -1) {
+    SetMessage(error, "FrameTransform: flow_direction must be +1 or -1");
+    return false;
+  }
+  return true;
+}
+
+ProfileStatus ToTubeFrame(const Eigen::Matrix2Xd& raw, const FrameTransform& frame,
+                          Eigen::Matrix2Xd* out, std::string* message) {
+  out->resize(2, 0);
+  if (!frame.IsValid(message)) return ProfileStatus::kInvalidOptions;
+  const double up = frame.y_down ? -1.0 : 1.0;
+  out->resize(2, raw.cols());
+  out->row(0) = frame.flow_direction / frame.scale * raw.row(0);
+  out->row(1) = up / frame.scale * (raw.row(1).array() - frame.axis_y).matrix();
+  SetMessage(message, "");
+  return ProfileStatus::kOk;
+}
+
+ProfileStatus CheckProfilePoints(const Eigen::Matrix2Xd& points, std::string* message) {
+  if (points.cols() < 3) {
+    SetMessage(message, "a profile needs at least 3 points, got " + std::to_string(points.cols()));
+    return ProfileStatus::kTooFewPoints;
+  }
+  if (!points.allFinite()) {
+    SetMessage(message, "the profile has a NaN or infinite coordinate");
+    return ProfileStatus::kNonFinite;
+  }
+  if ((points.colwise() - points.col(0)).colwise().norm().maxCoeff() == 0.0) {
+    SetMessage(message, "every point of the profile is the same point");
+    return ProfileStatus::kTooFewPoints;
+  }
+  if (points.row(1).cwiseAbs().maxCoeff() == 0.0) {
+    SetMessage(message, "every point of the profile is on the axis");
+    return ProfileStatus::kOnAxis;
+  }
+  SetMessage(message, "");
+  return ProfileStatus::kOk;
+}
+
+std::vector<int> ContourOrder(const Eigen::Matrix2Xd& points, bool closed) {
+  const int n = static_cast<int>(points.cols());
+  if (n < 3) {
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    return order;
+  }
+  std::vector<int> tour = NearestNeighbourChain(points, IndexOfLargestX(points));
+  if (closed) {
+    TwoOpt(points, -1, &tour);
+    return tour;
+  }
+  tour.push_back(n);  // the dummy node closes the path into a tour
+  TwoOpt(points, n, &tour);
+  const auto dummy = std::find(tour.begin(), tour.end(), n);
+  std::rotate(tour.begin(), dummy + 1, tour.end());
+  tour.pop_back();
+  return tour;
+}
+
+bool IsFullOutline(const Eigen::Matrix2Xd& points, double fraction) {
+  return points.cols() > 0 && points.row(1).minCoeff() < -fraction * points.row(1).maxCoeff();
+}
+
+Eigen::Matrix2Xd OrientFrontFirst(const Eigen::Matrix2Xd& half_profile) {
+  const Eigen::Index n = half_profile.cols();
+  if (n >= 2 && half_profile(0, 0) < half_profile(0, n - 1)) return half_profile.rowwise().reverse();
+  return half_profile;
+}
+
+Eigen::Matrix2Xd MeridianPolygon(const Eigen::Matrix2Xd& half_profile) {
+  const Eigen::Index n = half_profile.cols();
+  if (n == 0) return half_profile;
+  std::vector<Eigen::Vector2d> v;
+  for (Eigen::Index i = 0; i < n; ++i) v.push_back(half_profile.col(i));
+  if (half_profile(1, n - 1) != 0.0) v.emplace_back(half_profile(0, n - 1), 0.0);
+  if (half_profile(1, 0) != 0.0) v.emplace_back(half_profile(0, 0), 0.0);
+  Eigen::Matrix2Xd out(2, v.size());
+  for (size_t k = 0; k < v.size(); ++k) out.col(k) = v[k];
+  return out;
+}
+
+bool IsSimpleMeridian(const Eigen::Matrix2Xd& half_profile) {
+  // Repeated consecutive points are zero-length edges, not intersections.
+  const Eigen::Matrix2Xd all = MeridianPolygon(half_profile);
+  std::vector<Eigen::Vector2d> v;
+  for (Eigen::Index i = 0; i < all.cols(); ++i)
+    if (v.empty() || all.col(i) != v.back()) v.push_back(all.col(i));
+  while (v.size() > 1 && v.back() == v.front()) v.pop_back();
+  const int m = static_cast<int>(v.size());
+  if (m < 3) return false;
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) {
+      if (j == i + 1 || (i == 0 && j == m - 1)) {
+        // Adjacent edges share a vertex; they intersect further only when they fold back.
+        const int a = (j == i + 1) ? i : j, b = (a + 1) % m, c = (a + 2) % m;
+        if (segments::Orientation(v[a], v[b], v[c]) == 0 &&
+            (v[c] - v[b]).dot(v[a] - v[b]) > 0)
+          return false;
+        continue;
+      }
+      if (segments::Intersect(v[i], v[(i + 1) % m], v[j], v[(j + 1) % m])) return false;
+    }
+  }
+  return true;
+}
+
+ResampledProfile ResampleByArcLength(const Eigen::Matrix2Xd& polyline, int n) {
+  SilenceGslErrors();
+  ResampledProfile out;
+  if (n < 2) {
+    out.status = ProfileStatus::kInvalidOptions;
+    out.message = "resampling needs at least 2 output points, got " + std::to_string(n);
+    return out;
+  }
+  if (!polyline.allFinite()) {
+    out.status = ProfileStatus::kNonFinite;
+    out.message = "the profile has a NaN or infinite coordinate";
+    return out;
+  }
+  std::vector<Eigen::Vector2d> distinct;
+  for (Eigen::Index i = 0; i < polyline.cols(); ++i)
+    if (distinct.empty() || polyline.col(i) != distinct.back()) distinct.push_back(polyline.col(i));
+  const int count = static_cast<int>(distinct.size());
+  if (count < 3) {
+    out.message = "resampling needs at least 3 distinct points, got " + std::to_string(count);
+    return out;
+  }
+  // An end on the axis is a pole, about which the meridian is symmetric: the whole profile
+  // mirrored through the axis continues the curve there, so the spline's natural end conditions
+  // act a profile away and the pole is interpolated like an interior point.
+  const int before = distinct.front().y() == 0.0 ? count - 1 : 0;
+  const int after = distinct.back().y() == 0.0 ? count - 1 : 0;
+  const auto mirrored = [](const Eigen::Vector2d& p) { return Eigen::Vector2d(p.x(), -p.y()); };
+  std::vector<Eigen::Vector2d> curve;
+  for (int k = before; k >= 1; --k) curve.push_back(mirrored(distinct[k]));
+  curve.insert(curve.end(), distinct.begin(), distinct.end());
+  for (int k = 1; k <= after; ++k) curve.push_back(mirrored(distinct[count - 1 - k]));
+  const size_t m = curve.size();
+  std::vector<double> s(m, 0.0), x(m), r(m);
+  for (size_t i = 0; i < m; ++i) {
+    if (i > 0) s[i] = s[i - 1] + (curve[i] - curve[i - 1]).norm();
+    x[i] = curve[i].x();
+    r[i] = curve[i].y();
+  }
+  const double s_first = s[before], s_last = s[before + count - 1];
+  using Spline = std::unique_ptr<gsl_spline, decltype(&gsl_spline_free)>;
+  using Accel = std::unique_ptr<gsl_interp_accel, decltype(&gsl_interp_accel_free)>;
+  Spline sx(gsl_spline_alloc(gsl_interp_cspline, m), gsl_spline_free);
+  Spline sr(gsl_spline_alloc(gsl_interp_cspline, m), gsl_spline_free);
+  Accel acc(gsl_interp_accel_alloc(), gsl_interp_accel_free);
+  if (!sx || !sr || !acc || gsl_spline_init(sx.get(), s.data(), x.data(), m) != GSL_SUCCESS ||
+      gsl_spline_init(sr.get(), s.data(), r.data(), m) != GSL_SUCCESS) {
+    out.status = ProfileStatus::kNonFinite;
+    out.message = "GSL could not build the arc-length splines";
+    return out;
+  }
+  out.points.resize(2, n);
+  for (int k = 0; k < n; ++k) {
+    const double sk = (k == n - 1) ? s_last : s_first + (s_last - s_first) * k / (n - 1);
+    out.points(0, k) = gsl_spline_eval(sx.get(), sk, acc.get());
+    out.points(1, k) = gsl_spline_eval(sr.get(), sk, acc.get());
+  }
+  out.status = ProfileStatus::kOk;
+  return out;
+}
+
+bool HalfProfileOptions::IsValid(std::string* error) const {
+  if (!(full_outline_fraction > 0) || !std::isfinite(full_outline_fraction)) {
+    SetMessage(error, "HalfProfileOptions: full_outline_fraction must be positive and finite");
+    return false;
+  }
+  if (resample_points < 0 || resample_points == 1) {
+    SetMessage(error, "HalfProfileOptions: resample_points must be 0 (keep) or at least 2");
+    return false;
+  }
+  return true;
+}
+
+HalfProfileResult MakeHalfProfile(const Eigen::Matrix2Xd& points,
+                                  const HalfProfileOptions& options) {
+  HalfProfileResult out;
+  if (!options.IsValid(&out.message)) {
+    out.status = ProfileStatus::kInvalidOptions;
+    return out;
+  }
+  out.status = CheckProfilePoints(points, &out.message);
+  if (out.status != ProfileStatus::kOk) return out;
+  out.folded = IsFullOutline(points, options.full_outline_fraction);
+  const Eigen::Matrix2Xd ordered =
+      options.reorder ? Gather(points, ContourOrder(points, out.folded)) : points;
+  if (!out.folded) {
+    Eigen::Matrix2Xd half = OrientFrontFirst(ordered);
+    half.row(1) = half.row(1).cwiseMax(0.0);
+    if (options.resample_points == 0) {
+      out.profile = half;
+      return out;
+    }
+    ResampledProfile rs = ResampleByArcLength(half, options.resample_points);
+    out.status = rs.status;
+    out.message = rs.message;
+    out.profile = rs.points;
+    return out;
+  }
+  const Fold fold = SplitAtAxis(ordered);
+  if (fold.status != ProfileStatus::kOk) {
+    out.status = fold.status;
+    out.message = fold.message;
+    return out;
+  }
+  const int n = options.resample_points > 0
+                    ? options.resample_points
+                    : static_cast<int>(std::max(fold.upper.cols(), fold.lower.cols()));
+  const ResampledProfile upper = ResampleByArcLength(fold.upper, n);
+  const ResampledProfile lower = ResampleByArcLength(fold.lower, n);
+  for (const ResampledProfile* half : {&upper, &lower}) {
+    if (half->status != ProfileStatus::kOk) {
+      out.status = half->status;
+      out.message = (half == &upper ? "upper half: " : "lower half: ") + half->message;
+      return out;
+    }
+  }
+  out.profile = 0.5 * (upper.points + lower.points);
+  const Eigen::VectorXd gap = (upper.points - lower.points).colwise().norm();
+  out.fold_rms = std::sqrt(gap.squaredNorm() / n);
+  out.fold_max = gap.maxCoeff();
+  return out;
+}
+
+VolumeResult MeridianVolume(const Eigen::Matrix2Xd& half_profile) {
+  VolumeResult out;
+  out.status = CheckProfilePoints(half_profile, &out.message);
+  if (out.status != ProfileStatus::kOk) return out;
+  if (!IsSimpleMeridian(half_profile)) {
+    out.status = ProfileStatus::kNotSimple;
+    out.message = "the meridian polygon intersects itself: its volume is undefined";
+    return out;
+  }
+  // Only the profile's segments: the closing drops and the axis have dx = 0 or r = 0.
+  double integral = 0.0;
+  for (Eigen::Index i = 0; i + 1 < half_profile.cols(); ++i) {
+    const double r0 = half_profile(1, i), r1 = half_profile(1, i + 1);
+    integral += (half_profile(0, i + 1) - half_profile(0, i)) * (r0 * r0 + r0 * r1 + r1 * r1) / 3;
+  }
+  out.volume = M_PI * std::abs(integral);
+  out.radius = std::cbrt(3.0 * out.volume / (4.0 * M_PI));
+  return out;
+}
+
+CapsuleRadiusResult CapsuleRadius(const std::vector<Eigen::Matrix2Xd>& half_profiles) {
+  CapsuleRadiusResult out;
+  const int n = static_cast<int>(half_profiles.size());
+  if (n == 0) {
+    out.message = "no profiles";
+    return out;
+  }
+  out.volumes.resize(n);
+  out.radii.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const VolumeResult v = MeridianVolume(half_profiles[i]);
+    if (v.status != ProfileStatus::kOk) {
+      out.status = v.status;
+      out.message = "profile " + std::to_string(i) + ": " + v.message;
+      return out;
+    }
+    out.volumes[i] = v.volume;
+    out.radii[i] = v.radius;
+  }
+  out.status = ProfileStatus::kOk;
+  out.mean_volume = out.volumes.mean();
+  out.radius = std::cbrt(3.0 * out.mean_volume / (4.0 * M_PI));
+  if (n > 1) {
+    out.radius_std = std::sqrt((out.radii.array() - out.radii.mean()).square().sum() / (n - 1));
+    out.radius_relative_range = (out.radii.maxCoeff() - out.radii.minCoeff()) / out.radius;
+  }
+  return out;
+}
+
+}  // namespace capfit

@@ -1,0 +1,152 @@
+// Geometry of digitised capsule profiles: from raw contour points in file units to a half-profile
+// in tube units, and the volume and equivalent radius it implies (Lefebvre & Barthes-Biesel 2007,
+// section 5: "from each deformed profile we calculate the volume and use the mean of the
+// calculated volumes to determine the radius a").
+//
+// Conventions (those of CapsuleSolution::nodes): lengths in tube radii R, the tube axis is r = 0,
+// flow towards +x. A half-profile is an ordered polyline (x, r), r >= 0, in the meridian
+// half-plane, from the front pole (downstream, largest x) round to the rear pole. A full outline
+// has points on both sides of the axis (signed r); it is folded onto the half-plane.
+//
+// Frame: x = s_flow X/scale, r = (Y - Y_axis)/scale, or (Y_axis - Y)/scale when Y points down
+// (image files), s_flow = +-1 the flow direction in the file. No x origin: the capsule's axial
+// position in the picture is arbitrary, and the metrics (profile_metrics.h) optimise it.
+//
+// Ordering: points in arbitrary order are chained by nearest neighbours and cleaned by 2-opt
+// moves (reversals that shorten the path), i.e. the order is a locally shortest path (open, for a
+// half-profile; a closed tour for a full outline). It is the contour order when the spacing of
+// neighbouring points is small against the distance between distinct branches of the contour
+// (the two sides of a parachute rim, the front and rear poles). Unlike ordering by angle about the
+// centroid it does not need a star-shaped outline, so parachutes are ordered correctly.
+//
+// Fold: the outline is split at its two axis crossings into an upper half and a mirrored lower
+// half, each resampled by arc length to the same number of points and matched by the normalised
+// arc-length parameter; the half-profile is their mean, and their distance at matched points
+// (RMS and maximum, in R) measures the outline's asymmetry about the axis.
+//
+// Resampling: x(s) and r(s) through every point by GSL natural cubic splines in the cumulative
+// chord length s, sampled at n equal steps of s. An end on the axis is a pole of a symmetric
+// meridian: the spline runs on through the profile mirrored about the axis, so that the natural
+// end condition (x'' = 0, wrong at a pole) acts a profile away from it; the interpolation error
+// is then O(h^4) up to the poles. Ends off the axis keep the natural condition (O(h^2) there).
+//
+// Volume of revolution of the meridian region bounded by the half-profile and the axis:
+//   V = pi |closed integral of r^2 dx|       (Green's theorem for the region; Pappus)
+// The axis segment and the drops from off-axis end points to the axis have r = 0 or dx = 0 and
+// add nothing; the form holds where x is not monotone along the contour (parachutes). On the
+// polyline, r is linear on each segment and the integral is exact:
+//   integral over a segment = (x1 - x0)(r0^2 + r0 r1 + r1^2)/3,
+// i.e. V is the exact volume of the stack of conical frusta; for points on a smooth curve with
+// spacing h the error is O(h^2) (observed order 2.00, tests/inverse/profile_geometry_test.cc).
+// Equivalent radius a = (3 V/(4 pi))^(1/3); a capsule's a from the mean volume of its profiles.
+#ifndef CAPFIT_INVERSE_PROFILE_GEOMETRY_H_
+#define CAPFIT_INVERSE_PROFILE_GEOMETRY_H_
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "inverse/profile_status.h"
+
+namespace capfit {
+
+// Digitised coordinates (X, Y) in file units (pixels, micrometres) to tube units.
+struct FrameTransform {
+  double scale = 1.0;      // file units per tube radius R
+  double axis_y = 0.0;     // Y of the tube axis, file units
+  bool y_down = false;     // image convention: Y grows downwards
+  int flow_direction = 1;  // +1: the flow goes towards +X in the file, -1: towards -X
+
+  bool IsValid(std::string* error) const;
+};
+
+// Raw points (any order) to (x, r_signed) in R: r_signed > 0 on the upper side of the axis in the
+// picture. An invalid transform leaves *out empty and returns kInvalidOptions.
+ProfileStatus ToTubeFrame(const Eigen::Matrix2Xd& raw, const FrameTransform& frame,
+                          Eigen::Matrix2Xd* out, std::string* message);
+
+// Checks shared by every kernel: at least 3 points, not all the same, all finite, not all on the
+// axis.
+ProfileStatus CheckProfilePoints(const Eigen::Matrix2Xd& points, std::string* message);
+
+// Contour order of points given in arbitrary order (see the header comment): indices into the
+// columns of points. closed = false: an open path (a half-profile), starting at one of its ends;
+// closed = true: a closed tour (a full outline). Expects finite points.
+std::vector<int> ContourOrder(const Eigen::Matrix2Xd& points, bool closed);
+
+// A full outline when the points reach below the axis by more than fraction * (largest r).
+bool IsFullOutline(const Eigen::Matrix2Xd& points, double fraction);
+
+// Front pole first: reversed when the first point has a smaller x than the last.
+Eigen::Matrix2Xd OrientFrontFirst(const Eigen::Matrix2Xd& half_profile);
+
+// The closed meridian polygon: the half-profile's points, then (x_last, 0) and (x_first, 0) for
+// ends off the axis (the closing edge back to the first point is implied).
+Eigen::Matrix2Xd MeridianPolygon(const Eigen::Matrix2Xd& half_profile);
+
+// Is the meridian polygon (the half-profile, the drops of its ends to the axis and the axis
+// segment) free of self-intersections? O(n^2) segment tests.
+bool IsSimpleMeridian(const Eigen::Matrix2Xd& half_profile);
+
+struct ResampledProfile {
+  ProfileStatus status = ProfileStatus::kTooFewPoints;
+  std::string message;
+  Eigen::Matrix2Xd points;
+};
+
+// n >= 2 points at equal arc-length steps along the ordered polyline (end points kept; repeated
+// consecutive points dropped first).
+ResampledProfile ResampleByArcLength(const Eigen::Matrix2Xd& polyline, int n);
+
+struct HalfProfileOptions {
+  bool reorder = true;                 // order the points along the contour; false: keep their order
+  double full_outline_fraction = 0.25; // see IsFullOutline; noise below the axis stays below this
+  int resample_points = 0;             // > 0: resample the half-profile by arc length to this many
+                                       // points; a fold uses it, else the larger half's count
+
+  bool IsValid(std::string* error) const;
+};
+
+struct HalfProfileResult {
+  ProfileStatus status = ProfileStatus::kTooFewPoints;
+  std::string message;
+  Eigen::Matrix2Xd profile;  // front pole first, r >= 0, in R
+  bool folded = false;       // the input was a full outline
+  double fold_rms = 0.0;     // RMS distance of the upper and mirrored lower halves, in R
+  double fold_max = 0.0;     // their largest distance, in R
+};
+
+// Points in tube units (ToTubeFrame), any order, half-profile or full outline, to an oriented
+// half-profile. A half-profile's small negative r (digitisation noise at the poles) is set to 0.
+HalfProfileResult MakeHalfProfile(const Eigen::Matrix2Xd& points,
+                                  const HalfProfileOptions& options = {});
+
+struct VolumeResult {
+  ProfileStatus status = ProfileStatus::kTooFewPoints;
+  std::string message;
+  double volume = std::numeric_limits<double>::quiet_NaN();  // in R^3
+  double radius = std::numeric_limits<double>::quiet_NaN();  // (3 V/(4 pi))^(1/3), in R
+};
+
+// Exact volume of revolution of the polyline's meridian region (header comment).
+VolumeResult MeridianVolume(const Eigen::Matrix2Xd& half_profile);
+
+struct CapsuleRadiusResult {
+  ProfileStatus status = ProfileStatus::kTooFewPoints;
+  std::string message;
+  Eigen::VectorXd volumes;  // per profile, R^3
+  Eigen::VectorXd radii;    // per profile, R
+  double mean_volume = std::numeric_limits<double>::quiet_NaN();
+  double radius = std::numeric_limits<double>::quiet_NaN();  // a from the mean volume
+  double radius_std = 0.0;             // sample standard deviation of the per-profile radii
+  double radius_relative_range = 0.0;  // (max - min of the per-profile radii)/radius
+};
+
+// One capsule seen in several profiles (its volume is conserved): a from the mean volume. Fails
+// with the first failing profile's status, its index in the message.
+CapsuleRadiusResult CapsuleRadius(const std::vector<Eigen::Matrix2Xd>& half_profiles);
+
+}  // namespace capfit
+
+#endif  // CAPFIT_INVERSE_PROFILE_GEOMETRY_H_
