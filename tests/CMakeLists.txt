@@ -55,6 +55,6 @@ add_test(NAME capfit_solve_unwritable_profile
 set_tests_properties(capfit_solve_unwritable_profile PROPERTIES WILL_FAIL TRUE)
 
 capfit_add_test(inverse_tests
-  SOURCES inverse/profile_geometry_test.cc
+  SOURCES inverse/profile_geometry_test.cc inverse/profile_metrics_test.cc
   LIBS capfit::inverse)
 target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
