@@ -59,7 +59,7 @@ TEST(ProfileMetrics, IdenticalCurvesAreAtZeroDistance) {
 
 // The symmetric metrics do not care which profile is measured: the same value, and opposite
 // offsets, to Brent's tolerance (values 1e-7 as above, offsets 1e-6 allowing for the flatter
-// quadratic minima). The one-sided RMS differs (by 8% here), so the check can tell.
+// quadratic minima). The one-sided RMS differs (by 9.5% here), so the check can tell.
 TEST(ProfileMetrics, SymmetricMetricsAreSymmetric) {
   const Eigen::Matrix2Xd a = test::Parachute().Profile(80);
   const Eigen::Matrix2Xd b = Shifted(Meridian{0.6, 0.7, 0.0}.Profile(120), -0.2);
