@@ -67,3 +67,8 @@ set_tests_properties(capfit_import_smoke PROPERTIES
 add_test(NAME capfit_import_bad_folder
          COMMAND capfit import ${CMAKE_CURRENT_SOURCE_DIR}/data/capsules/bad)
 set_tests_properties(capfit_import_bad_folder PROPERTIES WILL_FAIL TRUE)
+
+capfit_add_test(inverse_tests
+  SOURCES inverse/profile_geometry_test.cc inverse/profile_metrics_test.cc
+  LIBS capfit::inverse)
+target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
