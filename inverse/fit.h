@@ -1,0 +1,124 @@
+// Fitting the forward model to the profiles of one measured capsule (the reference paper,
+// section 5, made automatic): for a membrane law, the parameters
+//   alpha (pre-inflation), the law's K_s/G_s parameter (C for Sk, A for ES, Psi for MR; none for
+//   NH), and the flow strength: one G_s for the capsule when every profile gives mu V
+//   (eps_i = mu V_i / G_s), else each profile's eps (fixed at the manifest's value unless
+//   FitOptions::free_eps),
+// are those that minimise
+//   cost = 1/2 sum_i sum_j (d_ij / sigma)^2,
+// d_ij the distance of measured point j of profile i to the steady model profile at eps_i, the
+// model's axial position optimised per profile (inverse/profile_metrics.h), sigma the
+// digitisation error (1 R when unknown; the covariance is then scaled by the residual variance).
+// a/R is the capsule's volume radius (measured_capsule.h). A profile whose forward solve has no
+// steady shape makes the point infeasible (FitResidual returns false), never an abort.
+// Backends: Ceres (trust region on the residual vector, bounds, numeric central differences,
+// ceres::Covariance for standard errors) and NLopt (a global DIRECT-L stage on a coarse budget,
+// then BOBYQA, on 1/2 |r|^2 or on the sum over profiles of any ProfileMetric). Laws are compared
+// by AIC = 2k + n ln(RSS/n) and BIC = k ln n + n ln(RSS/n) (n points, k free parameters, RSS the
+// sum of squared distances).
+//
+// Thread safety: a fit owns its forward solvers; distinct fits may run on distinct threads.
+#ifndef CAPFIT_INVERSE_FIT_H_
+#define CAPFIT_INVERSE_FIT_H_
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "forward/capsule.h"
+#include "inverse/measured_capsule.h"
+#include "inverse/profile_metrics.h"
+
+namespace capfit {
+
+enum class FitLaw { kSkalak, kMooneyRivlin, kNeoHookean, kEvansSkalak };
+const char* ToString(FitLaw law);                     // "sk", "mr", "nh", "es"
+bool ParseFitLaw(const std::string& name, FitLaw* law);
+enum class FitBackend { kCeres, kNlopt };
+const char* ToString(FitBackend backend);             // "ceres", "nlopt"
+enum class FitStatus { kConverged, kNoSteadyState, kNotConverged, kInvalidInput };
+const char* ToString(FitStatus status);               // "converged", "no_steady_state", ...
+
+// One fitted quantity: start, bounds, whether it is held fixed.
+struct FitParameter {
+  double initial = 0.0, lower = 0.0, upper = 0.0;
+  bool fixed = false;
+};
+
+struct FitOptions {
+  std::vector<FitLaw> laws = {FitLaw::kSkalak, FitLaw::kMooneyRivlin, FitLaw::kEvansSkalak,
+                              FitLaw::kNeoHookean};
+  FitBackend backend = FitBackend::kCeres;
+  ProfileMetric metric = ProfileMetric::kRmsClosestPoint;  // NLopt objective only
+  std::string preset = "standard";                         // forward resolution
+  FitParameter alpha{0.03, 0.0, 0.25};
+  FitParameter skalak_C{1.0, 0.05, 50.0};
+  FitParameter evans_A{3.0, 1.0, 50.0};
+  FitParameter mooney_psi{0.5, 0.0, 1.0};
+  FitParameter shear_modulus{0.0, 0.0, 0.0};  // G_s in N/m; 0: guessed from the profiles
+  bool free_eps = false;         // fit each profile's eps even when the manifest gives it
+  int max_iterations = 30;       // Ceres iterations, or NLopt local-stage evaluations / 10
+  int global_evaluations = 60;   // NLopt DIRECT-L stage; 0 skips it
+  double max_wall_seconds = 1800.0;  // per law
+  bool IsValid(std::string* error) const;
+};
+
+// The model and the fit at one profile, at the best parameters.
+struct ProfileFit {
+  std::string name;
+  double eps = std::numeric_limits<double>::quiet_NaN();
+  double eps_error = std::numeric_limits<double>::quiet_NaN();  // 1-sigma, when eps was fitted
+  double offset = 0.0;            // axial shift of the model onto the measured points, in R
+  double rms = std::numeric_limits<double>::quiet_NaN();      // RMS point distance, in R
+  Eigen::VectorXd distances;      // per measured point, in R
+  CapsuleSolution model;          // the steady forward solution (status says if not)
+};
+
+struct LawFit {
+  FitLaw law = FitLaw::kSkalak;
+  FitStatus status = FitStatus::kNotConverged;
+  std::string message;
+  // Parameters: alpha, the law parameter (NaN for NH), G_s in N/m (NaN with per-profile eps),
+  // each with its 1-sigma standard error (NaN when fixed or not estimable).
+  double alpha = std::numeric_limits<double>::quiet_NaN();
+  double alpha_error = std::numeric_limits<double>::quiet_NaN();
+  double law_parameter = std::numeric_limits<double>::quiet_NaN();
+  double law_parameter_error = std::numeric_limits<double>::quiet_NaN();
+  double shear_modulus = std::numeric_limits<double>::quiet_NaN();
+  double shear_modulus_error = std::numeric_limits<double>::quiet_NaN();
+  double Ks_over_Gs = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::string> parameter_names;  // of the free parameters, in covariance order
+  Eigen::MatrixXd covariance;                // of the free parameters
+  Eigen::MatrixXd correlation;
+  std::vector<ProfileFit> profiles;
+  double cost = std::numeric_limits<double>::quiet_NaN();  // 1/2 sum (d/sigma)^2
+  double rss = std::numeric_limits<double>::quiet_NaN();   // sum d^2, in R^2
+  double rms = std::numeric_limits<double>::quiet_NaN();   // sqrt(rss/n), in R
+  double aic = std::numeric_limits<double>::quiet_NaN();
+  double bic = std::numeric_limits<double>::quiet_NaN();
+  int points = 0, free_parameters = 0;
+  int evaluations = 0;         // residual evaluations (each: one forward solve per profile)
+  int failed_evaluations = 0;  // of which some profile had no steady shape or did not converge
+  std::string failure_summary; // the most frequent failure messages, with counts
+  double wall_seconds = 0.0;
+};
+
+struct CapsuleFit {
+  std::string id;
+  FitStatus status = FitStatus::kNotConverged;  // converged if at least one law converged
+  std::string message;
+  double size = std::numeric_limits<double>::quiet_NaN();  // a/R used
+  double size_spread = std::numeric_limits<double>::quiet_NaN();
+  std::vector<LawFit> laws;  // ranked: best (lowest AIC) first; unconverged laws last
+  double wall_seconds = 0.0;
+};
+
+// Fits every law of options.laws to the capsule and ranks them.
+CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options);
+// One law.
+LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOptions& options);
+
+}  // namespace capfit
+
+#endif  // CAPFIT_INVERSE_FIT_H_
