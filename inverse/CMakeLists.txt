@@ -1,8 +1,10 @@
-# Profile geometry and distances (profile readers and the NLopt and Ceres fits follow).
+# Profile geometry and distances, and the NLopt and Ceres fits of the forward model to them.
 add_library(capfit_inverse
+  fit.cc
   profile_geometry.cc
   profile_metrics.cc)
 add_library(capfit::inverse ALIAS capfit_inverse)
 target_include_directories(capfit_inverse PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(capfit_inverse PUBLIC capfit::forward Eigen3::Eigen GSL::gsl)
+target_link_libraries(capfit_inverse PUBLIC capfit::forward Eigen3::Eigen GSL::gsl
+                      PRIVATE Ceres::ceres NLopt::nlopt)
 target_compile_features(capfit_inverse PUBLIC cxx_std_17)

@@ -13,7 +13,8 @@
 // steady shape makes the point infeasible (FitResidual returns false), never an abort.
 // Backends: Ceres (trust region on the residual vector, bounds, numeric central differences,
 // ceres::Covariance for standard errors) and NLopt (a global DIRECT-L stage on a coarse budget,
-// then BOBYQA, on 1/2 |r|^2 or on the sum over profiles of any ProfileMetric). Laws are compared
+// at the fast preset, then BOBYQA, on 1/2 |r|^2 or on the sum over profiles of the squared
+// ProfileMetric). Laws are compared
 // by AIC = 2k + n ln(RSS/n) and BIC = k ln n + n ln(RSS/n) (n points, k free parameters, RSS the
 // sum of squared distances).
 //
@@ -59,7 +60,7 @@ struct FitOptions {
   FitParameter shear_modulus{0.0, 0.0, 0.0};  // G_s in N/m; 0: guessed from the profiles
   bool free_eps = false;         // fit each profile's eps even when the manifest gives it
   int max_iterations = 30;       // Ceres iterations, or NLopt local-stage evaluations / 10
-  int global_evaluations = 60;   // NLopt DIRECT-L stage; 0 skips it
+  int global_evaluations = 40;   // NLopt DIRECT-L stage (at the fast preset); 0 skips it
   double max_wall_seconds = 1800.0;  // per law
   bool IsValid(std::string* error) const;
 };

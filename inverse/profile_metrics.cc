@@ -356,4 +356,12 @@ ProfileDistance ComputeProfileDistance(const Eigen::Matrix2Xd& measured,
   return out;
 }
 
+Eigen::VectorXd PointDistances(const Eigen::Matrix2Xd& measured, const Eigen::Matrix2Xd& model,
+                               double dx) {
+  const Eigen::Matrix2Xd shifted = Shifted(model, dx);
+  Eigen::VectorXd d(measured.cols());
+  for (Eigen::Index i = 0; i < measured.cols(); ++i) d[i] = DistanceToPolyline(measured.col(i), shifted);
+  return d;
+}
+
 }  // namespace capfit

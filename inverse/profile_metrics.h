@@ -94,6 +94,11 @@ ProfileDistance ComputeProfileDistance(const Eigen::Matrix2Xd& measured,
                                        const Eigen::Matrix2Xd& model,
                                        const ProfileDistanceOptions& options = {});
 
+// d_S(p) for each measured point p, the model polyline S shifted by dx along x (in R): the
+// pointwise residuals behind kRmsClosestPoint, for least squares.
+Eigen::VectorXd PointDistances(const Eigen::Matrix2Xd& measured, const Eigen::Matrix2Xd& model,
+                               double dx);
+
 }  // namespace capfit
 
 #endif  // CAPFIT_INVERSE_PROFILE_METRICS_H_

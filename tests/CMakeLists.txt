@@ -72,3 +72,6 @@ capfit_add_test(inverse_tests
   SOURCES inverse/profile_geometry_test.cc inverse/profile_metrics_test.cc
   LIBS capfit::inverse)
 target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
+capfit_add_test(fit_tests SOURCES inverse/fit_test.cc LIBS capfit::inverse)
+target_include_directories(fit_tests PRIVATE ${PROJECT_SOURCE_DIR})

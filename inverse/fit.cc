@@ -1,0 +1,549 @@
+#include "inverse/fit.h"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <memory>
+#include <nlopt.hpp>
+#include <sstream>
+
+#include "forward/presets.h"
+
+namespace capfit {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kCurvePoints = 400;  // model polyline: chord sag below 1e-5 R at a/R ~ 1
+
+double Seconds(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// How the flow strength enters: known eps per profile, one G_s for the capsule, or free eps.
+enum class FlowMode { kKnownEps, kSharedModulus, kFreeEps };
+
+FlowMode ChooseFlowMode(const MeasuredCapsule& c, const FitOptions& o) {
+  const auto all = [&](auto has) {
+    return std::all_of(c.profiles.begin(), c.profiles.end(), has);
+  };
+  if (!o.free_eps && all([](const MeasuredProfile& p) { return std::isfinite(p.eps); }))
+    return FlowMode::kKnownEps;
+  if (all([](const MeasuredProfile& p) { return std::isfinite(p.mu_V); }))
+    return FlowMode::kSharedModulus;
+  return FlowMode::kFreeEps;
+}
+
+const FitParameter* LawParameterSpec(FitLaw law, const FitOptions& o) {
+  switch (law) {
+    case FitLaw::kSkalak: return &o.skalak_C;
+    case FitLaw::kEvansSkalak: return &o.evans_A;
+    case FitLaw::kMooneyRivlin: return &o.mooney_psi;
+    case FitLaw::kNeoHookean: return nullptr;
+  }
+  return nullptr;
+}
+
+const char* LawParameterName(FitLaw law) {
+  switch (law) {
+    case FitLaw::kSkalak: return "C";
+    case FitLaw::kEvansSkalak: return "A";
+    case FitLaw::kMooneyRivlin: return "psi";
+    case FitLaw::kNeoHookean: return "";
+  }
+  return "";
+}
+
+MembraneLaw MakeLaw(FitLaw law, double parameter) {
+  switch (law) {
+    case FitLaw::kSkalak: return SkalakLaw{parameter};
+    case FitLaw::kEvansSkalak: return EvansSkalakLaw{parameter};
+    case FitLaw::kMooneyRivlin: return MooneyRivlinLaw{parameter};
+    case FitLaw::kNeoHookean: return MooneyRivlinLaw{1.0};
+  }
+  return SkalakLaw{};
+}
+
+// The full parameter list of one law fit (alpha, law parameter, then G_s or one eps per profile)
+// and which of them are free; the optimisers see only the free ones.
+struct ParameterLayout {
+  std::vector<std::string> names;
+  std::vector<FitParameter> specs;
+  std::vector<int> free;  // indices into names/specs
+  int law_index = -1, modulus_index = -1, first_eps = -1;
+  FlowMode flow = FlowMode::kKnownEps;
+
+  std::vector<double> Full(const double* x) const {
+    std::vector<double> all(specs.size());
+    for (size_t i = 0; i < specs.size(); ++i) all[i] = specs[i].initial;
+    for (size_t k = 0; k < free.size(); ++k) all[free[k]] = x[k];
+    return all;
+  }
+};
+
+ParameterLayout MakeLayout(const MeasuredCapsule& c, FitLaw law, const FitOptions& o) {
+  ParameterLayout L;
+  L.flow = ChooseFlowMode(c, o);
+  L.names.push_back("alpha");
+  L.specs.push_back(o.alpha);
+  if (const FitParameter* spec = LawParameterSpec(law, o)) {
+    L.law_index = static_cast<int>(L.specs.size());
+    L.names.push_back(LawParameterName(law));
+    L.specs.push_back(*spec);
+  }
+  if (L.flow == FlowMode::kSharedModulus) {
+    FitParameter g = o.shear_modulus;
+    if (!(g.initial > 0.0)) {
+      // Guess: the median profile at eps = 0.05, a moderate parachute-onset flow strength.
+      std::vector<double> muV;
+      for (const MeasuredProfile& p : c.profiles) muV.push_back(p.mu_V);
+      std::sort(muV.begin(), muV.end());
+      g.initial = muV[muV.size() / 2] / 0.05;
+      g.lower = g.initial / 30.0;
+      g.upper = g.initial * 30.0;
+    }
+    L.modulus_index = static_cast<int>(L.specs.size());
+    L.names.push_back("G_s");
+    L.specs.push_back(g);
+  } else {
+    L.first_eps = static_cast<int>(L.specs.size());
+    for (const MeasuredProfile& p : c.profiles) {
+      const bool known = std::isfinite(p.eps);
+      L.names.push_back("eps[" + p.name + "]");
+      L.specs.push_back({known ? p.eps : 0.05, 1e-3, 1.0, L.flow == FlowMode::kKnownEps});
+    }
+  }
+  for (size_t i = 0; i < L.specs.size(); ++i)
+    if (!L.specs[i].fixed) L.free.push_back(static_cast<int>(i));
+  return L;
+}
+
+// The residual of the fit, shared by both backends: one forward solve per profile (warm started
+// from the last steady solution of that profile), then the distances of the measured points to
+// the model curve with the axial offset optimised, divided by sigma. Returns false when a
+// profile has no steady shape at these parameters (an infeasible point for the optimiser).
+class FitResidual {
+ public:
+  FitResidual(const MeasuredCapsule& capsule, FitLaw law, const ParameterLayout& layout,
+              const CapsuleSolverOptions& solver_options, double sigma)
+      : capsule_(capsule), law_(law), layout_(layout), sigma_(sigma) {
+    for (size_t i = 0; i < capsule.profiles.size(); ++i) {
+      solvers_.push_back(std::make_unique<CapsuleSolver>(solver_options));
+      last_.emplace_back();
+    }
+    for (const MeasuredProfile& p : capsule.profiles) points_ += static_cast<int>(p.points.cols());
+  }
+
+  int points() const { return points_; }
+  int evaluations() const { return evaluations_; }
+  int failed() const { return failed_; }
+  const std::map<std::string, int>& failures() const { return failures_; }
+
+  double EpsOf(const std::vector<double>& all, size_t i) const {
+    if (layout_.modulus_index >= 0) return capsule_.profiles[i].mu_V / all[layout_.modulus_index];
+    return all[layout_.first_eps + i];
+  }
+
+  // Solves every profile at the free parameters x; fills residuals (size points()) and, when
+  // asked, the per-profile fits.
+  bool Evaluate(const double* x, double* residuals, std::vector<ProfileFit>* fits = nullptr,
+                SolveStatus* worst = nullptr) {
+    ++evaluations_;
+    const std::vector<double> all = layout_.Full(x);
+    int offset = 0;
+    for (size_t i = 0; i < capsule_.profiles.size(); ++i) {
+      const MeasuredProfile& m = capsule_.profiles[i];
+      CapsuleParameters p;
+      p.law = MakeLaw(law_, layout_.law_index >= 0 ? all[layout_.law_index] : 1.0);
+      p.alpha = all[0];
+      p.size = capsule_.size;
+      p.eps = EpsOf(all, i);
+      CapsuleSolution s = solvers_[i]->Solve(p, last_[i]);
+      if (s.status != SolveStatus::kSteady) {
+        ++failed_;
+        ++failures_[std::string(ToString(s.status)) + ": " + Summary(s.message)];
+        if (worst) *worst = s.status;
+        if (fits) fits->push_back({m.name, p.eps, kNaN, 0.0, kNaN, {}, s});
+        return false;
+      }
+      const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(s, kCurvePoints);
+      const ProfileDistance d = ComputeProfileDistance(m.points, curve);
+      if (d.status != ProfileStatus::kOk) {
+        ++failed_;
+        ++failures_["profile distance: " + d.message];
+        return false;
+      }
+      const Eigen::VectorXd dist = PointDistances(m.points, curve, d.offset);
+      for (Eigen::Index j = 0; j < dist.size(); ++j) residuals[offset + j] = dist[j] / sigma_;
+      offset += static_cast<int>(dist.size());
+      if (fits)
+        fits->push_back({m.name, p.eps, kNaN, d.offset,
+                         std::sqrt(dist.squaredNorm() / dist.size()), dist, s});
+      last_[i] = std::move(s);
+    }
+    return true;
+  }
+
+ private:
+  // The message without its numbers, so that failures group.
+  static std::string Summary(const std::string& message) {
+    const size_t colon = message.find(':');
+    return colon == std::string::npos ? message : message.substr(0, colon);
+  }
+
+  const MeasuredCapsule& capsule_;
+  FitLaw law_;
+  const ParameterLayout& layout_;
+  double sigma_;
+  int points_ = 0;
+  std::vector<std::unique_ptr<CapsuleSolver>> solvers_;
+  std::vector<CapsuleSolution> last_;
+  int evaluations_ = 0, failed_ = 0;
+  std::map<std::string, int> failures_;
+};
+
+// Ceres's view of the residual; exceptions become a failed evaluation.
+struct CeresResidual {
+  FitResidual* residual;
+  bool operator()(double const* const* parameters, double* residuals) const {
+    try {
+      return residual->Evaluate(parameters[0], residuals);
+    } catch (...) {
+      return false;
+    }
+  }
+};
+
+std::unique_ptr<ceres::Problem> MakeCeresProblem(FitResidual* residual, const ParameterLayout& L,
+                                                 std::vector<double>* x) {
+  ceres::NumericDiffOptions diff;
+  // Forward differences (k + 1 solves per Jacobian rather than 2k + 1): a step of 1e-4 relative
+  // keeps their O(h) error well below the data's noise and well above the solver's 1e-8.
+  diff.relative_step_size = 1e-4;
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<CeresResidual, ceres::FORWARD>(
+      new CeresResidual{residual}, ceres::TAKE_OWNERSHIP, diff);
+  cost->AddParameterBlock(static_cast<int>(x->size()));
+  cost->SetNumResiduals(residual->points());
+  ceres::Problem::Options po;
+  auto problem = std::make_unique<ceres::Problem>(po);
+  problem->AddResidualBlock(cost, nullptr, x->data());
+  for (size_t k = 0; k < L.free.size(); ++k) {
+    problem->SetParameterLowerBound(x->data(), static_cast<int>(k), L.specs[L.free[k]].lower);
+    problem->SetParameterUpperBound(x->data(), static_cast<int>(k), L.specs[L.free[k]].upper);
+  }
+  return problem;
+}
+
+bool RunCeres(ceres::Problem* problem, const FitOptions& o, std::string* message) {
+  ceres::Solver::Options so;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.initial_trust_region_radius = 0.1;  // the default 1e4 jumps to the bounds at once
+  so.max_solver_time_in_seconds = o.max_wall_seconds;
+  so.function_tolerance = 1e-6;
+  so.parameter_tolerance = 1e-5;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, problem, &summary);
+  *message = "ceres: " + summary.message + " (" + std::to_string(summary.iterations.size()) +
+             " iterations)";
+  return summary.IsSolutionUsable() && summary.termination_type != ceres::NO_CONVERGENCE;
+}
+
+// NLopt's objective: 1/2 |r|^2 for the point distances, else the sum over profiles of the
+// squared metric. An infeasible point gets a large finite value (DIRECT and BOBYQA need a
+// number); an exception is kept and the optimisation force-stopped (nothing crosses the C
+// callback).
+struct NloptObjective {
+  FitResidual* residual;
+  const MeasuredCapsule* capsule;
+  ProfileMetric metric;
+  std::vector<double> r;
+  std::exception_ptr error;
+  nlopt::opt* opt = nullptr;
+  static constexpr double kInfeasible = 1e12;
+
+  static double Call(unsigned n, const double* x, double* grad, void* data) {
+    (void)n;
+    (void)grad;  // derivative-free algorithms only
+    auto* self = static_cast<NloptObjective*>(data);
+    try {
+      return self->Value(x);
+    } catch (...) {
+      self->error = std::current_exception();
+      self->opt->force_stop();
+      return kInfeasible;
+    }
+  }
+
+  double Value(const double* x) {
+    r.resize(residual->points());
+    std::vector<ProfileFit> fits;
+    if (!residual->Evaluate(x, r.data(), metric == ProfileMetric::kRmsClosestPoint ? nullptr : &fits))
+      return kInfeasible;
+    if (metric == ProfileMetric::kRmsClosestPoint)
+      return 0.5 * Eigen::Map<Eigen::VectorXd>(r.data(), r.size()).squaredNorm();
+    double sum = 0.0;
+    ProfileDistanceOptions po;
+    po.metric = metric;
+    for (size_t i = 0; i < fits.size(); ++i) {
+      const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(fits[i].model, kCurvePoints);
+      const ProfileDistance d = ComputeProfileDistance(capsule->profiles[i].points, curve, po);
+      if (d.status != ProfileStatus::kOk) return kInfeasible;
+      sum += d.value * d.value;
+    }
+    return sum;
+  }
+};
+
+// The global stage runs on `coarse` (the fast preset: its shapes are within 1e-3 R of the
+// standard ones, docs/accuracy.md, far below what separates the global stage's samples), the
+// local one on `residual`.
+bool RunNlopt(FitResidual* residual, FitResidual* coarse, const MeasuredCapsule& capsule,
+              const ParameterLayout& L, const FitOptions& o, std::vector<double>* x,
+              std::string* message) {
+  const unsigned n = static_cast<unsigned>(x->size());
+  std::vector<double> lo(n), hi(n);
+  for (unsigned k = 0; k < n; ++k) {
+    lo[k] = L.specs[L.free[k]].lower;
+    hi[k] = L.specs[L.free[k]].upper;
+  }
+  NloptObjective objective{residual, &capsule, o.metric, {}, nullptr};
+  double best = NloptObjective::kInfeasible;
+  std::ostringstream log;
+  const auto stage = [&](nlopt::algorithm algorithm, int evaluations, const char* name) {
+    nlopt::opt opt(algorithm, n);
+    best = NloptObjective::kInfeasible;  // each stage's objective on its own resolution
+    objective.opt = &opt;
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_min_objective(&NloptObjective::Call, &objective);
+    opt.set_maxeval(evaluations);
+    opt.set_maxtime(o.max_wall_seconds);
+    opt.set_xtol_rel(1e-5);
+    std::vector<double> trial = *x;
+    double value = NloptObjective::kInfeasible;
+    nlopt::result result = nlopt::FAILURE;
+    try {
+      result = opt.optimize(trial, value);
+    } catch (const std::exception& e) {
+      log << name << ": " << e.what() << "; ";
+      return false;
+    }
+    if (objective.error) std::rethrow_exception(objective.error);
+    log << name << ": result " << static_cast<int>(result) << ", objective " << value << "; ";
+    if (value < best) {
+      best = value;
+      *x = trial;
+    }
+    return result > 0;
+  };
+  if (o.global_evaluations > 0) {
+    objective.residual = coarse;
+    stage(nlopt::GN_DIRECT_L, o.global_evaluations, "DIRECT-L");
+    objective.residual = residual;
+  }
+  const bool ok = stage(nlopt::LN_BOBYQA, 10 * o.max_iterations, "BOBYQA");
+  *message = "nlopt: " + log.str();
+  return ok && best < NloptObjective::kInfeasible;
+}
+
+}  // namespace
+
+const char* ToString(FitLaw law) {
+  switch (law) {
+    case FitLaw::kSkalak: return "sk";
+    case FitLaw::kMooneyRivlin: return "mr";
+    case FitLaw::kNeoHookean: return "nh";
+    case FitLaw::kEvansSkalak: return "es";
+  }
+  return "?";
+}
+
+bool ParseFitLaw(const std::string& name, FitLaw* law) {
+  for (FitLaw l : {FitLaw::kSkalak, FitLaw::kMooneyRivlin, FitLaw::kNeoHookean, FitLaw::kEvansSkalak})
+    if (name == ToString(l)) {
+      *law = l;
+      return true;
+    }
+  return false;
+}
+
+const char* ToString(FitBackend backend) {
+  return backend == FitBackend::kCeres ? "ceres" : "nlopt";
+}
+
+const char* ToString(FitStatus status) {
+  switch (status) {
+    case FitStatus::kConverged: return "converged";
+    case FitStatus::kNoSteadyState: return "no_steady_state";
+    case FitStatus::kNotConverged: return "not_converged";
+    case FitStatus::kInvalidInput: return "invalid_input";
+  }
+  return "?";
+}
+
+bool FitOptions::IsValid(std::string* error) const {
+  std::string what;
+  const auto check = [&](const FitParameter& p, const char* name) {
+    if (what.empty() && !(p.lower <= p.initial && p.initial <= p.upper))
+      what = std::string(name) + ": the initial value must lie within its bounds";
+  };
+  check(alpha, "alpha");
+  check(skalak_C, "C");
+  check(evans_A, "A");
+  check(mooney_psi, "psi");
+  if (what.empty() && (alpha.lower < 0.0 || skalak_C.lower <= 0.0 || evans_A.lower < 1.0 ||
+                       mooney_psi.lower < 0.0 || mooney_psi.upper > 1.0))
+    what = "parameter bounds outside the laws' ranges (alpha >= 0, C > 0, A >= 1, 0 <= psi <= 1)";
+  if (what.empty() && laws.empty()) what = "no law to fit";
+  if (what.empty() && !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds > 0.0))
+    what = "iteration and time limits must be positive";
+  std::string preset_error;
+  CapsuleSolverOptions probe;
+  if (what.empty() && !ApplyPreset(preset, &probe, &preset_error)) what = preset_error;
+  if (!what.empty() && error) *error = what;
+  return what.empty();
+}
+
+LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOptions& options) {
+  const Clock::time_point t0 = Clock::now();
+  LawFit out;
+  out.law = law;
+  std::string error;
+  CapsuleSolverOptions so;
+  if (!options.IsValid(&error) || !ApplyPreset(options.preset, &so, &error)) {
+    out.status = FitStatus::kInvalidInput;
+    out.message = error;
+    return out;
+  }
+  if (capsule.profiles.empty() || !(capsule.size > 0.0 && capsule.size < 1.0)) {
+    out.status = FitStatus::kInvalidInput;
+    out.message = capsule.profiles.empty() ? "no profiles" : "capsule size a/R must be in (0, 1)";
+    return out;
+  }
+  so.max_wall_seconds = std::min(so.max_wall_seconds, options.max_wall_seconds);
+  const ParameterLayout L = MakeLayout(capsule, law, options);
+  const double sigma = std::isfinite(capsule.sigma) && capsule.sigma > 0.0 ? capsule.sigma : 1.0;
+  FitResidual residual(capsule, law, L, so, sigma);
+  std::vector<double> x;
+  for (int k : L.free) x.push_back(L.specs[k].initial);
+
+  // The starting point must be feasible; a law that has no steady shape there is reported so
+  // (the paper's argument against the neo-Hookean law).
+  std::vector<double> r(residual.points());
+  SolveStatus worst = SolveStatus::kSteady;
+  std::vector<ProfileFit> fits;
+  bool ok = residual.Evaluate(x.data(), r.data(), &fits, &worst);
+  std::string message;
+  std::unique_ptr<ceres::Problem> problem;
+  if (ok) {
+    try {
+      if (options.backend == FitBackend::kCeres) {
+        problem = MakeCeresProblem(&residual, L, &x);
+        ok = RunCeres(problem.get(), options, &message);
+      } else {
+        CapsuleSolverOptions fast;
+        ApplyPreset("fast", &fast, nullptr);
+        fast.max_wall_seconds = so.max_wall_seconds;
+        FitResidual coarse(capsule, law, L, fast, sigma);
+        ok = RunNlopt(&residual, &coarse, capsule, L, options, &x, &message);
+        out.evaluations += coarse.evaluations();
+        out.failed_evaluations += coarse.failed();
+        problem = MakeCeresProblem(&residual, L, &x);  // for the covariance
+      }
+    } catch (const std::exception& e) {
+      ok = false;
+      message = std::string("fit aborted: ") + e.what();
+    }
+    fits.clear();
+    ok = residual.Evaluate(x.data(), r.data(), &fits, &worst) && ok;
+  } else {
+    message = "no steady shape at the initial parameters";
+  }
+  out.profiles = std::move(fits);
+  out.points = residual.points();
+  out.free_parameters = static_cast<int>(L.free.size());
+  const std::vector<double> all = L.Full(x.data());
+  out.alpha = all[0];
+  if (L.law_index >= 0) out.law_parameter = all[L.law_index];
+  if (L.modulus_index >= 0) out.shear_modulus = all[L.modulus_index];
+  out.Ks_over_Gs = AreaModulusRatio(MakeLaw(law, L.law_index >= 0 ? all[L.law_index] : 1.0));
+  for (int k : L.free) out.parameter_names.push_back(L.names[k]);
+  if (ok) {
+    const Eigen::Map<const Eigen::VectorXd> rv(r.data(), r.size());
+    const int n = out.points, k = out.free_parameters;
+    out.cost = 0.5 * rv.squaredNorm();
+    out.rss = rv.squaredNorm() * sigma * sigma;
+    out.rms = std::sqrt(out.rss / n);
+    out.aic = 2.0 * k + n * std::log(out.rss / n);
+    out.bic = k * std::log(double(n)) + n * std::log(out.rss / n);
+    // Covariance from the Jacobian at the optimum; with sigma unknown, scaled by the residual
+    // variance 2 cost/(n - k).
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    ceres::Covariance covariance(co);
+    std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
+    if (k > 0 && covariance.Compute(blocks, problem.get())) {
+      out.covariance.resize(k, k);
+      covariance.GetCovarianceBlock(x.data(), x.data(), out.covariance.data());
+      if (!(std::isfinite(capsule.sigma) && capsule.sigma > 0.0) && n > k)
+        out.covariance *= 2.0 * out.cost / (n - k);
+      const Eigen::VectorXd sd = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+      out.correlation = out.covariance.cwiseQuotient(sd * sd.transpose());
+      for (int j = 0; j < k; ++j) {
+        const int idx = L.free[j];
+        if (idx == 0) out.alpha_error = sd[j];
+        if (idx == L.law_index) out.law_parameter_error = sd[j];
+        if (idx == L.modulus_index) out.shear_modulus_error = sd[j];
+        if (L.first_eps >= 0 && idx >= L.first_eps) out.profiles[idx - L.first_eps].eps_error = sd[j];
+      }
+    }
+    out.status = FitStatus::kConverged;
+    out.message = message;
+  } else {
+    out.status = worst == SolveStatus::kNoSteadyState ? FitStatus::kNoSteadyState
+                                                      : FitStatus::kNotConverged;
+    out.message = message;
+  }
+  std::ostringstream failures;
+  for (const auto& [what, count] : residual.failures()) failures << count << " x " << what << "; ";
+  out.failure_summary = failures.str();
+  out.evaluations += residual.evaluations();
+  out.failed_evaluations += residual.failed();
+  out.wall_seconds = Seconds(t0);
+  return out;
+}
+
+CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options) {
+  const Clock::time_point t0 = Clock::now();
+  CapsuleFit out;
+  out.id = capsule.id;
+  out.size = capsule.size;
+  out.size_spread = capsule.size_spread;
+  for (FitLaw law : options.laws) out.laws.push_back(FitLawToCapsule(capsule, law, options));
+  std::stable_sort(out.laws.begin(), out.laws.end(), [](const LawFit& a, const LawFit& b) {
+    const bool ca = a.status == FitStatus::kConverged, cb = b.status == FitStatus::kConverged;
+    if (ca != cb) return ca;
+    return ca && a.aic < b.aic;
+  });
+  if (!out.laws.empty() && out.laws.front().status == FitStatus::kConverged) {
+    out.status = FitStatus::kConverged;
+    out.message = std::string("best law: ") + ToString(out.laws.front().law);
+  } else {
+    out.status = out.laws.empty() ? FitStatus::kInvalidInput : out.laws.front().status;
+    out.message = "no law could be fitted";
+  }
+  out.wall_seconds = Seconds(t0);
+  return out;
+}
+
+}  // namespace capfit

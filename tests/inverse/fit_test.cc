@@ -1,0 +1,83 @@
+// The fit (fit.h) on synthetic profiles with known parameters: the model's own steady shapes,
+// sampled at the measured points' density, must give back the parameters that made them.
+#include "inverse/fit.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "forward/presets.h"
+
+namespace capfit {
+namespace {
+
+// Profiles of a capsule from forward solves at the fast preset (the fit's preset below, so that
+// the truth is an exact minimum), 80 points each, with Gaussian noise of std sigma normal-ish
+// (isotropic) to the curve.
+MeasuredCapsule Synthetic(const MembraneLaw& law, double alpha, double size,
+                          const std::vector<double>& eps, double sigma, double modulus) {
+  CapsuleSolverOptions o;
+  std::string error;
+  EXPECT_TRUE(ApplyPreset("fast", &o, &error)) << error;
+  CapsuleSolver solver(o);
+  MeasuredCapsule c;
+  c.id = "synthetic";
+  c.size = size;
+  c.sigma = sigma > 0.0 ? sigma : std::numeric_limits<double>::quiet_NaN();
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> noise(0.0, sigma > 0.0 ? sigma : 1.0);
+  CapsuleSolution previous;
+  for (double e : eps) {
+    CapsuleParameters p;
+    p.law = law;
+    p.alpha = alpha;
+    p.size = size;
+    p.eps = e;
+    previous = solver.Solve(p, previous);
+    EXPECT_EQ(previous.status, SolveStatus::kSteady) << previous.message;
+    MeasuredProfile m;
+    m.name = "eps" + std::to_string(e);
+    m.points = CapsuleSolver::ProfileCurve(previous, 80);
+    if (sigma > 0.0)
+      for (Eigen::Index j = 1; j + 1 < m.points.cols(); ++j)
+        m.points.col(j) += Eigen::Vector2d(noise(random), noise(random));
+    m.points.row(0).array() += 0.123;  // the capsule's place in the frame is arbitrary
+    if (modulus > 0.0) m.mu_V = e * modulus;
+    else m.eps = e;
+    c.profiles.push_back(m);
+  }
+  return c;
+}
+
+FitOptions Options(FitBackend backend) {
+  FitOptions o;
+  o.backend = backend;
+  o.preset = "fast";
+  o.alpha.initial = 0.06;
+  o.skalak_C.initial = 2.0;
+  return o;
+}
+
+// Known eps, alpha and C free, digitisation noise sigma = 0.003 R (known): both backends return
+// the truth (alpha = 3%, C = 1) within four of their standard errors, and the point RMS is sigma
+// (to the 10% a sample of 160 points allows).
+TEST(Fit, RecoversSkalakParametersWithKnownEps) {
+  const double sigma = 0.003;
+  const MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.8, {0.02, 0.1}, sigma, 0.0);
+  for (FitBackend backend : {FitBackend::kCeres, FitBackend::kNlopt}) {
+    const LawFit f = FitLawToCapsule(c, FitLaw::kSkalak, Options(backend));
+    ASSERT_EQ(f.status, FitStatus::kConverged) << ToString(backend) << ": " << f.message;
+    std::printf("%s: alpha %.5f +- %.5f, C %.4f +- %.4f, rms %.2e, %d evaluations, %.1f s; %s\n",
+                ToString(backend), f.alpha, f.alpha_error, f.law_parameter,
+                f.law_parameter_error, f.rms, f.evaluations, f.wall_seconds, f.message.c_str());
+    EXPECT_NEAR(f.alpha, 0.03, 4 * f.alpha_error) << ToString(backend);
+    EXPECT_NEAR(f.law_parameter, 1.0, 4 * f.law_parameter_error) << ToString(backend);
+    EXPECT_LT(f.alpha_error, 0.005);
+    EXPECT_NEAR(f.rms, sigma, 0.1 * sigma);
+    for (const ProfileFit& p : f.profiles) EXPECT_NEAR(p.offset, 0.123, 1e-3);
+  }
+}
+
+}  // namespace
+}  // namespace capfit
