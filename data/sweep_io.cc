@@ -1,13 +1,13 @@
 #include "data/sweep_io.h"
 
-#include <H5Cpp.h>
-
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
 
 #include "data/atomic_file.h"
+#include "data/hdf5_writer.h"
 #include "data/units.h"
 
 namespace capfit {
@@ -25,35 +25,6 @@ std::vector<double> Parameters(const CapsuleParameters& p) {
 }
 
 const std::vector<std::string> kParameterNames{"Ks_over_Gs", "alpha", "size", "eps", "bending"};
-
-H5::StrType Utf8String() {
-  H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
-  t.setCset(H5T_CSET_UTF8);
-  return t;
-}
-
-void StringAttribute(H5::H5Object& obj, const std::string& name, const std::string& value) {
-  const H5::StrType t = Utf8String();
-  H5::Attribute a = obj.createAttribute(name, t, H5::DataSpace(H5S_SCALAR));
-  a.write(t, value);
-}
-
-void StringDataset(H5::H5File& f, const std::string& name, const std::vector<std::string>& v) {
-  const hsize_t dims[1] = {v.size()};
-  const H5::StrType t = Utf8String();
-  H5::DataSet d = f.createDataSet(name, t, H5::DataSpace(1, dims));
-  std::vector<const char*> ptrs;
-  for (const std::string& s : v) ptrs.push_back(s.c_str());
-  if (!v.empty()) d.write(ptrs.data(), t);
-}
-
-void MatrixDataset(H5::H5File& f, const std::string& name, const std::vector<double>& data,
-                   std::vector<hsize_t> dims, const std::string& columns) {
-  H5::DataSet d = f.createDataSet(name, H5::PredType::NATIVE_DOUBLE,
-                                  H5::DataSpace(static_cast<int>(dims.size()), dims.data()));
-  if (!data.empty()) d.write(data.data(), H5::PredType::NATIVE_DOUBLE);
-  if (!columns.empty()) StringAttribute(d, "columns", columns);
-}
 
 std::string Join(const std::vector<std::string>& v) {
   std::string s;
@@ -99,10 +70,7 @@ bool WriteSweepCsv(const std::string& path, const std::vector<CapsuleSolution>& 
 
 bool WriteSweepHdf5(const std::string& path, const std::vector<CapsuleSolution>& rows,
                     const std::string& created_by, std::string* error) {
-  const std::string tmp = path + ".tmp";
-  try {
-    H5::Exception::dontPrint();
-    H5::H5File f(tmp, H5F_ACC_TRUNC);
+  return WriteHdf5Atomically(path, [&](H5::H5File& f) {
     StringAttribute(f, "units", kUnitsNote);
     StringAttribute(f, "created_by", created_by);
     const hsize_t n = rows.size();
@@ -120,23 +88,14 @@ bool WriteSweepHdf5(const std::string& path, const std::vector<CapsuleSolution>&
         for (int c = 0; c < 2; ++c)
           profiles.push_back(steady ? s.nodes(c, j) : std::numeric_limits<double>::quiet_NaN());
     }
-    MatrixDataset(f, "parameters", params, {n, kParameterNames.size()}, Join(kParameterNames));
-    MatrixDataset(f, "descriptors", desc, {n, DescriptorNames().size()}, Join(DescriptorNames()));
-    MatrixDataset(f, "profiles", profiles, {n, nodes, 2}, "x,r");
+    MatrixDataset(f, "parameters", params.data(), {n, kParameterNames.size()},
+                  Join(kParameterNames));
+    MatrixDataset(f, "descriptors", desc.data(), {n, DescriptorNames().size()},
+                  Join(DescriptorNames()));
+    MatrixDataset(f, "profiles", profiles.data(), {n, nodes, 2}, "x,r");
     StringDataset(f, "law", laws);
     StringDataset(f, "status", status);
-    f.close();
-  } catch (const H5::Exception& e) {
-    std::remove(tmp.c_str());
-    if (error) *error = path + ": HDF5 error: " + e.getDetailMsg();
-    return false;
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    if (error) *error = path + ": cannot rename the finished file into place";
-    return false;
-  }
-  return true;
+  }, error);
 }
 
 }  // namespace capfit
