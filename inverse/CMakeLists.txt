@@ -1,5 +1,6 @@
 # Profile geometry and distances (profile readers and the NLopt and Ceres fits follow).
 add_library(capfit_inverse
+  fit_names.cc
   profile_geometry.cc
   profile_metrics.cc)
 add_library(capfit::inverse ALIAS capfit_inverse)
