@@ -1,0 +1,318 @@
+#include "data/fit_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "data/atomic_file.h"
+#include "data/hdf5_writer.h"
+#include "data/units.h"
+#include "data/version.h"
+
+namespace capfit {
+namespace {
+
+// JSON has no NaN: a missing number is null.
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+
+nlohmann::json MatrixJson(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(Number(m(i, j)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+bool Steady(const ProfileFit& p) {
+  return p.model.status == SolveStatus::kSteady && p.model.nodes.cols() > 0;
+}
+
+nlohmann::json ProfileJson(const ProfileFit& p) {
+  nlohmann::json j;
+  j["name"] = p.name;
+  j["eps"] = Number(p.eps);
+  j["eps_error"] = Number(p.eps_error);
+  j["offset"] = Number(p.offset);
+  j["rms"] = Number(p.rms);
+  j["points"] = p.distances.size();
+  j["model_status"] = ToString(p.model.status);
+  j["model_message"] = p.model.message;
+  if (Steady(p)) {
+    const CapsuleSolution& s = p.model;
+    j["model"] = {{"Lx", Number(s.Lx)}, {"Ly", Number(s.Ly)}, {"Lfr", Number(s.Lfr)},
+                  {"Cr", Number(s.Cr)}, {"U", Number(s.U)},   {"dp", Number(s.dp)}};
+  } else {
+    j["model"] = nullptr;
+  }
+  return j;
+}
+
+nlohmann::json LawJson(const CapsuleFit& fit, std::size_t rank) {
+  const LawFit& l = fit.laws[rank];
+  nlohmann::json j;
+  j["rank"] = rank + 1;
+  j["law"] = ToString(l.law);
+  j["status"] = ToString(l.status);
+  j["message"] = l.message;
+  j["alpha"] = Number(l.alpha);
+  j["alpha_error"] = Number(l.alpha_error);
+  j["law_parameter_name"] = LawParameterName(l.law);
+  j["law_parameter"] = Number(l.law_parameter);
+  j["law_parameter_error"] = Number(l.law_parameter_error);
+  j["G_s"] = Number(l.shear_modulus);
+  j["G_s_error"] = Number(l.shear_modulus_error);
+  j["Ks_over_Gs"] = Number(l.Ks_over_Gs);
+  j["cost"] = Number(l.cost);
+  j["rss"] = Number(l.rss);
+  j["rms"] = Number(l.rms);
+  j["aic"] = Number(l.aic);
+  j["bic"] = Number(l.bic);
+  j["delta_aic"] = Number(DeltaAic(fit, l));
+  j["points"] = l.points;
+  j["free_parameters"] = l.free_parameters;
+  j["evaluations"] = l.evaluations;
+  j["failed_evaluations"] = l.failed_evaluations;
+  j["failure_summary"] = l.failure_summary;
+  j["wall_seconds"] = Number(l.wall_seconds);
+  j["parameter_names"] = l.parameter_names;
+  j["covariance"] = MatrixJson(l.covariance);
+  j["correlation"] = MatrixJson(l.correlation);
+  j["profiles"] = nlohmann::json::array();
+  for (const ProfileFit& p : l.profiles) j["profiles"].push_back(ProfileJson(p));
+  return j;
+}
+
+// RFC 4180: a field with a comma, quote or line break is quoted, its quotes doubled.
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+// NaN is an empty field, as in sweep.csv.
+std::string CsvNumber(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+// HDF5 link names cannot contain '/' and "." is the group itself; the exact name stays in the
+// `id` or `name` attribute.
+std::string LinkName(const std::string& s) {
+  if (s.empty() || s == ".") return "_";
+  std::string n = s;
+  for (char& c : n)
+    if (c == '/') c = '_';
+  return n;
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
+  return s;
+}
+
+// Eigen is column-major; the datasets are row-major.
+H5::DataSet EigenDataset(H5::Group& g, const std::string& name, const Eigen::MatrixXd& m,
+                         const std::string& columns) {
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> r = m;
+  return MatrixDataset(g, name, r.data(),
+                       {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())}, columns);
+}
+
+// A half-profile (2 x n, x then r) as an n x 2 dataset in R.
+H5::DataSet ProfileDataset(H5::Group& g, const std::string& name, const Eigen::Matrix2Xd& xr) {
+  H5::DataSet d = EigenDataset(g, LinkName(name), xr.transpose(), "x,r");
+  StringAttribute(d, "name", name);
+  StringAttribute(d, "units", "R");
+  return d;
+}
+
+void LawGroup(H5::Group& laws, const CapsuleFit& fit, std::size_t rank) {
+  const LawFit& l = fit.laws[rank];
+  H5::Group g = laws.createGroup(ToString(l.law));
+  IntAttribute(g, "rank", static_cast<int>(rank + 1));
+  StringAttribute(g, "status", ToString(l.status));
+  StringAttribute(g, "message", l.message);
+  StringAttribute(g, "failure_summary", l.failure_summary);
+  StringAttribute(g, "law_parameter_name", LawParameterName(l.law));
+  StringAttribute(g, "parameter_names", Join(l.parameter_names));
+  const std::pair<const char*, double> numbers[] = {
+      {"alpha", l.alpha},
+      {"alpha_error", l.alpha_error},
+      {"law_parameter", l.law_parameter},
+      {"law_parameter_error", l.law_parameter_error},
+      {"G_s", l.shear_modulus},
+      {"G_s_error", l.shear_modulus_error},
+      {"Ks_over_Gs", l.Ks_over_Gs},
+      {"cost", l.cost},
+      {"rss", l.rss},
+      {"rms", l.rms},
+      {"aic", l.aic},
+      {"bic", l.bic},
+      {"delta_aic", DeltaAic(fit, l)},
+      {"wall_seconds", l.wall_seconds}};
+  for (const auto& [name, v] : numbers) DoubleAttribute(g, name, v);
+  const std::pair<const char*, int> counts[] = {{"points", l.points},
+                                                {"free_parameters", l.free_parameters},
+                                                {"evaluations", l.evaluations},
+                                                {"failed_evaluations", l.failed_evaluations}};
+  for (const auto& [name, v] : counts) IntAttribute(g, name, v);
+  EigenDataset(g, "covariance", l.covariance, Join(l.parameter_names));
+  EigenDataset(g, "correlation", l.correlation, Join(l.parameter_names));
+  H5::Group model = g.createGroup("model");
+  for (const ProfileFit& p : l.profiles) {
+    if (!Steady(p)) continue;
+    H5::DataSet d = ProfileDataset(model, p.name, p.model.nodes);
+    DoubleAttribute(d, "eps", p.eps);
+    DoubleAttribute(d, "offset", p.offset);
+    DoubleAttribute(d, "rms", p.rms);
+  }
+}
+
+void CapsuleGroup(H5::Group& capsules, const FittedCapsule& c) {
+  const CapsuleFit& fit = c.fit;
+  H5::Group g = capsules.createGroup(LinkName(fit.id));
+  StringAttribute(g, "id", fit.id);
+  StringAttribute(g, "source", c.measured.source);
+  StringAttribute(g, "status", ToString(fit.status));
+  StringAttribute(g, "message", fit.message);
+  DoubleAttribute(g, "size", fit.size);
+  DoubleAttribute(g, "size_spread", fit.size_spread);
+  DoubleAttribute(g, "sigma", c.measured.sigma);
+  DoubleAttribute(g, "wall_seconds", fit.wall_seconds);
+  H5::Group measured = g.createGroup("measured");
+  for (const MeasuredProfile& p : c.measured.profiles) {
+    H5::DataSet d = ProfileDataset(measured, p.name, p.points);
+    DoubleAttribute(d, "eps", p.eps);
+    DoubleAttribute(d, "mu_V", p.mu_V);
+  }
+  H5::Group laws = g.createGroup("laws");
+  for (std::size_t k = 0; k < fit.laws.size(); ++k) LawGroup(laws, fit, k);
+}
+
+}  // namespace
+
+std::string FitOutputPath(const std::string& directory, const char* name) {
+  return directory.empty() ? name : directory + "/" + name;
+}
+
+const char* LawParameterName(FitLaw law) {
+  switch (law) {
+    case FitLaw::kSkalak: return "C";
+    case FitLaw::kEvansSkalak: return "A";
+    case FitLaw::kMooneyRivlin: return "psi";
+    case FitLaw::kNeoHookean: return "";
+  }
+  return "";
+}
+
+const LawFit* BestLaw(const CapsuleFit& fit) {
+  for (const LawFit& l : fit.laws)
+    if (l.status == FitStatus::kConverged) return &l;
+  return nullptr;
+}
+
+double DeltaAic(const CapsuleFit& fit, const LawFit& law) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const LawFit& l : fit.laws)
+    if (std::isfinite(l.aic)) best = std::min(best, l.aic);
+  return law.aic - best;  // a finite law.aic means a finite best; a NaN one stays NaN
+}
+
+nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,
+                              const FitOptions& options) {
+  nlohmann::json j;
+  j["tool"] = kToolName;
+  j["version"] = ToolVersion();
+  j["units"] = kUnitsNote;
+  j["fit_units"] = kFitUnitsNote;
+  nlohmann::json& o = j["options"];
+  o["laws"] = nlohmann::json::array();
+  for (FitLaw l : options.laws) o["laws"].push_back(ToString(l));
+  o["backend"] = ToString(options.backend);
+  o["metric"] = ToString(options.metric);
+  o["preset"] = options.preset;
+  o["free_eps"] = options.free_eps;
+  j["capsules"] = nlohmann::json::array();
+  for (const FittedCapsule& c : capsules) {
+    const CapsuleFit& fit = c.fit;
+    nlohmann::json cj;
+    cj["id"] = fit.id;
+    cj["source"] = c.measured.source;
+    cj["status"] = ToString(fit.status);
+    cj["message"] = fit.message;
+    cj["size"] = Number(fit.size);
+    cj["size_spread"] = Number(fit.size_spread);
+    cj["sigma"] = Number(c.measured.sigma);
+    cj["wall_seconds"] = Number(fit.wall_seconds);
+    cj["laws"] = nlohmann::json::array();
+    for (std::size_t k = 0; k < fit.laws.size(); ++k) cj["laws"].push_back(LawJson(fit, k));
+    j["capsules"].push_back(cj);
+  }
+  return j;
+}
+
+std::string FitResultsCsv(const std::vector<FittedCapsule>& capsules) {
+  std::ostringstream out;
+  out << "# " << kToolName << " " << ToolVersion()
+      << " fit results: one row per (capsule, law), laws ranked by AIC (empty: not available)\n"
+      << "# units: " << kFitUnitsNote << "; " << kUnitsNote << "\n"
+      << "capsule,rank,law,status,alpha,alpha_err,law_param_name,law_param,law_param_err,Gs,"
+         "Gs_err,Ks_over_Gs,rms,aic,bic,delta_aic,points,evaluations,failed_evaluations,"
+         "message\n";
+  for (const FittedCapsule& c : capsules) {
+    const CapsuleFit& fit = c.fit;
+    for (std::size_t k = 0; k < fit.laws.size(); ++k) {
+      const LawFit& l = fit.laws[k];
+      out << CsvField(fit.id) << "," << k + 1 << "," << ToString(l.law) << ","
+          << ToString(l.status);
+      for (double v : {l.alpha, l.alpha_error}) out << "," << CsvNumber(v);
+      out << "," << LawParameterName(l.law);
+      for (double v : {l.law_parameter, l.law_parameter_error, l.shear_modulus,
+                       l.shear_modulus_error, l.Ks_over_Gs, l.rms, l.aic, l.bic,
+                       DeltaAic(fit, l)})
+        out << "," << CsvNumber(v);
+      out << "," << l.points << "," << l.evaluations << "," << l.failed_evaluations << ","
+          << CsvField(l.message) << "\n";
+    }
+  }
+  return out.str();
+}
+
+bool WriteFitResultsJson(const std::string& directory, const std::vector<FittedCapsule>& capsules,
+                         const FitOptions& options, std::string* error) {
+  return WriteFileAtomically(FitOutputPath(directory, kResultsJsonName),
+                             FitResultsJson(capsules, options).dump(2) + "\n", error);
+}
+
+bool WriteFitResultsCsv(const std::string& directory, const std::vector<FittedCapsule>& capsules,
+                        std::string* error) {
+  return WriteFileAtomically(FitOutputPath(directory, kResultsCsvName), FitResultsCsv(capsules),
+                             error);
+}
+
+bool WriteFitResultsHdf5(const std::string& directory, const std::vector<FittedCapsule>& capsules,
+                         const FitOptions& options, std::string* error) {
+  return WriteHdf5Atomically(FitOutputPath(directory, kResultsHdf5Name), [&](H5::H5File& f) {
+    StringAttribute(f, "units", kUnitsNote);
+    StringAttribute(f, "fit_units", kFitUnitsNote);
+    StringAttribute(f, "tool_version", std::string(kToolName) + " " + ToolVersion());
+    std::vector<std::string> laws;
+    for (FitLaw l : options.laws) laws.push_back(ToString(l));
+    StringAttribute(f, "laws", Join(laws));
+    StringAttribute(f, "backend", ToString(options.backend));
+    StringAttribute(f, "metric", ToString(options.metric));
+    StringAttribute(f, "preset", options.preset);
+    H5::Group g = f.createGroup("capsules");
+    for (const FittedCapsule& c : capsules) CapsuleGroup(g, c);
+  }, error);
+}
+
+}  // namespace capfit

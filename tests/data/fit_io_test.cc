@@ -1,0 +1,253 @@
+#include "data/fit_io.h"
+
+#include <H5Cpp.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <regex>
+#include <sstream>
+
+#include "data/units.h"
+#include "data/version.h"
+
+namespace capfit {
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Half circle of radius rho centred at x = 0, front pole (x = rho) first.
+Eigen::Matrix2Xd HalfCircle(double rho, int n) {
+  Eigen::Matrix2Xd p(2, n);
+  for (int i = 0; i < n; ++i) {
+    const double t = M_PI * i / (n - 1);
+    p(0, i) = rho * std::cos(t);
+    p(1, i) = rho * std::sin(t);
+  }
+  return p;
+}
+
+// One capsule with one profile: a measured circle of radius 0.8, a converged Skalak fit whose
+// model is a circle of radius 0.82 shifted by 0.05, and a neo-Hookean law without a steady state
+// (all NaN). The id and the messages carry HTML and CSV specials.
+FittedCapsule Sample() {
+  FittedCapsule c;
+  c.measured.id = "a<b&\"c\"";
+  c.measured.source = "synthetic, by hand";
+  c.measured.sigma = 0.01;
+  MeasuredProfile m;
+  m.name = "p1.csv";
+  m.points = HalfCircle(0.8, 9);
+  m.eps = 0.05;
+  c.measured.profiles = {m};
+  CapsuleFit& f = c.fit;
+  f.id = c.measured.id;
+  f.status = FitStatus::kConverged;
+  f.size = 0.8;
+  f.size_spread = 0.002;
+  LawFit sk;
+  sk.law = FitLaw::kSkalak;
+  sk.status = FitStatus::kConverged;
+  sk.alpha = 0.025;
+  sk.alpha_error = 0.004;
+  sk.law_parameter = 1.5;
+  sk.law_parameter_error = 0.3;
+  sk.Ks_over_Gs = 4.0;
+  sk.parameter_names = {"alpha", "C"};
+  sk.covariance.resize(2, 2);
+  sk.covariance << 1.6e-5, 2e-4, 2e-4, 0.09;
+  sk.correlation.resize(2, 2);
+  sk.correlation << 1, 0.1667, 0.1667, 1;
+  sk.cost = 2.0;
+  sk.rss = 4e-4;
+  sk.rms = 0.02;
+  sk.aic = -60.0;
+  sk.bic = -58.5;
+  sk.points = 9;
+  sk.free_parameters = 2;
+  sk.evaluations = 42;
+  sk.failed_evaluations = 3;
+  ProfileFit p;
+  p.name = m.name;
+  p.eps = 0.05;
+  p.offset = 0.05;
+  p.rms = 0.02;
+  p.distances = Eigen::VectorXd::Constant(9, 0.02);
+  p.model.status = SolveStatus::kSteady;
+  p.model.nodes = HalfCircle(0.82, 13);
+  p.model.Lx = 1.64;
+  p.model.Ly = 1.64;
+  p.model.Lfr = 1.64;
+  p.model.Cr = 1 / 0.82;
+  p.model.U = 1.2;
+  p.model.dp = 3.5;
+  sk.profiles = {p};
+  LawFit nh;
+  nh.law = FitLaw::kNeoHookean;
+  nh.status = FitStatus::kNoSteadyState;
+  nh.message = "no steady shape at eps 0.05, keeps lengthening";
+  ProfileFit q;
+  q.name = m.name;
+  q.eps = 0.05;
+  q.model.status = SolveStatus::kNoSteadyState;
+  nh.profiles = {q};
+  nh.evaluations = 5;
+  nh.failed_evaluations = 5;
+  f.laws = {sk, nh};
+  return c;
+}
+
+std::string TempDir() {
+  char dir[] = "/tmp/capfit_fit_io_XXXXXX";
+  return mkdtemp(dir);
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// The JSON text parses (NaN must not reach it: JSON has no NaN), keeps the values and the ranking,
+// states units and version, and writes null for every NaN of the failed law.
+TEST(FitIo, JsonParsesWithValuesAndNullForNaN) {
+  FitOptions options;
+  options.laws = {FitLaw::kSkalak, FitLaw::kNeoHookean};
+  const std::string text = FitResultsJson({Sample()}, options).dump(2);
+  const nlohmann::json j = nlohmann::json::parse(text);  // throws on invalid JSON
+  EXPECT_EQ(j["tool"], "capfit");
+  EXPECT_EQ(j["version"], ToolVersion());
+  EXPECT_EQ(j["units"], kUnitsNote);
+  EXPECT_EQ(j["options"]["laws"], nlohmann::json({"sk", "nh"}));
+  EXPECT_EQ(j["options"]["backend"], "ceres");
+  const nlohmann::json& c = j["capsules"][0];
+  EXPECT_EQ(c["id"], "a<b&\"c\"");
+  EXPECT_DOUBLE_EQ(c["size"].get<double>(), 0.8);
+  const nlohmann::json& sk = c["laws"][0];
+  EXPECT_EQ(sk["rank"], 1);
+  EXPECT_EQ(sk["law"], "sk");
+  EXPECT_EQ(sk["law_parameter_name"], "C");
+  EXPECT_DOUBLE_EQ(sk["alpha"].get<double>(), 0.025);
+  EXPECT_DOUBLE_EQ(sk["law_parameter_error"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(sk["delta_aic"].get<double>(), 0.0);
+  EXPECT_TRUE(sk["G_s"].is_null());  // eps given per profile: no G_s
+  EXPECT_DOUBLE_EQ(sk["covariance"][1][1].get<double>(), 0.09);
+  EXPECT_EQ(sk["parameter_names"], nlohmann::json({"alpha", "C"}));
+  EXPECT_DOUBLE_EQ(sk["profiles"][0]["offset"].get<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(sk["profiles"][0]["model"]["Cr"].get<double>(), 1 / 0.82);
+  const nlohmann::json& nh = c["laws"][1];
+  EXPECT_EQ(nh["status"], "no_steady_state");
+  EXPECT_EQ(nh["law_parameter_name"], "");
+  for (const char* key : {"alpha", "alpha_error", "law_parameter", "rms", "aic", "delta_aic"})
+    EXPECT_TRUE(nh[key].is_null()) << key;
+  EXPECT_TRUE(nh["profiles"][0]["model"].is_null());  // no steady model, no descriptors
+  EXPECT_EQ(nh["covariance"], nlohmann::json::array());
+}
+
+// The CSV has its '#' lines with the units, the column header, one row per law in rank order, an
+// id with quotes quoted and its quotes doubled (RFC 4180), and empty fields for NaN.
+TEST(FitIo, CsvHasHeaderOneRowPerLawAndQuoting) {
+  const std::vector<std::string> lines = Lines(FitResultsCsv({Sample()}));
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0].rfind("# capfit ", 0), 0u);
+  EXPECT_NE(lines[1].find(kUnitsNote), std::string::npos);
+  EXPECT_EQ(lines[2].rfind("capsule,rank,law,status,alpha,alpha_err,law_param_name,law_param,"
+                           "law_param_err,Gs,Gs_err,Ks_over_Gs,rms,aic,bic,delta_aic,points,"
+                           "evaluations,failed_evaluations",
+                           0),
+            0u);
+  EXPECT_EQ(lines[3], "\"a<b&\"\"c\"\"\",1,sk,converged,0.025,0.004,C,1.5,0.3,,,4,0.02,-60,-58.5,"
+                      "0,9,42,3,");
+  // The message has a comma: quoted.
+  EXPECT_EQ(lines[4], "\"a<b&\"\"c\"\"\",2,nh,no_steady_state,,,,,,,,,,,,,0,5,5,"
+                      "\"no steady shape at eps 0.05, keeps lengthening\"");
+}
+
+std::string ReadString(const H5::H5Object& obj, const std::string& name) {
+  H5::Attribute a = obj.openAttribute(name);
+  EXPECT_EQ(a.getStrType().getCset(), H5T_CSET_UTF8) << name;  // h5py reads str, not bytes
+  EXPECT_TRUE(a.getStrType().isVariableStr()) << name;
+  std::string v;
+  a.read(a.getStrType(), v);
+  return v;
+}
+
+double ReadDouble(const H5::H5Object& obj, const std::string& name) {
+  double v = kNaN;
+  obj.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+
+// Reads a 2-d dataset; dims returned through rows/cols.
+std::vector<double> ReadMatrix(const H5::DataSet& d, hsize_t* rows, hsize_t* cols) {
+  hsize_t dims[2] = {0, 0};
+  EXPECT_EQ(d.getSpace().getSimpleExtentNdims(), 2);
+  d.getSpace().getSimpleExtentDims(dims);
+  *rows = dims[0];
+  *cols = dims[1];
+  std::vector<double> v(dims[0] * dims[1]);
+  if (!v.empty()) d.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+// The HDF5 file reads back with the documented layout: UTF-8 string attributes at the root and
+// the capsule (its id with '<' and quotes intact), measured and model profiles as n x 2 (x, r)
+// rows, the law attributes with NaN kept as NaN, the covariance k x k, and no model for the law
+// without a steady state.
+TEST(FitIo, Hdf5ReadsBack) {
+  const std::string dir = TempDir();
+  std::string error;
+  const FittedCapsule c = Sample();
+  ASSERT_TRUE(WriteFitResultsHdf5(dir, {c}, FitOptions{}, &error)) << error;
+  H5::H5File f(dir + "/results.h5", H5F_ACC_RDONLY);
+  EXPECT_EQ(ReadString(f, "units"), kUnitsNote);
+  EXPECT_EQ(ReadString(f, "tool_version"), std::string("capfit ") + ToolVersion());
+  H5::Group g = f.openGroup("capsules/a<b&\"c\"");
+  EXPECT_EQ(ReadString(g, "id"), "a<b&\"c\"");
+  EXPECT_EQ(ReadString(g, "status"), "converged");
+  EXPECT_DOUBLE_EQ(ReadDouble(g, "size"), 0.8);
+  hsize_t rows, cols;
+  H5::DataSet md = g.openDataSet("measured/p1.csv");
+  EXPECT_EQ(ReadString(md, "units"), "R");
+  std::vector<double> m = ReadMatrix(md, &rows, &cols);
+  ASSERT_EQ(rows, 9u);
+  ASSERT_EQ(cols, 2u);
+  EXPECT_DOUBLE_EQ(m[2 * 4 + 0], c.measured.profiles[0].points(0, 4));  // row 4: x, r
+  EXPECT_DOUBLE_EQ(m[2 * 4 + 1], c.measured.profiles[0].points(1, 4));
+  H5::Group sk = g.openGroup("laws/sk");
+  EXPECT_DOUBLE_EQ(ReadDouble(sk, "alpha"), 0.025);
+  EXPECT_DOUBLE_EQ(ReadDouble(sk, "aic"), -60.0);
+  EXPECT_TRUE(std::isnan(ReadDouble(sk, "G_s")));
+  EXPECT_EQ(ReadString(sk, "status"), "converged");
+  std::vector<double> cov = ReadMatrix(sk.openDataSet("covariance"), &rows, &cols);
+  ASSERT_EQ(rows, 2u);
+  ASSERT_EQ(cols, 2u);
+  EXPECT_DOUBLE_EQ(cov[3], 0.09);
+  std::vector<double> model = ReadMatrix(sk.openDataSet("model/p1.csv"), &rows, &cols);
+  ASSERT_EQ(rows, 13u);
+  EXPECT_DOUBLE_EQ(model[2 * 12], c.fit.laws[0].profiles[0].model.nodes(0, 12));
+  H5::Group nh = g.openGroup("laws/nh");
+  EXPECT_EQ(ReadString(nh, "status"), "no_steady_state");
+  EXPECT_EQ(ReadString(nh, "message"), c.fit.laws[1].message);
+  EXPECT_TRUE(std::isnan(ReadDouble(nh, "alpha")));
+  EXPECT_EQ(nh.openGroup("model").getNumObjs(), 0u);
+  f.close();
+  std::remove((dir + "/results.h5").c_str());
+  rmdir(dir.c_str());
+}
+
+// Write errors name the file, and an HDF5 failure is returned, not thrown.
+TEST(FitIo, WriteErrorsNameThePath) {
+  std::string error;
+  EXPECT_FALSE(WriteFitResultsHdf5("/nonexistent-capfit-dir", {Sample()}, FitOptions{}, &error));
+  EXPECT_NE(error.find("/nonexistent-capfit-dir/results.h5"), std::string::npos) << error;
+  EXPECT_FALSE(WriteFitResultsJson("/nonexistent-capfit-dir", {Sample()}, FitOptions{}, &error));
+  EXPECT_NE(error.find("/nonexistent-capfit-dir/results.json"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace capfit
