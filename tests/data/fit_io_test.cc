@@ -11,6 +11,7 @@
 #include <regex>
 #include <sstream>
 
+#include "data/fit_report.h"
 #include "data/units.h"
 #include "data/version.h"
 
@@ -247,6 +248,65 @@ TEST(FitIo, WriteErrorsNameThePath) {
   EXPECT_NE(error.find("/nonexistent-capfit-dir/results.h5"), std::string::npos) << error;
   EXPECT_FALSE(WriteFitResultsJson("/nonexistent-capfit-dir", {Sample()}, FitOptions{}, &error));
   EXPECT_NE(error.find("/nonexistent-capfit-dir/results.json"), std::string::npos) << error;
+  EXPECT_FALSE(WriteFitReport("/nonexistent-capfit-dir", {Sample()}, FitOptions{}, &error));
+  EXPECT_NE(error.find("/nonexistent-capfit-dir/report.html"), std::string::npos) << error;
+}
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+    ++n;
+  return n;
+}
+
+// The report is self-contained (no script, no external reference), has the two figures of the one
+// profile (shape and residuals), escapes the capsule id, marks the law without a steady state
+// with its message, and shows alpha in %.
+TEST(FitReport, SelfContainedEscapedWithOneSvgPerFigure) {
+  const std::string html = FitReportHtml({Sample()}, FitOptions{});
+  EXPECT_EQ(Count(html, "<script"), 0);
+  EXPECT_EQ(Count(html, "href="), 0);
+  EXPECT_EQ(Count(html, "src="), 0);
+  EXPECT_EQ(Count(html, "<svg"), 2);
+  EXPECT_EQ(Count(html, "<figure>"), 2);
+  EXPECT_EQ(Count(html, "a<b"), 0);
+  EXPECT_NE(html.find("Capsule a&lt;b&amp;&quot;c&quot;"), std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"nss\">"), std::string::npos);
+  EXPECT_NE(html.find("<b>no steady state</b> at the measured flow strengths: no steady shape"),
+            std::string::npos);
+  EXPECT_NE(html.find("2.5 &plusmn; 0.4 %"), std::string::npos);
+  EXPECT_NE(html.find(kUnitsNote), std::string::npos);
+  EXPECT_EQ(Count(html, "class=\"measured\""), 2 * 9 + 1);  // both halves, plus the legend's
+}
+
+// The best model's path is the full outline of the model nodes shifted by the profile's offset
+// (upper half y = -r front to rear, then the mirror image), to 4 significant digits: the figure
+// shows the fitted model where the fit put it.
+TEST(FitReport, ModelPathIsTheShiftedModel) {
+  const FittedCapsule c = Sample();
+  const std::string html = FitReportHtml({c}, FitOptions{});
+  const std::smatch path = [&] {
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(html, m, std::regex("<path d=\"M([^\"]*)Z\" class=\"best\"")));
+    return m;
+  }();
+  ASSERT_EQ(path.size(), 2u);
+  std::string d = path[1];
+  for (char& ch : d)
+    if (ch == 'L' || ch == ',') ch = ' ';
+  std::istringstream in(d);
+  std::vector<double> v;
+  for (double x; in >> x;) v.push_back(x);
+  const ProfileFit& p = c.fit.laws[0].profiles[0];
+  const Eigen::Matrix2Xd& nodes = p.model.nodes;
+  const int n = static_cast<int>(nodes.cols());
+  ASSERT_EQ(v.size(), 2u * (2 * n - 2));
+  for (int k = 0; k < 2 * n - 2; ++k) {
+    const int i = k < n ? k : 2 * n - 2 - k;
+    const double sign = k < n ? -1.0 : 1.0;
+    EXPECT_NEAR(v[2 * k], nodes(0, i) + p.offset, 1e-3) << k;
+    EXPECT_NEAR(v[2 * k + 1], sign * nodes(1, i), 1e-3) << k;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,281 @@
+#include "data/fit_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "data/atomic_file.h"
+#include "data/units.h"
+#include "data/version.h"
+
+namespace capfit {
+namespace {
+
+std::string Escape(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// 4 significant digits: enough for a figure, and a compact file. +0.0 turns -0 into 0.
+std::string Sig(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v + 0.0);
+  return buf;
+}
+
+// A table entry: a dash for a missing number.
+std::string Cell(double v) { return std::isfinite(v) ? Sig(v) : "&ndash;"; }
+std::string Cell(double v, double error) {
+  return std::isfinite(error) ? Cell(v) + " &plusmn; " + Sig(error) : Cell(v);
+}
+
+bool Steady(const ProfileFit& p) {
+  return p.model.status == SolveStatus::kSteady && p.model.nodes.cols() > 0;
+}
+
+// The full outline of a half-profile (front pole first), shifted by dx: the upper half (SVG's y
+// points down, so y = -r) from front to rear, then the mirror image back. Coordinates are in R.
+std::string OutlinePath(const Eigen::Matrix2Xd& xr, double dx) {
+  const Eigen::Index n = xr.cols();
+  std::string d;
+  int written = 0;
+  auto point = [&](Eigen::Index i, double sign) {
+    d += (written == 0 ? "M" : written == 1 ? "L" : " ") + Sig(xr(0, i) + dx) + "," +
+         Sig(sign * xr(1, i));
+    ++written;
+  };
+  for (Eigen::Index i = 0; i < n; ++i) point(i, -1.0);
+  for (Eigen::Index i = n - 2; i >= 1; --i) point(i, 1.0);  // the poles are not repeated
+  return d + "Z";
+}
+
+const char* const kPalette[] = {"#d95f02", "#1b9e77", "#7570b3", "#e7298a", "#66a61e"};
+constexpr double kPixelsPerR = 170.0;
+
+struct Curve {
+  const LawFit* law;
+  const ProfileFit* profile;
+};
+
+// Figure of profile i: tube walls, measured points (both halves), the best law's model (solid)
+// and the other laws' (dashed), in R with equal scales; legend at the right.
+std::string ShapeFigure(const MeasuredProfile& measured, const std::vector<Curve>& curves) {
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin;
+  for (Eigen::Index j = 0; j < measured.points.cols(); ++j) {
+    xmin = std::min(xmin, measured.points(0, j));
+    xmax = std::max(xmax, measured.points(0, j));
+  }
+  for (const Curve& c : curves)
+    for (Eigen::Index j = 0; j < c.profile->model.nodes.cols(); ++j) {
+      xmin = std::min(xmin, c.profile->model.nodes(0, j) + c.profile->offset);
+      xmax = std::max(xmax, c.profile->model.nodes(0, j) + c.profile->offset);
+    }
+  if (!(xmin <= xmax)) xmin = -1.0, xmax = 1.0;
+  xmin -= 0.2;
+  xmax += 0.2;
+  const double left = xmin - 0.3, top = -1.25, legend = 1.2;
+  const double width = xmax - left + legend, height = 2.8;
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << Sig(left) << " " << Sig(top)
+    << " " << Sig(width) << " " << Sig(height) << "\" width=\"" << std::lround(width * kPixelsPerR)
+    << "\" height=\"" << std::lround(height * kPixelsPerR)
+    << "\" font-size=\"0.075\" font-family=\"sans-serif\">\n";
+  // Walls, axis, ticks.
+  for (double r : {-1.0, 1.0})
+    s << "<line x1=\"" << Sig(xmin) << "\" y1=\"" << Sig(r) << "\" x2=\"" << Sig(xmax)
+      << "\" y2=\"" << Sig(r) << "\" class=\"wall\"/>\n";
+  s << "<line x1=\"" << Sig(xmin) << "\" y1=\"0\" x2=\"" << Sig(xmax)
+    << "\" y2=\"0\" class=\"axis\"/>\n";
+  for (double x = std::ceil(xmin * 2) / 2; x <= xmax; x += 0.5)
+    s << "<line x1=\"" << Sig(x) << "\" y1=\"1.1\" x2=\"" << Sig(x)
+      << "\" y2=\"1.14\" class=\"tick\"/><text x=\"" << Sig(x)
+      << "\" y=\"1.24\" text-anchor=\"middle\">" << Sig(x) << "</text>\n";
+  for (double r : {-1.0, 0.0, 1.0})
+    s << "<text x=\"" << Sig(xmin - 0.04) << "\" y=\"" << Sig(-r + 0.025)
+      << "\" text-anchor=\"end\">" << Sig(r) << "</text>\n";
+  s << "<text x=\"" << Sig((xmin + xmax) / 2) << "\" y=\"1.45\" text-anchor=\"middle\">x / R"
+    << "</text>\n<text x=\"" << Sig(left + 0.08) << "\" y=\"0\" text-anchor=\"middle\" "
+    << "transform=\"rotate(-90 " << Sig(left + 0.08) << " 0)\">r / R</text>\n";
+  // Models: the others first, so that the best is drawn on top.
+  for (std::size_t k = curves.size(); k-- > 0;) {
+    const Curve& c = curves[k];
+    s << "<path d=\"" << OutlinePath(c.profile->model.nodes, c.profile->offset) << "\" "
+      << (k == 0 ? std::string("class=\"best\"")
+                 : std::string("class=\"other\" stroke=\"") + kPalette[(k - 1) % 5] + "\"")
+      << " data-law=\"" << ToString(c.law->law) << "\"/>\n";
+  }
+  for (Eigen::Index j = 0; j < measured.points.cols(); ++j)
+    for (double sign : {-1.0, 1.0})
+      s << "<circle cx=\"" << Sig(measured.points(0, j)) << "\" cy=\""
+        << Sig(sign * measured.points(1, j)) << "\" r=\"0.012\" class=\"measured\"/>";
+  s << "\n";
+  // Legend: measured, then the laws in rank order.
+  const double lx = xmax + 0.15;
+  double ly = -0.95;
+  s << "<circle cx=\"" << Sig(lx + 0.1) << "\" cy=\"" << Sig(ly) << "\" r=\"0.02\" "
+    << "class=\"measured\"/><text x=\"" << Sig(lx + 0.25) << "\" y=\"" << Sig(ly + 0.025)
+    << "\">measured</text>\n";
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    ly += 0.15;
+    s << "<path d=\"M" << Sig(lx) << "," << Sig(ly) << "h0.2\" "
+      << (k == 0 ? std::string("class=\"best\"")
+                 : std::string("class=\"other\" stroke=\"") + kPalette[(k - 1) % 5] + "\"")
+      << "/><text x=\"" << Sig(lx + 0.25) << "\" y=\"" << Sig(ly + 0.025) << "\">"
+      << ToString(curves[k].law->law) << (k == 0 ? " (best)" : "") << "</text>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+// Residual distance of each measured point to the best model, against the point index.
+std::string ResidualFigure(const Eigen::VectorXd& d) {
+  const double w = 360, h = 120, l = 46, r = 8, t = 8, b = 30;
+  const double dmax = std::max(d.maxCoeff(), 1e-12), dmin = std::min(d.minCoeff(), 0.0);
+  const Eigen::Index n = d.size();
+  auto X = [&](Eigen::Index i) { return l + (w - l - r) * (n > 1 ? double(i) / (n - 1) : 0.5); };
+  auto Y = [&](double v) { return t + (h - t - b) * (dmax - v) / (dmax - dmin); };
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << w << " " << h
+    << "\" width=\"" << w << "\" height=\"" << h << "\" font-size=\"10\" "
+    << "font-family=\"sans-serif\">\n<path d=\"M" << l << "," << t << "V" << Sig(Y(dmin)) << "H"
+    << w - r << "\" class=\"frame\"/>\n<polyline class=\"residual\" points=\"";
+  for (Eigen::Index i = 0; i < n; ++i) s << (i ? " " : "") << Sig(X(i)) << "," << Sig(Y(d[i]));
+  s << "\"/>\n<text x=\"" << l - 4 << "\" y=\"" << t + 8 << "\" text-anchor=\"end\">"
+    << Sig(dmax) << "</text><text x=\"" << l - 4 << "\" y=\"" << Sig(Y(dmin))
+    << "\" text-anchor=\"end\">" << Sig(dmin) << "</text>\n<text x=\"" << l - 34 << "\" y=\""
+    << Sig((t + h - b) / 2) << "\" transform=\"rotate(-90 " << l - 34 << " "
+    << Sig((t + h - b) / 2) << ")\" text-anchor=\"middle\">d / R</text>\n<text x=\""
+    << Sig((l + w - r) / 2) << "\" y=\"" << h - 6 << "\" text-anchor=\"middle\">measured point "
+    << "(front pole 0 to rear pole " << n - 1 << ")</text>\n</svg>\n";
+  return s.str();
+}
+
+std::string StatusCell(const LawFit& l) {
+  if (l.status == FitStatus::kNoSteadyState)
+    return "<b>no steady state</b> at the measured flow strengths: " + Escape(l.message);
+  return Escape(ToString(l.status)) + (l.message.empty() ? "" : ": " + Escape(l.message));
+}
+
+void ComparisonTable(std::ostringstream& s, const CapsuleFit& fit) {
+  s << "<table>\n<tr><th>rank</th><th>law</th><th>status</th><th>rms / R</th><th>AIC</th>"
+    << "<th>&Delta;AIC</th><th>BIC</th><th>evaluations</th><th>failed</th></tr>\n";
+  for (std::size_t k = 0; k < fit.laws.size(); ++k) {
+    const LawFit& l = fit.laws[k];
+    const char* row = l.status == FitStatus::kConverged       ? "ok"
+                      : l.status == FitStatus::kNoSteadyState ? "nss"
+                                                               : "failed";
+    s << "<tr class=\"" << row << "\"><td>" << k + 1 << "</td><td>" << ToString(l.law)
+      << "</td><td>" << StatusCell(l) << "</td><td>" << Cell(l.rms) << "</td><td>"
+      << Cell(l.aic) << "</td><td>" << Cell(DeltaAic(fit, l)) << "</td><td>" << Cell(l.bic)
+      << "</td><td>" << l.evaluations << "</td><td>" << l.failed_evaluations << "</td></tr>\n";
+  }
+  s << "</table>\n";
+}
+
+void ParameterTable(std::ostringstream& s, const LawFit& l) {
+  s << "<h3>Parameters of the best law, " << ToString(l.law)
+    << " (1-&sigma; errors)</h3>\n<table>\n<tr><th>&alpha; (pre-inflation)</th><td>"
+    << Cell(100 * l.alpha, 100 * l.alpha_error) << " %</td></tr>\n";
+  if (*LawParameterName(l.law))
+    s << "<tr><th>" << LawParameterName(l.law) << "</th><td>"
+      << Cell(l.law_parameter, l.law_parameter_error) << "</td></tr>\n";
+  s << "<tr><th>K<sub>s</sub>/G<sub>s</sub></th><td>" << Cell(l.Ks_over_Gs) << "</td></tr>\n";
+  if (std::isfinite(l.shear_modulus))
+    s << "<tr><th>G<sub>s</sub></th><td>" << Cell(l.shear_modulus, l.shear_modulus_error)
+      << " N/m</td></tr>\n";
+  for (const ProfileFit& p : l.profiles)
+    s << "<tr><th>&epsilon; (" << Escape(p.name) << ")</th><td>" << Cell(p.eps, p.eps_error)
+      << "</td></tr>\n";
+  s << "<tr><th>rms</th><td>" << Cell(l.rms) << " R over " << l.points << " points, "
+    << l.free_parameters << " free parameters</td></tr>\n</table>\n";
+}
+
+void CapsuleSection(std::ostringstream& s, const FittedCapsule& c) {
+  const CapsuleFit& fit = c.fit;
+  s << "<section>\n<h2>Capsule " << Escape(fit.id) << "</h2>\n<p>";
+  if (!c.measured.source.empty()) s << Escape(c.measured.source) << "<br>";
+  s << "a/R = " << Cell(fit.size, fit.size_spread) << ", digitisation error " << Cell(c.measured.sigma)
+    << " R; status " << Escape(ToString(fit.status))
+    << (fit.message.empty() ? "" : ": " + Escape(fit.message)) << "</p>\n";
+  ComparisonTable(s, fit);
+  const LawFit* best = BestLaw(fit);
+  if (!best) {
+    s << "<p>No law converged.</p>\n";
+  } else {
+    ParameterTable(s, *best);
+  }
+  for (std::size_t i = 0; i < c.measured.profiles.size(); ++i) {
+    const MeasuredProfile& m = c.measured.profiles[i];
+    std::vector<Curve> curves;  // the best first
+    if (best && i < best->profiles.size() && Steady(best->profiles[i]))
+      curves.push_back({best, &best->profiles[i]});
+    for (const LawFit& l : fit.laws)
+      if (&l != best && l.status == FitStatus::kConverged && i < l.profiles.size() &&
+          Steady(l.profiles[i]))
+        curves.push_back({&l, &l.profiles[i]});
+    const ProfileFit* bp = best && i < best->profiles.size() ? &best->profiles[i] : nullptr;
+    s << "<figure>\n" << ShapeFigure(m, curves) << "<figcaption>" << Escape(m.name);
+    if (bp)
+      s << ": &epsilon; = " << Cell(bp->eps, bp->eps_error) << ", rms " << Cell(bp->rms)
+        << " R, model shifted by " << Cell(bp->offset) << " R along x";
+    else if (std::isfinite(m.eps))
+      s << ": &epsilon; = " << Cell(m.eps);
+    s << "</figcaption>\n</figure>\n";
+    if (bp && bp->distances.size() > 0 && bp->distances.size() == m.points.cols())
+      s << "<figure>\n" << ResidualFigure(bp->distances) << "<figcaption>" << Escape(m.name)
+        << ": distance of each measured point to the " << ToString(best->law)
+        << " model</figcaption>\n</figure>\n";
+  }
+  s << "</section>\n";
+}
+
+}  // namespace
+
+std::string FitReportHtml(const std::vector<FittedCapsule>& capsules, const FitOptions& options) {
+  std::ostringstream s;
+  s << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
+    << kToolName << " fit report</title>\n<style>\n"
+    << "body{font-family:sans-serif;max-width:70em;margin:1em auto;padding:0 1em}\n"
+    << "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;"
+    << "padding:0.2em 0.5em;text-align:left}\n"
+    << "tr.nss{background:#fde0dc}tr.failed{background:#eee;color:#666}\n"
+    << "figure{display:inline-block;margin:0.5em}\n"
+    // The shape figures are drawn in R (170 px per R): their stroke widths are in R too.
+    << ".wall{stroke:#333;stroke-width:0.012}.tick{stroke:#999;stroke-width:0.006}\n"
+    << ".axis{stroke:#999;stroke-width:0.005;stroke-dasharray:0.02 0.03}\n"
+    << ".best{fill:none;stroke:#000;stroke-width:0.01}\n"
+    << ".other{fill:none;stroke-width:0.008;stroke-dasharray:0.05 0.03;opacity:0.8}\n"
+    << ".measured{fill:none;stroke:#c00;stroke-width:0.006}\n"
+    << ".frame{fill:none;stroke:#333}.residual{fill:none;stroke:#c00}\n"
+    << "</style>\n</head>\n<body>\n<h1>" << kToolName << " fit report</h1>\n<p>" << kToolName
+    << " " << ToolVersion() << ". Units: " << Escape(kFitUnitsNote) << "; "
+    << Escape(kUnitsNote) << ".</p>\n<p>Options: laws";
+  for (FitLaw l : options.laws) s << " " << ToString(l);
+  s << "; backend " << ToString(options.backend) << "; metric " << ToString(options.metric)
+    << "; preset " << Escape(options.preset) << "; eps "
+    << (options.free_eps ? "fitted per profile" : "as the manifest gives it") << ".</p>\n";
+  for (const FittedCapsule& c : capsules) CapsuleSection(s, c);
+  s << "</body>\n</html>\n";
+  return s.str();
+}
+
+bool WriteFitReport(const std::string& directory, const std::vector<FittedCapsule>& capsules,
+                    const FitOptions& options, std::string* error) {
+  return WriteFileAtomically(FitOutputPath(directory, kReportName),
+                             FitReportHtml(capsules, options), error);
+}
+
+}  // namespace capfit

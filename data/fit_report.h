@@ -1,0 +1,30 @@
+// The fit's report for people (report.html): one self-contained HTML file (inline CSS and SVG, no
+// JavaScript, no external assets) with the units and options, and per capsule the law comparison
+// (rank, status, rms, AIC, delta AIC, BIC, evaluations; laws without a steady state at the
+// measured flow strengths marked with their message), the best law's parameters with their
+// 1-sigma errors, and per profile two figures in the manner of the reference paper's figures
+// 13-18: the full outline (half-profiles mirrored) of the measured points and the models in the
+// tube (walls at r = +-1, equal aspect ratio, lengths in R; best law solid, the others dashed),
+// and the residual distance of each measured point to the best model. Every text from the data
+// (ids, file names, messages) is HTML-escaped; SVG coordinates have 4 significant digits.
+#ifndef CAPFIT_DATA_FIT_REPORT_H_
+#define CAPFIT_DATA_FIT_REPORT_H_
+
+#include <string>
+#include <vector>
+
+#include "data/fit_io.h"
+
+namespace capfit {
+
+inline constexpr const char* kReportName = "report.html";
+
+std::string FitReportHtml(const std::vector<FittedCapsule>& capsules, const FitOptions& options);
+
+// Writes directory/report.html atomically; false with an error naming the path on failure.
+bool WriteFitReport(const std::string& directory, const std::vector<FittedCapsule>& capsules,
+                    const FitOptions& options, std::string* error);
+
+}  // namespace capfit
+
+#endif  // CAPFIT_DATA_FIT_REPORT_H_
