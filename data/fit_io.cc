@@ -143,21 +143,20 @@ void LawGroup(H5::Group& laws, const CapsuleFit& fit, std::size_t rank) {
   StringAttribute(g, "failure_summary", l.failure_summary);
   StringAttribute(g, "law_parameter_name", LawParameterName(l.law));
   StringAttribute(g, "parameter_names", Join(l.parameter_names));
-  const std::pair<const char*, double> numbers[] = {
-      {"alpha", l.alpha},
-      {"alpha_error", l.alpha_error},
-      {"law_parameter", l.law_parameter},
-      {"law_parameter_error", l.law_parameter_error},
-      {"G_s", l.shear_modulus},
-      {"G_s_error", l.shear_modulus_error},
-      {"Ks_over_Gs", l.Ks_over_Gs},
-      {"cost", l.cost},
-      {"rss", l.rss},
-      {"rms", l.rms},
-      {"aic", l.aic},
-      {"bic", l.bic},
-      {"delta_aic", DeltaAic(fit, l)},
-      {"wall_seconds", l.wall_seconds}};
+  const std::pair<const char*, double> numbers[] = {{"alpha", l.alpha},
+                                                    {"alpha_error", l.alpha_error},
+                                                    {"law_parameter", l.law_parameter},
+                                                    {"law_parameter_error", l.law_parameter_error},
+                                                    {"G_s", l.shear_modulus},
+                                                    {"G_s_error", l.shear_modulus_error},
+                                                    {"Ks_over_Gs", l.Ks_over_Gs},
+                                                    {"cost", l.cost},
+                                                    {"rss", l.rss},
+                                                    {"rms", l.rms},
+                                                    {"aic", l.aic},
+                                                    {"bic", l.bic},
+                                                    {"delta_aic", DeltaAic(fit, l)},
+                                                    {"wall_seconds", l.wall_seconds}};
   for (const auto& [name, v] : numbers) DoubleAttribute(g, name, v);
   const std::pair<const char*, int> counts[] = {{"points", l.points},
                                                 {"free_parameters", l.free_parameters},
@@ -276,8 +275,7 @@ std::string FitResultsCsv(const std::vector<FittedCapsule>& capsules) {
       for (double v : {l.alpha, l.alpha_error}) out << "," << CsvNumber(v);
       out << "," << LawParameterName(l.law);
       for (double v : {l.law_parameter, l.law_parameter_error, l.shear_modulus,
-                       l.shear_modulus_error, l.Ks_over_Gs, l.rms, l.aic, l.bic,
-                       DeltaAic(fit, l)})
+                       l.shear_modulus_error, l.Ks_over_Gs, l.rms, l.aic, l.bic, DeltaAic(fit, l)})
         out << "," << CsvNumber(v);
       out << "," << l.points << "," << l.evaluations << "," << l.failed_evaluations << ","
           << CsvField(l.message) << "\n";
@@ -300,19 +298,22 @@ bool WriteFitResultsCsv(const std::string& directory, const std::vector<FittedCa
 
 bool WriteFitResultsHdf5(const std::string& directory, const std::vector<FittedCapsule>& capsules,
                          const FitOptions& options, std::string* error) {
-  return WriteHdf5Atomically(FitOutputPath(directory, kResultsHdf5Name), [&](H5::H5File& f) {
-    StringAttribute(f, "units", kUnitsNote);
-    StringAttribute(f, "fit_units", kFitUnitsNote);
-    StringAttribute(f, "tool_version", std::string(kToolName) + " " + ToolVersion());
-    std::vector<std::string> laws;
-    for (FitLaw l : options.laws) laws.push_back(ToString(l));
-    StringAttribute(f, "laws", Join(laws));
-    StringAttribute(f, "backend", ToString(options.backend));
-    StringAttribute(f, "metric", ToString(options.metric));
-    StringAttribute(f, "preset", options.preset);
-    H5::Group g = f.createGroup("capsules");
-    for (const FittedCapsule& c : capsules) CapsuleGroup(g, c);
-  }, error);
+  return WriteHdf5Atomically(
+      FitOutputPath(directory, kResultsHdf5Name),
+      [&](H5::H5File& f) {
+        StringAttribute(f, "units", kUnitsNote);
+        StringAttribute(f, "fit_units", kFitUnitsNote);
+        StringAttribute(f, "tool_version", std::string(kToolName) + " " + ToolVersion());
+        std::vector<std::string> laws;
+        for (FitLaw l : options.laws) laws.push_back(ToString(l));
+        StringAttribute(f, "laws", Join(laws));
+        StringAttribute(f, "backend", ToString(options.backend));
+        StringAttribute(f, "metric", ToString(options.metric));
+        StringAttribute(f, "preset", options.preset);
+        H5::Group g = f.createGroup("capsules");
+        for (const FittedCapsule& c : capsules) CapsuleGroup(g, c);
+      },
+      error);
 }
 
 }  // namespace capfit

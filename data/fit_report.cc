@@ -53,8 +53,10 @@ std::string OutlinePath(const Eigen::Matrix2Xd& xr, double dx) {
   std::string d;
   int written = 0;
   auto point = [&](Eigen::Index i, double sign) {
-    d += (written == 0 ? "M" : written == 1 ? "L" : " ") + Sig(xr(0, i) + dx) + "," +
-         Sig(sign * xr(1, i));
+    d += (written == 0   ? "M"
+          : written == 1 ? "L"
+                         : " ") +
+         Sig(xr(0, i) + dx) + "," + Sig(sign * xr(1, i));
     ++written;
   };
   for (Eigen::Index i = 0; i < n; ++i) point(i, -1.0);
@@ -89,14 +91,14 @@ std::string ShapeFigure(const MeasuredProfile& measured, const std::vector<Curve
   const double left = xmin - 0.3, top = -1.25, legend = 1.2;
   const double width = xmax - left + legend, height = 2.8;
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << Sig(left) << " " << Sig(top)
-    << " " << Sig(width) << " " << Sig(height) << "\" width=\"" << std::lround(width * kPixelsPerR)
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"" << Sig(left) << " " << Sig(top) << " "
+    << Sig(width) << " " << Sig(height) << "\" width=\"" << std::lround(width * kPixelsPerR)
     << "\" height=\"" << std::lround(height * kPixelsPerR)
     << "\" font-size=\"0.075\" font-family=\"sans-serif\">\n";
   // Walls, axis, ticks.
   for (double r : {-1.0, 1.0})
-    s << "<line x1=\"" << Sig(xmin) << "\" y1=\"" << Sig(r) << "\" x2=\"" << Sig(xmax)
-      << "\" y2=\"" << Sig(r) << "\" class=\"wall\"/>\n";
+    s << "<line x1=\"" << Sig(xmin) << "\" y1=\"" << Sig(r) << "\" x2=\"" << Sig(xmax) << "\" y2=\""
+      << Sig(r) << "\" class=\"wall\"/>\n";
   s << "<line x1=\"" << Sig(xmin) << "\" y1=\"0\" x2=\"" << Sig(xmax)
     << "\" y2=\"0\" class=\"axis\"/>\n";
   for (double x = std::ceil(xmin * 2) / 2; x <= xmax; x += 0.5)
@@ -148,17 +150,17 @@ std::string ResidualFigure(const Eigen::VectorXd& d) {
   auto X = [&](Eigen::Index i) { return l + (w - l - r) * (n > 1 ? double(i) / (n - 1) : 0.5); };
   auto Y = [&](double v) { return t + (h - t - b) * (dmax - v) / (dmax - dmin); };
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << w << " " << h
-    << "\" width=\"" << w << "\" height=\"" << h << "\" font-size=\"10\" "
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << w << " " << h << "\" width=\""
+    << w << "\" height=\"" << h << "\" font-size=\"10\" "
     << "font-family=\"sans-serif\">\n<path d=\"M" << l << "," << t << "V" << Sig(Y(dmin)) << "H"
     << w - r << "\" class=\"frame\"/>\n<polyline class=\"residual\" points=\"";
   for (Eigen::Index i = 0; i < n; ++i) s << (i ? " " : "") << Sig(X(i)) << "," << Sig(Y(d[i]));
-  s << "\"/>\n<text x=\"" << l - 4 << "\" y=\"" << t + 8 << "\" text-anchor=\"end\">"
-    << Sig(dmax) << "</text><text x=\"" << l - 4 << "\" y=\"" << Sig(Y(dmin))
-    << "\" text-anchor=\"end\">" << Sig(dmin) << "</text>\n<text x=\"" << l - 34 << "\" y=\""
-    << Sig((t + h - b) / 2) << "\" transform=\"rotate(-90 " << l - 34 << " "
-    << Sig((t + h - b) / 2) << ")\" text-anchor=\"middle\">d / R</text>\n<text x=\""
-    << Sig((l + w - r) / 2) << "\" y=\"" << h - 6 << "\" text-anchor=\"middle\">measured point "
+  s << "\"/>\n<text x=\"" << l - 4 << "\" y=\"" << t + 8 << "\" text-anchor=\"end\">" << Sig(dmax)
+    << "</text><text x=\"" << l - 4 << "\" y=\"" << Sig(Y(dmin)) << "\" text-anchor=\"end\">"
+    << Sig(dmin) << "</text>\n<text x=\"" << l - 34 << "\" y=\"" << Sig((t + h - b) / 2)
+    << "\" transform=\"rotate(-90 " << l - 34 << " " << Sig((t + h - b) / 2)
+    << ")\" text-anchor=\"middle\">d / R</text>\n<text x=\"" << Sig((l + w - r) / 2) << "\" y=\""
+    << h - 6 << "\" text-anchor=\"middle\">measured point "
     << "(front pole 0 to rear pole " << n - 1 << ")</text>\n</svg>\n";
   return s.str();
 }
@@ -176,11 +178,11 @@ void ComparisonTable(std::ostringstream& s, const CapsuleFit& fit) {
     const LawFit& l = fit.laws[k];
     const char* row = l.status == FitStatus::kConverged       ? "ok"
                       : l.status == FitStatus::kNoSteadyState ? "nss"
-                                                               : "failed";
+                                                              : "failed";
     s << "<tr class=\"" << row << "\"><td>" << k + 1 << "</td><td>" << ToString(l.law)
-      << "</td><td>" << StatusCell(l) << "</td><td>" << Cell(l.rms) << "</td><td>"
-      << Cell(l.aic) << "</td><td>" << Cell(DeltaAic(fit, l)) << "</td><td>" << Cell(l.bic)
-      << "</td><td>" << l.evaluations << "</td><td>" << l.failed_evaluations << "</td></tr>\n";
+      << "</td><td>" << StatusCell(l) << "</td><td>" << Cell(l.rms) << "</td><td>" << Cell(l.aic)
+      << "</td><td>" << Cell(DeltaAic(fit, l)) << "</td><td>" << Cell(l.bic) << "</td><td>"
+      << l.evaluations << "</td><td>" << l.failed_evaluations << "</td></tr>\n";
   }
   s << "</table>\n";
 }
@@ -207,8 +209,8 @@ void CapsuleSection(std::ostringstream& s, const FittedCapsule& c) {
   const CapsuleFit& fit = c.fit;
   s << "<section>\n<h2>Capsule " << Escape(fit.id) << "</h2>\n<p>";
   if (!c.measured.source.empty()) s << Escape(c.measured.source) << "<br>";
-  s << "a/R = " << Cell(fit.size, fit.size_spread) << ", digitisation error " << Cell(c.measured.sigma)
-    << " R; status " << Escape(ToString(fit.status))
+  s << "a/R = " << Cell(fit.size, fit.size_spread) << ", digitisation error "
+    << Cell(c.measured.sigma) << " R; status " << Escape(ToString(fit.status))
     << (fit.message.empty() ? "" : ": " + Escape(fit.message)) << "</p>\n";
   ComparisonTable(s, fit);
   const LawFit* best = BestLaw(fit);
@@ -235,7 +237,8 @@ void CapsuleSection(std::ostringstream& s, const FittedCapsule& c) {
       s << ": &epsilon; = " << Cell(m.eps);
     s << "</figcaption>\n</figure>\n";
     if (bp && bp->distances.size() > 0 && bp->distances.size() == m.points.cols())
-      s << "<figure>\n" << ResidualFigure(bp->distances) << "<figcaption>" << Escape(m.name)
+      s << "<figure>\n"
+        << ResidualFigure(bp->distances) << "<figcaption>" << Escape(m.name)
         << ": distance of each measured point to the " << ToString(best->law)
         << " model</figcaption>\n</figure>\n";
   }
@@ -246,8 +249,8 @@ void CapsuleSection(std::ostringstream& s, const FittedCapsule& c) {
 
 std::string FitReportHtml(const std::vector<FittedCapsule>& capsules, const FitOptions& options) {
   std::ostringstream s;
-  s << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
-    << kToolName << " fit report</title>\n<style>\n"
+  s << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << kToolName
+    << " fit report</title>\n<style>\n"
     << "body{font-family:sans-serif;max-width:70em;margin:1em auto;padding:0 1em}\n"
     << "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;"
     << "padding:0.2em 0.5em;text-align:left}\n"
@@ -260,9 +263,9 @@ std::string FitReportHtml(const std::vector<FittedCapsule>& capsules, const FitO
     << ".other{fill:none;stroke-width:0.008;stroke-dasharray:0.05 0.03;opacity:0.8}\n"
     << ".measured{fill:none;stroke:#c00;stroke-width:0.006}\n"
     << ".frame{fill:none;stroke:#333}.residual{fill:none;stroke:#c00}\n"
-    << "</style>\n</head>\n<body>\n<h1>" << kToolName << " fit report</h1>\n<p>" << kToolName
-    << " " << ToolVersion() << ". Units: " << Escape(kFitUnitsNote) << "; "
-    << Escape(kUnitsNote) << ".</p>\n<p>Options: laws";
+    << "</style>\n</head>\n<body>\n<h1>" << kToolName << " fit report</h1>\n<p>" << kToolName << " "
+    << ToolVersion() << ". Units: " << Escape(kFitUnitsNote) << "; " << Escape(kUnitsNote)
+    << ".</p>\n<p>Options: laws";
   for (FitLaw l : options.laws) s << " " << ToString(l);
   s << "; backend " << ToString(options.backend) << "; metric " << ToString(options.metric)
     << "; preset " << Escape(options.preset) << "; eps "

@@ -23,7 +23,7 @@ void StringDataset(H5::Group& g, const std::string& name, const std::vector<std:
 // prod(dims) doubles in row-major order; `columns` (comma-separated), when not empty, becomes the
 // dataset's attribute of that name.
 H5::DataSet MatrixDataset(H5::Group& g, const std::string& name, const double* data,
-                   const std::vector<hsize_t>& dims, const std::string& columns);
+                          const std::vector<hsize_t>& dims, const std::string& columns);
 
 // Creates path's temporary twin, lets fill() write into it, then flushes and renames it over
 // path. H5::Exception from fill() or HDF5 is caught: returns false with *error naming path, and

@@ -161,11 +161,13 @@ TEST(FitIo, CsvHasHeaderOneRowPerLawAndQuoting) {
                            "evaluations,failed_evaluations",
                            0),
             0u);
-  EXPECT_EQ(lines[3], "\"a<b&\"\"c\"\"\",1,sk,converged,0.025,0.004,C,1.5,0.3,,,4,0.02,-60,-58.5,"
-                      "0,9,42,3,");
+  EXPECT_EQ(lines[3],
+            "\"a<b&\"\"c\"\"\",1,sk,converged,0.025,0.004,C,1.5,0.3,,,4,0.02,-60,-58.5,"
+            "0,9,42,3,");
   // The message has a comma: quoted.
-  EXPECT_EQ(lines[4], "\"a<b&\"\"c\"\"\",2,nh,no_steady_state,,,,,,,,,,,,,0,5,5,"
-                      "\"no steady shape at eps 0.05, keeps lengthening\"");
+  EXPECT_EQ(lines[4],
+            "\"a<b&\"\"c\"\"\",2,nh,no_steady_state,,,,,,,,,,,,,0,5,5,"
+            "\"no steady shape at eps 0.05, keeps lengthening\"");
 }
 
 std::string ReadString(const H5::H5Object& obj, const std::string& name) {
@@ -254,8 +256,7 @@ TEST(FitIo, WriteErrorsNameThePath) {
 
 int Count(const std::string& text, const std::string& what) {
   int n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
-    ++n;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
   return n;
 }
 
