@@ -833,6 +833,15 @@ CapsuleSolver::CapsuleSolver(const CapsuleSolverOptions& options)
     : options_(options), impl_(std::make_unique<Impl>(options)) {}
 CapsuleSolver::~CapsuleSolver() = default;
 
+Eigen::Matrix2Xd CapsuleSolver::ProfileCurve(const CapsuleSolution& s, int points) {
+  const int n = static_cast<int>(s.nodes.cols()) - 1;
+  const MembraneBoundary m(s.nodes, MeridianSpectral(n, s.map));
+  Eigen::Matrix2Xd curve(2, points);
+  for (int k = 0; k < points; ++k) curve.col(k) = m.At(M_PI * k / (points - 1)).x;
+  curve(1, 0) = curve(1, points - 1) = 0.0;
+  return curve;
+}
+
 CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p) {
   return Solve(p, CapsuleSolution{});
 }
@@ -857,16 +866,27 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     impl_->SetMap(MaterialMap{});
     out = impl_->Sphere(pr);
   } else {
-    const bool warm = start.status == SolveStatus::kSteady && start.nodes.cols() == n + 1 &&
-                      start.parameters.size == p.size && start.parameters.alpha == p.alpha &&
-                      start.parameters.bending == p.bending && SameLaw(start.parameters.law, p.law) &&
-                      start.eps > 0.0;
-    impl_->SetMap(warm ? start.map : MaterialMap{});
-    const Eigen::VectorXd Z =
-        warm ? impl_->Pack(start.nodes, start.U, 0.0)
-             : impl_->Pack(SphereNodes(p.size, impl_->sp), 2.0 * (1.0 - 0.5 * p.size * p.size), 0.0);
-    out = options_.method == SteadyMethod::kExplicit ? impl_->Explicit(pr, Z)
-                                                     : impl_->Continue(pr, Z, warm ? start.eps : 0.0);
+    const bool warm = options_.method == SteadyMethod::kNewton &&
+                      start.status == SolveStatus::kSteady && start.nodes.cols() == n + 1 &&
+                      start.parameters.law.index() == p.law.index() && start.eps > 0.0;
+    const bool same = warm && start.parameters.size == p.size &&
+                      start.parameters.alpha == p.alpha &&
+                      start.parameters.bending == p.bending && SameLaw(start.parameters.law, p.law);
+    if (warm) {
+      impl_->SetMap(start.map);
+      out = impl_->Continue(pr, impl_->Pack(start.nodes, start.U, 0.0), start.eps);
+    }
+    // A start with other parameters is only an initial shape: when it leads nowhere, the
+    // continuation from the sphere decides.
+    if (!warm || (!same && out.status != SolveStatus::kSteady)) {
+      impl_->SetMap(MaterialMap{});
+      impl_->geometric_iteration = -1000;
+      impl_->rejected_score = 0.0;
+      const Eigen::VectorXd Z =
+          impl_->Pack(SphereNodes(p.size, impl_->sp), 2.0 * (1.0 - 0.5 * p.size * p.size), 0.0);
+      out = options_.method == SteadyMethod::kExplicit ? impl_->Explicit(pr, Z)
+                                                       : impl_->Continue(pr, Z, 0.0);
+    }
   }
   out.parameters = p;
   out.iterations = impl_->iterations;

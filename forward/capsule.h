@@ -155,9 +155,15 @@ class CapsuleSolver {
 
   // From the inflated sphere, with continuation in eps.
   CapsuleSolution Solve(const CapsuleParameters& p);
-  // From a neighbouring steady solution with the same law, alpha, size and N (continuation in
-  // eps from start.eps; a start that does not match is ignored in favour of the sphere).
+  // From a neighbouring steady solution of the same kind of law and N: continuation in eps from
+  // start.eps, the start's shape the first guess. When alpha, size, bending or the law parameter
+  // differ too, and that continuation fails, the solve starts again from the sphere. A start of
+  // another law kind or N, or not steady, is ignored.
   CapsuleSolution Solve(const CapsuleParameters& p, const CapsuleSolution& start);
+
+  // The steady profile as a dense polyline: `points` points equally spaced in the spectral angle,
+  // on the Chebyshev series through the nodes (spectrally accurate between them), front first.
+  static Eigen::Matrix2Xd ProfileCurve(const CapsuleSolution& s, int points);
 
  private:
   struct Impl;

@@ -49,16 +49,6 @@ const FitParameter* LawParameterSpec(FitLaw law, const FitOptions& o) {
   return nullptr;
 }
 
-const char* LawParameterName(FitLaw law) {
-  switch (law) {
-    case FitLaw::kSkalak: return "C";
-    case FitLaw::kEvansSkalak: return "A";
-    case FitLaw::kMooneyRivlin: return "psi";
-    case FitLaw::kNeoHookean: return "";
-  }
-  return "";
-}
-
 MembraneLaw MakeLaw(FitLaw law, double parameter) {
   switch (law) {
     case FitLaw::kSkalak: return SkalakLaw{parameter};
@@ -374,6 +364,16 @@ bool ParseFitLaw(const std::string& name, FitLaw* law) {
       return true;
     }
   return false;
+}
+
+const char* LawParameterName(FitLaw law) {
+  switch (law) {
+    case FitLaw::kSkalak: return "C";
+    case FitLaw::kEvansSkalak: return "A";
+    case FitLaw::kMooneyRivlin: return "psi";
+    case FitLaw::kNeoHookean: return "";
+  }
+  return "";
 }
 
 const char* ToString(FitBackend backend) {

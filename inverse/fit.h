@@ -36,6 +36,7 @@ namespace capfit {
 enum class FitLaw { kSkalak, kMooneyRivlin, kNeoHookean, kEvansSkalak };
 const char* ToString(FitLaw law);                     // "sk", "mr", "nh", "es"
 bool ParseFitLaw(const std::string& name, FitLaw* law);
+const char* LawParameterName(FitLaw law);             // "C" (Sk), "A" (ES), "psi" (MR), "" (NH)
 enum class FitBackend { kCeres, kNlopt };
 const char* ToString(FitBackend backend);             // "ceres", "nlopt"
 enum class FitStatus { kConverged, kNoSteadyState, kNotConverged, kInvalidInput };
