@@ -14,7 +14,7 @@
 //   sweep     a grid over law parameter, alpha, a/R and eps, solved with continuation in eps;
 //             writes sweep.csv and sweep.h5 (descriptors, status, profiles, units) into --out.
 //   import    checks a capsule folder (capsule.toml and its profiles, docs/formats.md) and prints
-//             what it understood, in file units.
+//             what it understood, in file units, and the capsule's a/R from its profiles.
 //
 // Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
 // converge, 4 an output file could not be written (or an input file read), 5 no steady state
@@ -33,6 +33,7 @@
 
 #include "data/atomic_file.h"
 #include "data/manifest.h"
+#include "data/measured_capsule_io.h"
 #include "data/result_io.h"
 #include "data/sweep_io.h"
 #include "data/units.h"
@@ -274,7 +275,8 @@ int Sweep(const SweepArgs& a) {
   return kOk;
 }
 
-// capfit import: everything in file units, as read; errors name file, line and manifest key.
+// capfit import: everything in file units, as read, then a/R as the fit sees it; errors name file,
+// line and manifest key.
 int RunImport(const std::string& folder) {
   const capfit::CapsuleFolder f = capfit::LoadCapsuleFolder(folder);
   const capfit::CapsuleManifest& m = f.manifest;
@@ -334,6 +336,16 @@ int RunImport(const std::string& folder) {
                  f.errors.size() == 1 ? "" : "s", folder.c_str());
     return io ? kIoError : kInvalidData;
   }
+  // The folder is valid; now in tube units, as the fit will see it.
+  capfit::MeasuredCapsule capsule;
+  std::vector<capfit::ReadError> geometry;
+  if (!capfit::ToMeasuredCapsule(f, &capsule, &geometry)) {
+    for (const capfit::ReadError& e : geometry) std::cerr << g_command << ": " << e.ToString() << "\n";
+    return kInvalidData;
+  }
+  std::printf("a/R %.4f (%s), spread %.2g (std of the profiles' volume radii)\n", capsule.size,
+              std::isnan(m.a) ? "from the mean volume" : "from the manifest's a",
+              capsule.size_spread);
   std::printf("ok: %zu profiles, %ld contours, %ld points\n", m.profiles.size(), contours, points);
   return kOk;
 }
