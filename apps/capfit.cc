@@ -7,6 +7,7 @@
 //   capfit critical --law sk --C 1 --alpha 0.025 --size 0.8 --json
 //   capfit sweep --law sk --alpha 0,0.025 --size 0.8 --eps 0.01:0.05:0.01 --out sweep1
 //   capfit import tests/data/capsules/good
+//   capfit synth --law sk --alpha 0.03 --size 0.83 --eps 0.06,0.24 --sigma 0.005 --out caps1
 //
 // Description:
 //   solve     one forward solve; prints the result (one JSON object with --json).
@@ -15,6 +16,8 @@
 //             writes sweep.csv and sweep.h5 (descriptors, status, profiles, units) into --out.
 //   import    checks a capsule folder (capsule.toml and its profiles, docs/formats.md) and prints
 //             what it understood, in file units, and the capsule's a/R from its profiles.
+//   synth     solves a capsule at several eps and writes its profiles as a digitised capsule
+//             folder (profile files in pixels, capsule.toml, truth.json); data/synth.h.
 //
 // Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
 // converge, 4 an output file could not be written (or an input file read), 5 no steady state
@@ -36,6 +39,7 @@
 #include "data/measured_capsule_io.h"
 #include "data/result_io.h"
 #include "data/sweep_io.h"
+#include "data/synth.h"
 #include "data/units.h"
 #include "forward/capsule.h"
 #include "forward/critical.h"
@@ -350,6 +354,47 @@ int RunImport(const std::string& folder) {
   return kOk;
 }
 
+struct SynthArgs {
+  SolveArgs law;
+  std::string eps, outline = "full", format = "csv", flow = "eps";
+  double pixel_size = 0.0;  // in R; > 0 rounds to pixel centres
+  capfit::SynthOptions options;
+};
+
+// capfit synth: flags onto SynthOptions; the work is in data/synth.h.
+int RunSynth(SynthArgs& a) {
+  capfit::SynthOptions& o = a.options;
+  if (!ParseList(a.eps, &o.eps)) return Fail("--eps: expected 'a,b,c' or 'start:stop:step'", kUsage);
+  o.capsule.law = MakeLaw(a.law);
+  o.capsule.alpha = a.law.alpha;
+  o.capsule.size = a.law.size;
+  o.capsule.bending = a.law.bending;
+  o.preset = a.law.preset;
+  o.outline = a.outline == "half" ? capfit::Outline::kHalf : capfit::Outline::kFull;
+  capfit::ParseSynthFormat(a.format, &o.format);  // checked by CLI11
+  o.flow = a.flow == "Q" ? capfit::SynthFlow::kFlowRate : capfit::SynthFlow::kEps;
+  if (a.pixel_size > 0) {
+    o.pixels_per_R = 1.0 / a.pixel_size;
+    o.round_to_pixels = true;
+  }
+  std::string error;
+  if (!o.IsValid(&error)) return Fail(error, kUsage);
+  const capfit::SynthResult r = capfit::Synthesize(o);
+  for (const capfit::SynthProfile& p : r.profiles)
+    std::fprintf(stderr, "eps %g: %s (%.1f s)%s%s\n", p.eps, capfit::ToString(p.solution.status),
+                 p.solution.wall_seconds, p.file.empty() ? "" : " -> ", p.file.c_str());
+  switch (r.status) {
+    case capfit::SynthStatus::kOk:
+      std::printf("%s\n", r.message.c_str());
+      return kOk;
+    case capfit::SynthStatus::kInvalidOptions: return Fail(r.message, kUsage);
+    case capfit::SynthStatus::kNotConverged: return Fail(r.message, kNotConverged);
+    case capfit::SynthStatus::kNoSteadyState: return Fail(r.message, kNoSteadyState);
+    case capfit::SynthStatus::kIoError: return Fail(r.message, kIoError);
+  }
+  return kUsage;
+}
+
 void AddCapsuleOptions(CLI::App* cmd, SolveArgs& a, const std::vector<std::string>& laws) {
   cmd->add_option("--law", a.law, "Membrane law: sk (Skalak), mr (Mooney-Rivlin), nh, es, rigid")
       ->check(CLI::IsMember(laws));
@@ -403,6 +448,38 @@ int main(int argc, char** argv) {
       app.add_subcommand("import", "Check a capsule folder (capsule.toml and its profiles)");
   import_cmd->add_option("folder", import_folder, "Folder with capsule.toml")->required();
 
+  SynthArgs synth;
+  CLI::App* synth_cmd = app.add_subcommand(
+      "synth", "Synthetic capsule folder: model profiles as digitised files, manifest, truth.json");
+  synth_cmd->add_option("--law", synth.law.law, "Membrane law: sk, mr, nh, es")
+      ->check(CLI::IsMember({"sk", "mr", "nh", "es"}));
+  synth_cmd->add_option("--C", synth.law.C, "Skalak C (K_s/G_s = 1 + 2C)");
+  synth_cmd->add_option("--A", synth.law.A, "Evans-Skalak A (K_s/G_s = A)");
+  synth_cmd->add_option("--psi", synth.law.psi, "Mooney-Rivlin Psi in [0, 1]");
+  synth_cmd->add_option("--alpha", synth.law.alpha, "Pre-inflation alpha (0.03 is 3%)")->required();
+  synth_cmd->add_option("--size", synth.law.size, "a/R")->required();
+  synth_cmd->add_option("--eps", synth.eps, "Capillary numbers: list or start:stop:step (solved ascending)")
+      ->required();
+  synth_cmd->add_option("--bending", synth.law.bending, "Bending modulus B = B_s/(G_s R^2)");
+  synth_cmd->add_option("--preset", synth.law.preset, "Resolution preset: fast, standard, fine")
+      ->check(CLI::IsMember(capfit::PresetNames()));
+  synth_cmd->add_option("--sigma", synth.options.sigma, "Gaussian noise normal to the curve, in R");
+  CLI::Option* pixel_size = synth_cmd->add_option(
+      "--pixel-size", synth.pixel_size, "Pixel size in R: scale 1/P px per R, points rounded to pixel centres");
+  synth_cmd->add_option("--pixels-per-R", synth.options.pixels_per_R, "Scale in px per R (default 100), no rounding")
+      ->excludes(pixel_size);
+  synth_cmd->add_option("--outline", synth.outline, "full (both sides of the axis) or half")
+      ->check(CLI::IsMember({"full", "half"}));
+  synth_cmd->add_option("--format", synth.format, "Profile files: csv, wpd-csv, wpd-json")
+      ->check(CLI::IsMember({"csv", "wpd-csv", "wpd-json"}));
+  synth_cmd->add_option("--points", synth.options.points, "Points per half-profile (default 150)");
+  synth_cmd->add_option("--seed", synth.options.seed, "Seed of the noise (std::mt19937_64)");
+  synth_cmd->add_option("--flow", synth.flow, "eps: eps per profile; Q: flow rate and viscosity (G_s unknown)")
+      ->check(CLI::IsMember({"eps", "Q"}));
+  synth_cmd->add_flag("--shuffle", synth.options.shuffle, "Write the points in random order");
+  synth_cmd->add_option("--out", synth.options.out, "Output folder (created if missing)")->required();
+  synth_cmd->add_option("--id", synth.options.id, "Capsule id (default: the folder's name)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -414,5 +491,6 @@ int main(int argc, char** argv) {
   if (crit->parsed()) return Critical(critical);
   if (sweep_cmd->parsed()) return Sweep(sweep);
   if (import_cmd->parsed()) return RunImport(import_folder);
+  if (synth_cmd->parsed()) return RunSynth(synth);
   return kUsage;
 }

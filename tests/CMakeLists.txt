@@ -22,6 +22,7 @@ target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
 capfit_add_test(data_tests
   SOURCES data/result_io_test.cc data/sweep_io_test.cc data/profile_reader_test.cc
           data/manifest_test.cc data/measured_capsule_io_test.cc
+          data/synth_test.cc
   LIBS capfit::data)
 target_compile_definitions(data_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -64,6 +65,19 @@ add_test(NAME capfit_import_smoke
          COMMAND capfit import ${CMAKE_CURRENT_SOURCE_DIR}/data/capsules/good)
 set_tests_properties(capfit_import_smoke PROPERTIES
                      PASS_REGULAR_EXPRESSION "ok: 3 profiles, 3 contours, 21 points")
+# capfit synth writes a capsule folder that capfit import accepts.
+add_test(NAME capfit_synth_smoke
+         COMMAND capfit synth --law sk --alpha 0.03 --size 0.8 --eps 0.02,0.06 --preset fast
+                 --sigma 0.005 --out ${CMAKE_CURRENT_BINARY_DIR}/synth_smoke)
+set_tests_properties(capfit_synth_smoke PROPERTIES FIXTURES_SETUP synth_folder
+                     PASS_REGULAR_EXPRESSION "wrote 2 profiles")
+add_test(NAME capfit_synth_import
+         COMMAND capfit import ${CMAKE_CURRENT_BINARY_DIR}/synth_smoke)
+set_tests_properties(capfit_synth_import PROPERTIES FIXTURES_REQUIRED synth_folder
+                     PASS_REGULAR_EXPRESSION "ok: 2 profiles, 2 contours, 596 points")
+add_test(NAME capfit_synth_bad_eps
+         COMMAND capfit synth --alpha 0.03 --size 0.8 --eps 0.02,x --out ${CMAKE_CURRENT_BINARY_DIR}/synth_bad)
+set_tests_properties(capfit_synth_bad_eps PROPERTIES WILL_FAIL TRUE)
 add_test(NAME capfit_import_bad_folder
          COMMAND capfit import ${CMAKE_CURRENT_SOURCE_DIR}/data/capsules/bad)
 set_tests_properties(capfit_import_bad_folder PROPERTIES WILL_FAIL TRUE)

@@ -1,0 +1,97 @@
+// Synthetic capsule folders: the model's steady profiles written the way a digitised experiment
+// would be, so that the loader (measured_capsule_io.h) and the fit can be tested against a known
+// truth. One capsule (law, alpha, a/R, bending) is solved at each capillary number, ascending, with
+// continuation (each solve starts from the previous steady shape); each steady profile is sampled,
+// perturbed and written as one profile file in pixels, with a capsule.toml manifest that
+// LoadMeasuredCapsule reads back and a truth.json that the fit never reads.
+//
+// Sampling: the solver's nodes are spectrally accurate (meridian_spectral.h), so the meridian is
+// evaluated from its Chebyshev series at kDenseSamples angles and resampled by arc length
+// (ResampleByArcLength) to `points` points from the front pole to the rear pole; a full outline
+// adds the mirror image (2 points - 2 in all, one closed contour). Noise: independent Gaussian
+// displacements N(0, sigma^2) along the local normal of the model curve (std::mt19937_64 seeded
+// with `seed`), so sigma is the RMS distance of the points from the curve. Pixels: X = (x + 3 R)
+// pixels_per_R, Y = axis - r pixels_per_R with the axis at 1.5 pixels_per_R (image y down, flow
+// towards +X); with round_to_pixels each coordinate is moved to its pixel's centre (floor + 1/2).
+//
+// Flow: kEps writes eps per profile; kFlowRate writes Q and mu for a physical tube radius,
+// viscosity and G_s with eps = mu Q/(pi R^2 G_s), so that G_s becomes a fit parameter.
+#ifndef CAPFIT_DATA_SYNTH_H_
+#define CAPFIT_DATA_SYNTH_H_
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "data/manifest.h"
+#include "forward/capsule.h"
+
+namespace capfit {
+
+enum class SynthFormat { kCsv, kWpdCsv, kWpdJson };
+const char* ToString(SynthFormat format);  // "csv", "wpd-csv", "wpd-json"
+bool ParseSynthFormat(std::string_view name, SynthFormat* format);
+
+enum class SynthFlow { kEps, kFlowRate };
+const char* ToString(SynthFlow flow);  // "eps", "Q"
+
+struct SynthOptions {
+  CapsuleParameters capsule;  // law, alpha, size, bending; capsule.eps is ignored
+  std::vector<double> eps;    // capillary numbers, solved in ascending order
+  std::string preset = "standard";
+  int points = 150;           // per half-profile, front pole to rear pole
+  Outline outline = Outline::kFull;
+  double sigma = 0.0;         // noise normal to the curve, in R
+  double pixels_per_R = 100.0;
+  bool round_to_pixels = false;
+  SynthFormat format = SynthFormat::kCsv;
+  SynthFlow flow = SynthFlow::kEps;
+  bool shuffle = false;       // write the points in random order instead of contour order
+  std::uint64_t seed = 1;
+  // Physical scales written with kFlowRate (a 100 um capillary, a viscous oil, an alginate-like
+  // membrane: Q of a few uL/min, a Reynolds number far below 1).
+  double tube_radius_um = 50.0;
+  double viscosity_Pa_s = 1.0;
+  double shear_modulus_N_per_m = 0.05;
+  std::string out;  // folder, created if missing
+  std::string id;   // capsule id; empty: the folder's name
+
+  bool IsValid(std::string* error) const;
+};
+
+enum class SynthStatus { kOk, kInvalidOptions, kNotConverged, kNoSteadyState, kIoError };
+const char* ToString(SynthStatus status);
+
+struct SynthProfile {
+  double eps = 0.0;
+  CapsuleSolution solution;  // the solve at eps; its nodes when steady
+  std::string file;          // the profile file written, relative to the folder; empty if none
+};
+
+struct SynthResult {
+  SynthStatus status = SynthStatus::kInvalidOptions;
+  std::string message;                 // the first failure, or what was written
+  std::vector<SynthProfile> profiles;  // one per eps, ascending
+};
+
+// The solves alone (no files): kOk when every eps is steady, else the first failure's status;
+// later eps continue from the last steady shape.
+SynthResult SolveSynth(const SynthOptions& options);
+
+// Writes the folder for the steady profiles of `solved` (SolveSynth with the same capsule and eps):
+// profile files, capsule.toml and truth.json, each atomically. Keeps solved's status when it was
+// not kOk; kIoError when a file cannot be written; kInvalidOptions when nothing is steady.
+SynthResult WriteSynthFolder(const SynthOptions& options, const SynthResult& solved);
+
+// SolveSynth, then WriteSynthFolder.
+SynthResult Synthesize(const SynthOptions& options);
+
+// The model's half-profile (x, r) in R at `points` equal arc-length steps, front pole first,
+// evaluated from the spectral series of a steady solution's nodes (header comment).
+Eigen::Matrix2Xd SampleModelProfile(const CapsuleSolution& solution, int points);
+
+}  // namespace capfit
+
+#endif  // CAPFIT_DATA_SYNTH_H_

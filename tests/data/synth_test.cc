@@ -1,0 +1,148 @@
+#include "data/synth.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "data/measured_capsule_io.h"
+#include "inverse/profile_metrics.h"
+
+namespace capfit {
+namespace {
+
+std::string Messages(const std::vector<ReadError>& errors) {
+  std::string out;
+  for (const ReadError& e : errors) out += e.ToString() + "\n";
+  return out;
+}
+
+SynthOptions Options(const std::string& folder) {
+  SynthOptions o;
+  o.capsule.law = SkalakLaw{1.0};
+  o.capsule.alpha = 0.03;
+  o.capsule.size = 0.8;
+  o.eps = {0.06, 0.02};  // solved ascending
+  o.out = (std::filesystem::temp_directory_path() / folder).string();
+  return o;
+}
+
+// One branch solved once (standard preset, ~3 s), written in several ways.
+class SynthRoundTrip : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { solved_ = new SynthResult(SolveSynth(Options("unused"))); }
+  static void TearDownTestSuite() { delete solved_; }
+
+  // Writes, reads back with the loader, and checks what every variant shares.
+  MeasuredCapsule WriteAndLoad(const SynthOptions& o) {
+    std::filesystem::remove_all(o.out);
+    const SynthResult written = WriteSynthFolder(o, *solved_);
+    EXPECT_EQ(written.status, SynthStatus::kOk) << written.message;
+    MeasuredCapsule c;
+    std::vector<ReadError> errors;
+    EXPECT_TRUE(LoadMeasuredCapsule(o.out, &c, &errors)) << Messages(errors);
+    EXPECT_EQ(c.profiles.size(), 2u);
+    EXPECT_TRUE(std::filesystem::exists(o.out + "/truth.json"));
+    std::filesystem::remove_all(o.out);
+    return c;
+  }
+
+  // RMS closest-point distance of the loaded profile k to the solver's nodes (axial offset
+  // optimised: the picture's x origin is arbitrary). The offset to 1e-6 R, far below the
+  // distances compared (the default 1e-8 is beyond Brent's reach on this kinked objective).
+  static double DistanceToNodes(const MeasuredCapsule& c, int k) {
+    ProfileDistanceOptions options;
+    options.offset_tolerance = 1e-6;
+    const ProfileDistance d = ComputeProfileDistance(
+        c.profiles[k].points, solved_->profiles[k].solution.nodes, options);
+    std::printf("profile %d: RMS distance to the nodes %.3g R\n", k, d.value);
+    EXPECT_EQ(d.status, ProfileStatus::kOk) << d.message;
+    return d.value;
+  }
+
+  static SynthResult* solved_;
+};
+SynthResult* SynthRoundTrip::solved_ = nullptr;
+
+TEST_F(SynthRoundTrip, SolvedAscendingAndSteady) {
+  ASSERT_EQ(solved_->status, SynthStatus::kOk) << solved_->message;
+  ASSERT_EQ(solved_->profiles.size(), 2u);
+  EXPECT_EQ(solved_->profiles[0].eps, 0.02);
+  EXPECT_EQ(solved_->profiles[1].eps, 0.06);
+}
+
+// Without noise the files hold points of the model curve to 1e-6 px. Tolerances: the a/R from
+// the 298-point polyline's volume is low by O(h^2) (h ~ 0.02 R: ~1e-4); the distance to the
+// solver's 49 nodes is the chord sagitta h^2 kappa/8 of the node polyline (h ~ 0.06 R,
+// kappa ~ 1.3/R: <= 6e-4 R), not an error of the sampling.
+TEST_F(SynthRoundTrip, NoNoiseMatchesTheModel) {
+  ASSERT_EQ(solved_->status, SynthStatus::kOk);
+  const MeasuredCapsule c = WriteAndLoad(Options("capfit_synth_clean"));
+  EXPECT_NEAR(c.size, 0.8, 1e-3);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_LT(DistanceToNodes(c, k), 1e-3) << "profile " << k;
+    EXPECT_DOUBLE_EQ(c.profiles[k].eps, solved_->profiles[k].eps);
+    EXPECT_LT(c.profiles[k].fold_rms, 1e-5);  // mirror-symmetric up to the 1e-6 px rounding
+  }
+}
+
+// Half outlines with noise sigma normal to the curve: the RMS distance is sigma up to the
+// sampling error of a 150-point RMS (1/sqrt(2 * 150) ~ 6%, so +-25% is 4 standard errors) and
+// the sagitta above. The flow as Q and mu: mu V / G_s gives eps back.
+TEST_F(SynthRoundTrip, NoiseGivesSigmaAndFlowRateGivesEps) {
+  ASSERT_EQ(solved_->status, SynthStatus::kOk);
+  SynthOptions o = Options("capfit_synth_noisy");
+  o.sigma = 0.005;
+  o.outline = Outline::kHalf;
+  o.format = SynthFormat::kWpdJson;
+  o.flow = SynthFlow::kFlowRate;
+  o.seed = 7;
+  const MeasuredCapsule c = WriteAndLoad(o);
+  EXPECT_NEAR(c.sigma, 0.005, 1e-9);
+  EXPECT_NEAR(c.size, 0.8, 3e-3);  // the noise moves the volume by ~sigma/sqrt(points)
+  for (int k = 0; k < 2; ++k) {
+    const double rms = DistanceToNodes(c, k);
+    EXPECT_GT(rms, 0.75 * o.sigma) << "profile " << k;
+    EXPECT_LT(rms, 1.25 * o.sigma) << "profile " << k;
+    EXPECT_TRUE(std::isnan(c.profiles[k].eps));
+    EXPECT_NEAR(c.profiles[k].mu_V / o.shear_modulus_N_per_m, solved_->profiles[k].eps, 1e-10);
+  }
+}
+
+// A full outline is folded: the mean of the two independently perturbed halves has noise
+// sigma/sqrt(2). WebPlotDigitizer CSV, points shuffled (the loader orders them).
+TEST_F(SynthRoundTrip, FoldHalvesTheNoiseVariance) {
+  ASSERT_EQ(solved_->status, SynthStatus::kOk);
+  SynthOptions o = Options("capfit_synth_folded");
+  o.sigma = 0.005;
+  o.format = SynthFormat::kWpdCsv;
+  o.shuffle = true;
+  const MeasuredCapsule c = WriteAndLoad(o);
+  for (int k = 0; k < 2; ++k) {
+    const double rms = DistanceToNodes(c, k);
+    EXPECT_GT(rms, 0.75 * o.sigma / std::sqrt(2.0)) << "profile " << k;
+    EXPECT_LT(rms, 1.25 * o.sigma / std::sqrt(2.0)) << "profile " << k;
+  }
+}
+
+TEST(Synth, InvalidOptionsNameTheField) {
+  SynthOptions o = Options("capfit_synth_invalid");
+  std::string error;
+  o.eps = {0.05, -0.1};
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("eps"), std::string::npos) << error;
+  o = Options("capfit_synth_invalid");
+  o.points = 3;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("points"), std::string::npos) << error;
+  o = Options("capfit_synth_invalid");
+  o.preset = "huge";
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(Synthesize(o).status, SynthStatus::kInvalidOptions);
+  EXPECT_FALSE(std::filesystem::exists(o.out));
+}
+
+}  // namespace
+}  // namespace capfit
