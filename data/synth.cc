@@ -84,8 +84,10 @@ Eigen::Matrix2Xd PixelOutline(const CapsuleSolution& s, const SynthOptions& o, s
   return px;
 }
 
-std::string ProfileText(const Eigen::Matrix2Xd& px, SynthFormat format, const std::string& note) {
-  const char* number = "%.6f";
+std::string ProfileText(const Eigen::Matrix2Xd& px, SynthFormat format, bool round_to_pixels,
+                        const std::string& note) {
+  // Pixel centres are exact halves; otherwise 1e-6 px (1e-8 R at 100 px per R).
+  const char* number = round_to_pixels ? "%.1f" : "%.6f";
   std::string text;
   auto row = [&](Eigen::Index k) {
     return Format(number, px(0, k)) + "," + Format(number, px(1, k)) + "\n";
@@ -285,7 +287,8 @@ SynthResult WriteSynthFolder(const SynthOptions& o, const SynthResult& solved) {
     p.file = name + extension;
     const Eigen::Matrix2Xd px = PixelOutline(p.solution, o, o.seed + k);
     std::string error;
-    if (!WriteFileAtomically(o.out + "/" + p.file, ProfileText(px, o.format, note), &error))
+    const std::string text = ProfileText(px, o.format, o.round_to_pixels, note);
+    if (!WriteFileAtomically(o.out + "/" + p.file, text, &error))
       return fail(SynthStatus::kIoError, error);
     toml += "\n[[profile]]\nfile = \"" + p.file + "\"\nformat = \"" +
             (o.format == SynthFormat::kCsv ? "delimited" : ToString(o.format)) +
