@@ -445,7 +445,12 @@ struct CapsuleSolver::Impl {
     auto velocity_norm = [q](const Evaluation& e) { return e.F.head(q).norm(); };
     std::vector<double> history;
     for (int it = 0; it < options.max_newton_iterations; ++it) {
-      if (Converged(*ev, tolerance)) return true;
+      if (Converged(*ev, tolerance)) {
+        // The Broyden-corrected shape sensitivity is the best guess for the next solve nearby
+        // (a continuation step, or a fit's next evaluation).
+        geometric = correction;
+        return true;
+      }
       history.push_back(ev->velocity_residual);
       // Slow convergence: the frozen operator misses too much; measure what it misses.
       // Refreshed at most every kRefreshInterval iterations of the whole solve (it costs 2N

@@ -11,6 +11,8 @@
 #include <memory>
 #include <nlopt.hpp>
 #include <sstream>
+#include <thread>
+#include <atomic>
 
 #include "forward/presets.h"
 
@@ -120,8 +122,8 @@ ParameterLayout MakeLayout(const MeasuredCapsule& c, FitLaw law, const FitOption
 class FitResidual {
  public:
   FitResidual(const MeasuredCapsule& capsule, FitLaw law, const ParameterLayout& layout,
-              const CapsuleSolverOptions& solver_options, double sigma)
-      : capsule_(capsule), law_(law), layout_(layout), sigma_(sigma) {
+              const CapsuleSolverOptions& solver_options, double sigma, int threads)
+      : capsule_(capsule), law_(law), layout_(layout), sigma_(sigma), threads_(threads) {
     for (size_t i = 0; i < capsule.profiles.size(); ++i) {
       solvers_.push_back(std::make_unique<CapsuleSolver>(solver_options));
       last_.emplace_back();
@@ -139,44 +141,65 @@ class FitResidual {
     return all[layout_.first_eps + i];
   }
 
-  // Solves every profile at the free parameters x; fills residuals (size points()) and, when
-  // asked, the per-profile fits.
+  // Solves every profile at the free parameters x (on up to `threads` threads: the profiles'
+  // solvers are independent); fills residuals (size points()) and, when asked, the per-profile
+  // fits.
   bool Evaluate(const double* x, double* residuals, std::vector<ProfileFit>* fits = nullptr,
                 SolveStatus* worst = nullptr) {
     ++evaluations_;
     const std::vector<double> all = layout_.Full(x);
-    int offset = 0;
-    for (size_t i = 0; i < capsule_.profiles.size(); ++i) {
+    const size_t n = capsule_.profiles.size();
+    std::vector<ProfileFit> out(n);
+    std::vector<std::string> failure(n);
+    const auto solve = [&](size_t i) {
       const MeasuredProfile& m = capsule_.profiles[i];
       CapsuleParameters p;
       p.law = MakeLaw(law_, layout_.law_index >= 0 ? all[layout_.law_index] : 1.0);
       p.alpha = all[0];
       p.size = capsule_.size;
       p.eps = EpsOf(all, i);
-      CapsuleSolution s = solvers_[i]->Solve(p, last_[i]);
+      out[i] = {m.name, p.eps, kNaN, 0.0, kNaN, {}, solvers_[i]->Solve(p, last_[i])};
+      const CapsuleSolution& s = out[i].model;
       if (s.status != SolveStatus::kSteady) {
-        ++failed_;
-        ++failures_[std::string(ToString(s.status)) + ": " + Summary(s.message)];
-        if (worst) *worst = s.status;
-        if (fits) fits->push_back({m.name, p.eps, kNaN, 0.0, kNaN, {}, s});
-        return false;
+        failure[i] = std::string(ToString(s.status)) + ": " + Summary(s.message);
+        return;
       }
       const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(s, kCurvePoints);
       const ProfileDistance d = ComputeProfileDistance(m.points, curve);
       if (d.status != ProfileStatus::kOk) {
-        ++failed_;
-        ++failures_["profile distance: " + d.message];
-        return false;
+        failure[i] = "profile distance: " + d.message;
+        return;
       }
-      const Eigen::VectorXd dist = PointDistances(m.points, curve, d.offset);
-      for (Eigen::Index j = 0; j < dist.size(); ++j) residuals[offset + j] = dist[j] / sigma_;
-      offset += static_cast<int>(dist.size());
-      if (fits)
-        fits->push_back({m.name, p.eps, kNaN, d.offset,
-                         std::sqrt(dist.squaredNorm() / dist.size()), dist, s});
-      last_[i] = std::move(s);
+      out[i].offset = d.offset;
+      out[i].distances = PointDistances(m.points, curve, d.offset);
+      out[i].rms = std::sqrt(out[i].distances.squaredNorm() / out[i].distances.size());
+      last_[i] = s;
+    };
+    std::vector<std::thread> pool;
+    std::atomic<size_t> next{0};
+    const auto work = [&]() {
+      for (size_t i = next++; i < n; i = next++) solve(i);
+    };
+    for (int t = 1; t < std::min<int>(threads_, static_cast<int>(n)); ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+
+    bool ok = true;
+    int offset = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (!failure[i].empty()) {
+        ok = false;
+        ++failures_[failure[i]];
+        if (worst && out[i].model.status != SolveStatus::kSteady) *worst = out[i].model.status;
+        continue;
+      }
+      for (Eigen::Index j = 0; j < out[i].distances.size(); ++j)
+        residuals[offset + j] = out[i].distances[j] / sigma_;
+      offset += static_cast<int>(out[i].distances.size());
     }
-    return true;
+    if (!ok) ++failed_;
+    if (fits) *fits = std::move(out);
+    return ok;
   }
 
  private:
@@ -190,6 +213,7 @@ class FitResidual {
   FitLaw law_;
   const ParameterLayout& layout_;
   double sigma_;
+  int threads_;
   int points_ = 0;
   std::vector<std::unique_ptr<CapsuleSolver>> solvers_;
   std::vector<CapsuleSolution> last_;
@@ -404,8 +428,9 @@ bool FitOptions::IsValid(std::string* error) const {
                        mooney_psi.lower < 0.0 || mooney_psi.upper > 1.0))
     what = "parameter bounds outside the laws' ranges (alpha >= 0, C > 0, A >= 1, 0 <= psi <= 1)";
   if (what.empty() && laws.empty()) what = "no law to fit";
-  if (what.empty() && !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds > 0.0))
-    what = "iteration and time limits must be positive";
+  if (what.empty() && !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds > 0.0 &&
+                       threads >= 1))
+    what = "iteration, time and thread limits must be positive";
   std::string preset_error;
   CapsuleSolverOptions probe;
   if (what.empty() && !ApplyPreset(preset, &probe, &preset_error)) what = preset_error;
@@ -432,7 +457,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   so.max_wall_seconds = std::min(so.max_wall_seconds, options.max_wall_seconds);
   const ParameterLayout L = MakeLayout(capsule, law, options);
   const double sigma = std::isfinite(capsule.sigma) && capsule.sigma > 0.0 ? capsule.sigma : 1.0;
-  FitResidual residual(capsule, law, L, so, sigma);
+  FitResidual residual(capsule, law, L, so, sigma, options.threads);
   std::vector<double> x;
   for (int k : L.free) x.push_back(L.specs[k].initial);
 
@@ -453,7 +478,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
         CapsuleSolverOptions fast;
         ApplyPreset("fast", &fast, nullptr);
         fast.max_wall_seconds = so.max_wall_seconds;
-        FitResidual coarse(capsule, law, L, fast, sigma);
+        FitResidual coarse(capsule, law, L, fast, sigma, options.threads);
         ok = RunNlopt(&residual, &coarse, capsule, L, options, &x, &message);
         out.evaluations += coarse.evaluations();
         out.failed_evaluations += coarse.failed();

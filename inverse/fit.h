@@ -18,7 +18,8 @@
 // by AIC = 2k + n ln(RSS/n) and BIC = k ln n + n ln(RSS/n) (n points, k free parameters, RSS the
 // sum of squared distances).
 //
-// Thread safety: a fit owns its forward solvers; distinct fits may run on distinct threads.
+// Thread safety: a fit owns its forward solvers (one per profile, which may run on
+// FitOptions::threads threads); distinct fits may run on distinct threads.
 #ifndef CAPFIT_INVERSE_FIT_H_
 #define CAPFIT_INVERSE_FIT_H_
 
@@ -63,6 +64,7 @@ struct FitOptions {
   int max_iterations = 30;       // Ceres iterations, or NLopt local-stage evaluations / 10
   int global_evaluations = 40;   // NLopt DIRECT-L stage (at the fast preset); 0 skips it
   double max_wall_seconds = 1800.0;  // per law
+  int threads = 1;               // profiles solved in parallel within one residual evaluation
   bool IsValid(std::string* error) const;
 };
 

@@ -75,7 +75,9 @@ struct ProfileDistanceOptions {
   double offset = 0.0;          // the model's shift dx when optimise_offset is false, in R
   double offset_range = 0.5;    // search dx0 +- range, in R
   int coarse_samples = 41;      // odd, so that dx0 itself is a sample
-  double offset_tolerance = 1e-8;  // Brent's bracket width on dx, in R
+  // Brent's bracket width on dx, in R: far below any digitisation error; on noisy profiles the
+  // minimum is too flat for Brent to narrow it to 1e-8 within max_iterations.
+  double offset_tolerance = 1e-6;
   int max_iterations = 100;
   DescriptorOptions descriptors;
 

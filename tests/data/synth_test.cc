@@ -50,13 +50,10 @@ class SynthRoundTrip : public ::testing::Test {
   }
 
   // RMS closest-point distance of the loaded profile k to the solver's nodes (axial offset
-  // optimised: the picture's x origin is arbitrary). The offset to 1e-6 R, far below the
-  // distances compared (the default 1e-8 is beyond Brent's reach on this kinked objective).
+  // optimised: the picture's x origin is arbitrary).
   static double DistanceToNodes(const MeasuredCapsule& c, int k) {
-    ProfileDistanceOptions options;
-    options.offset_tolerance = 1e-6;
-    const ProfileDistance d = ComputeProfileDistance(
-        c.profiles[k].points, solved_->profiles[k].solution.nodes, options);
+    const ProfileDistance d =
+        ComputeProfileDistance(c.profiles[k].points, solved_->profiles[k].solution.nodes);
     std::printf("profile %d: RMS distance to the nodes %.3g R\n", k, d.value);
     EXPECT_EQ(d.status, ProfileStatus::kOk) << d.message;
     return d.value;
