@@ -8,24 +8,12 @@
 
 #include "data/atomic_file.h"
 #include "data/hdf5_writer.h"
+#include "data/json_number.h"
 #include "data/units.h"
 #include "data/version.h"
 
 namespace capfit {
 namespace {
-
-// JSON has no NaN: a missing number is null.
-nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
-
-nlohmann::json MatrixJson(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(Number(m(i, j)));
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 bool Steady(const ProfileFit& p) {
   return p.model.status == SolveStatus::kSteady && p.model.nodes.cols() > 0;
@@ -34,17 +22,17 @@ bool Steady(const ProfileFit& p) {
 nlohmann::json ProfileJson(const ProfileFit& p) {
   nlohmann::json j;
   j["name"] = p.name;
-  j["eps"] = Number(p.eps);
-  j["eps_error"] = Number(p.eps_error);
-  j["offset"] = Number(p.offset);
-  j["rms"] = Number(p.rms);
+  j["eps"] = JsonNumber(p.eps);
+  j["eps_error"] = JsonNumber(p.eps_error);
+  j["offset"] = JsonNumber(p.offset);
+  j["rms"] = JsonNumber(p.rms);
   j["points"] = p.distances.size();
   j["model_status"] = ToString(p.model.status);
   j["model_message"] = p.model.message;
   if (Steady(p)) {
     const CapsuleSolution& s = p.model;
-    j["model"] = {{"Lx", Number(s.Lx)}, {"Ly", Number(s.Ly)}, {"Lfr", Number(s.Lfr)},
-                  {"Cr", Number(s.Cr)}, {"U", Number(s.U)},   {"dp", Number(s.dp)}};
+    j["model"] = {{"Lx", JsonNumber(s.Lx)}, {"Ly", JsonNumber(s.Ly)}, {"Lfr", JsonNumber(s.Lfr)},
+                  {"Cr", JsonNumber(s.Cr)}, {"U", JsonNumber(s.U)},   {"dp", JsonNumber(s.dp)}};
   } else {
     j["model"] = nullptr;
   }
@@ -58,29 +46,29 @@ nlohmann::json LawJson(const CapsuleFit& fit, std::size_t rank) {
   j["law"] = ToString(l.law);
   j["status"] = ToString(l.status);
   j["message"] = l.message;
-  j["alpha"] = Number(l.alpha);
-  j["alpha_error"] = Number(l.alpha_error);
+  j["alpha"] = JsonNumber(l.alpha);
+  j["alpha_error"] = JsonNumber(l.alpha_error);
   j["law_parameter_name"] = LawParameterName(l.law);
-  j["law_parameter"] = Number(l.law_parameter);
-  j["law_parameter_error"] = Number(l.law_parameter_error);
-  j["G_s"] = Number(l.shear_modulus);
-  j["G_s_error"] = Number(l.shear_modulus_error);
-  j["Ks_over_Gs"] = Number(l.Ks_over_Gs);
-  j["cost"] = Number(l.cost);
-  j["rss"] = Number(l.rss);
-  j["rms"] = Number(l.rms);
-  j["aic"] = Number(l.aic);
-  j["bic"] = Number(l.bic);
-  j["delta_aic"] = Number(DeltaAic(fit, l));
+  j["law_parameter"] = JsonNumber(l.law_parameter);
+  j["law_parameter_error"] = JsonNumber(l.law_parameter_error);
+  j["G_s"] = JsonNumber(l.shear_modulus);
+  j["G_s_error"] = JsonNumber(l.shear_modulus_error);
+  j["Ks_over_Gs"] = JsonNumber(l.Ks_over_Gs);
+  j["cost"] = JsonNumber(l.cost);
+  j["rss"] = JsonNumber(l.rss);
+  j["rms"] = JsonNumber(l.rms);
+  j["aic"] = JsonNumber(l.aic);
+  j["bic"] = JsonNumber(l.bic);
+  j["delta_aic"] = JsonNumber(DeltaAic(fit, l));
   j["points"] = l.points;
   j["free_parameters"] = l.free_parameters;
   j["evaluations"] = l.evaluations;
   j["failed_evaluations"] = l.failed_evaluations;
   j["failure_summary"] = l.failure_summary;
-  j["wall_seconds"] = Number(l.wall_seconds);
+  j["wall_seconds"] = JsonNumber(l.wall_seconds);
   j["parameter_names"] = l.parameter_names;
-  j["covariance"] = MatrixJson(l.covariance);
-  j["correlation"] = MatrixJson(l.correlation);
+  j["covariance"] = JsonMatrix(l.covariance);
+  j["correlation"] = JsonMatrix(l.correlation);
   j["profiles"] = nlohmann::json::array();
   for (const ProfileFit& p : l.profiles) j["profiles"].push_back(ProfileJson(p));
   return j;
@@ -237,10 +225,10 @@ nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,
     cj["source"] = c.measured.source;
     cj["status"] = ToString(fit.status);
     cj["message"] = fit.message;
-    cj["size"] = Number(fit.size);
-    cj["size_spread"] = Number(fit.size_spread);
-    cj["sigma"] = Number(c.measured.sigma);
-    cj["wall_seconds"] = Number(fit.wall_seconds);
+    cj["size"] = JsonNumber(fit.size);
+    cj["size_spread"] = JsonNumber(fit.size_spread);
+    cj["sigma"] = JsonNumber(c.measured.sigma);
+    cj["wall_seconds"] = JsonNumber(fit.wall_seconds);
     cj["laws"] = nlohmann::json::array();
     for (std::size_t k = 0; k < fit.laws.size(); ++k) cj["laws"].push_back(LawJson(fit, k));
     j["capsules"].push_back(cj);
