@@ -2,6 +2,8 @@
 #ifndef CAPFIT_FORWARD_SOLVE_STATUS_H_
 #define CAPFIT_FORWARD_SOLVE_STATUS_H_
 
+#include <string>
+
 namespace capfit {
 
 enum class SolveStatus {
@@ -17,6 +19,17 @@ inline const char* ToString(SolveStatus s) {
     case SolveStatus::kNotConverged: return "not_converged";
   }
   return "not_converged";
+}
+
+// The inverse of ToString; false for another name.
+inline bool ParseSolveStatus(const std::string& name, SolveStatus* status) {
+  for (SolveStatus s :
+       {SolveStatus::kSteady, SolveStatus::kNoSteadyState, SolveStatus::kNotConverged})
+    if (name == ToString(s)) {
+      *status = s;
+      return true;
+    }
+  return false;
 }
 
 }  // namespace capfit
