@@ -1,0 +1,39 @@
+// One capsule's complete fit result as a JSON document, so that an interrupted `capfit fit` batch
+// can resume: the fit writes OUT/capsules/<id>.json after each capsule and, on a rerun, reloads
+// the finished capsules instead of refitting them. The state holds everything the result writers
+// (fit_io.h) and the report (fit_report.h) read: the MeasuredCapsule and the CapsuleFit with
+// every LawFit, ProfileFit and model CapsuleSolution, except each CapsuleSolution's `membrane`
+// (MembraneState), which no writer uses and which reads back default-constructed.
+// Lossless: doubles are written with round-trip precision, NaN as null, +-infinity as the strings
+// "inf" and "-inf"; enums by their ToString names, a membrane law by LawName and its parameter.
+// A matrix is written as its rows, so one with no rows reads back as 0 x 0.
+// The document carries a format version; another version, or malformed or truncated JSON, is an
+// error. The fingerprint is an opaque string the caller computes from the capsule's input files
+// and the fit options and compares on reload to tell whether the stored result is still valid.
+#ifndef CAPFIT_DATA_FIT_STATE_H_
+#define CAPFIT_DATA_FIT_STATE_H_
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "data/fit_io.h"
+
+namespace capfit {
+
+inline constexpr int kFitStateVersion = 1;
+
+nlohmann::json FitStateJson(const FittedCapsule& capsule, const std::string& input_fingerprint);
+// Returns false with *error set (out untouched) for another version or a missing or ill-typed
+// field.
+bool ParseFitState(const nlohmann::json& j, FittedCapsule* out, std::string* fingerprint,
+                   std::string* error);
+
+// The file at `path`, written atomically (atomic_file.h); errors name the path.
+bool WriteFitState(const std::string& path, const FittedCapsule& capsule,
+                   const std::string& input_fingerprint, std::string* error);
+bool ReadFitState(const std::string& path, FittedCapsule* out, std::string* fingerprint,
+                  std::string* error);
+
+}  // namespace capfit
+
+#endif  // CAPFIT_DATA_FIT_STATE_H_
