@@ -6,10 +6,13 @@
 //   capfit solve --law rigid --size 0.8 --json
 //   capfit critical --law sk --C 1 --alpha 0.025 --size 0.8 --json
 //   capfit sweep --law sk --alpha 0,0.025 --size 0.8 --eps 0.01:0.05:0.01 --out sweep1
+//   capfit fit data/examples --jobs 2 --out fit1
 //   capfit import tests/data/capsules/good
 //   capfit synth --law sk --alpha 0.03 --size 0.83 --eps 0.06,0.24 --sigma 0.005 --out caps1
 //
 // Description:
+//   fit       fits every capsule folder under PATH with each candidate law (inverse/fit.h) and
+//             writes results.json, results.csv, results.h5 and report.html into --out.
 //   solve     one forward solve; prints the result (one JSON object with --json).
 //   critical  the critical capillary number eps_c where the rear curvature changes sign.
 //   sweep     a grid over law parameter, alpha, a/R and eps, solved with continuation in eps;
@@ -34,6 +37,8 @@
 #include <string>
 #include <vector>
 
+#include "apps/exit_codes.h"
+#include "apps/fit_command.h"
 #include "data/atomic_file.h"
 #include "data/manifest.h"
 #include "data/measured_capsule_io.h"
@@ -47,15 +52,6 @@
 #include "forward/rigid_sphere.h"
 
 namespace {
-
-enum ExitCode {
-  kOk = 0,
-  kUsage = 2,
-  kNotConverged = 3,
-  kIoError = 4,
-  kNoSteadyState = 5,
-  kInvalidData = 6
-};
 
 struct SolveArgs {
   std::string law = "sk";
@@ -417,6 +413,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   SolveArgs solve;
+  FitArgs fit;
+  CLI::App* fit_cmd =
+      app.add_subcommand("fit", "Fit alpha, eps or G_s, K_s/G_s and the law to capsule folders");
+  AddFitOptions(fit_cmd, fit);
   CLI::App* cmd = app.add_subcommand("solve", "One forward solve: a capsule (or rigid sphere) in the tube");
   AddCapsuleOptions(cmd, solve, {"sk", "mr", "nh", "es", "rigid"});
   cmd->add_option("--eps", solve.eps, "Capillary number eps = mu Q/(pi R^2 G_s)");
@@ -487,6 +487,7 @@ int main(int argc, char** argv) {
     return code == 0 ? kOk : kUsage;
   }
   for (CLI::App* sub : app.get_subcommands()) g_command = "capfit " + sub->get_name();
+  if (fit_cmd->parsed()) return RunFit(fit);
   if (cmd->parsed()) return solve.law == "rigid" ? SolveRigid(solve) : SolveCapsule(solve);
   if (crit->parsed()) return Critical(critical);
   if (sweep_cmd->parsed()) return Sweep(sweep);

@@ -89,3 +89,18 @@ target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 capfit_add_test(fit_tests SOURCES inverse/fit_test.cc LIBS capfit::inverse)
 target_include_directories(fit_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
+# capfit fit on a bundled example capsule (one law, fast preset), its rerun resumes (nothing is
+# refitted), and a path with no capsule folder is refused.
+add_test(NAME capfit_fit_smoke
+         COMMAND capfit fit ${PROJECT_SOURCE_DIR}/data/examples/mr_psi0_a083 --laws sk
+                 --preset fast --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/fit_smoke)
+set_tests_properties(capfit_fit_smoke PROPERTIES FIXTURES_SETUP fit_smoke
+                     PASS_REGULAR_EXPRESSION "mr_psi0_a083 +sk .*converged")
+add_test(NAME capfit_fit_resume
+         COMMAND capfit fit ${PROJECT_SOURCE_DIR}/data/examples/mr_psi0_a083 --laws sk
+                 --preset fast --out ${CMAKE_CURRENT_BINARY_DIR}/fit_smoke)
+set_tests_properties(capfit_fit_resume PROPERTIES FIXTURES_REQUIRED fit_smoke
+                     PASS_REGULAR_EXPRESSION "already done")
+add_test(NAME capfit_fit_no_capsule COMMAND capfit fit ${CMAKE_CURRENT_SOURCE_DIR}/forward)
+set_tests_properties(capfit_fit_no_capsule PROPERTIES WILL_FAIL TRUE)

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -66,7 +67,9 @@ TEST(Fit, RecoversSkalakParametersWithKnownEps) {
   const double sigma = 0.003;
   const MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.8, {0.02, 0.1}, sigma, 0.0);
   for (FitBackend backend : {FitBackend::kCeres, FitBackend::kNlopt}) {
-    const LawFit f = FitLawToCapsule(c, FitLaw::kSkalak, Options(backend));
+    FitOptions o = Options(backend);
+    o.global_evaluations = 15;  // DIRECT-L's coarse stage: cold solves far apart, the costly part
+    const LawFit f = FitLawToCapsule(c, FitLaw::kSkalak, o);
     ASSERT_EQ(f.status, FitStatus::kConverged) << ToString(backend) << ": " << f.message;
     std::printf("%s: alpha %.5f +- %.5f, C %.4f +- %.4f, rms %.2e, %d evaluations, %.1f s; %s\n",
                 ToString(backend), f.alpha, f.alpha_error, f.law_parameter,
@@ -77,6 +80,30 @@ TEST(Fit, RecoversSkalakParametersWithKnownEps) {
     EXPECT_NEAR(f.rms, sigma, 0.1 * sigma);
     for (const ProfileFit& p : f.profiles) EXPECT_NEAR(p.offset, 0.123, 1e-3);
   }
+}
+
+// Law comparison (the paper's section 5 argument, automated): profiles made with Sk (C = 1,
+// alpha = 3%, a/R = 0.83) at eps = 0.06 and 0.24, sigma = 0.003 R. Sk ranks first by AIC with its
+// RMS at sigma; ES (A from 1 to 50) cannot match both profiles (its strain softening
+// over-elongates at 0.24, as the paper's figure 16 shows), and the neo-Hookean capsule has no
+// steady shape at eps = 0.24 (paper: none for eps >= 0.24).
+TEST(Fit, RanksTheGeneratingLawFirst) {
+  const double sigma = 0.003;
+  MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.83, {0.06, 0.24}, sigma, 0.0);
+  FitOptions o = Options(FitBackend::kCeres);
+  o.laws = {FitLaw::kEvansSkalak, FitLaw::kNeoHookean, FitLaw::kSkalak};
+  const CapsuleFit f = FitCapsule(c, o);
+  for (const LawFit& l : f.laws)
+    std::printf("%s: %s, alpha %.4f, parameter %.3f, rms %.2e, AIC %.1f, %d evaluations (%d failed), %.1f s; %s\n",
+                ToString(l.law), ToString(l.status), l.alpha, l.law_parameter, l.rms, l.aic,
+                l.evaluations, l.failed_evaluations, l.wall_seconds, l.message.c_str());
+  ASSERT_EQ(f.status, FitStatus::kConverged) << f.message;
+  EXPECT_EQ(f.laws[0].law, FitLaw::kSkalak);
+  EXPECT_NEAR(f.laws[0].rms, sigma, 0.15 * sigma);
+  const auto nh = std::find_if(f.laws.begin(), f.laws.end(),
+                               [](const LawFit& l) { return l.law == FitLaw::kNeoHookean; });
+  ASSERT_NE(nh, f.laws.end());
+  EXPECT_EQ(nh->status, FitStatus::kNoSteadyState) << nh->message;
 }
 
 }  // namespace

@@ -1,0 +1,14 @@
+// The exit codes of every capfit subcommand (README, "The command line").
+#ifndef CAPFIT_APPS_EXIT_CODES_H_
+#define CAPFIT_APPS_EXIT_CODES_H_
+
+enum ExitCode {
+  kOk = 0,
+  kUsage = 2,          // invalid command line or parameter
+  kNotConverged = 3,   // a solver or fit did not converge
+  kIoError = 4,        // an input file could not be read or an output file written
+  kNoSteadyState = 5,  // the capsule keeps elongating
+  kInvalidData = 6     // a manifest or profile file is invalid
+};
+
+#endif  // CAPFIT_APPS_EXIT_CODES_H_

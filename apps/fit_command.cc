@@ -1,0 +1,286 @@
+#include "apps/fit_command.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "apps/exit_codes.h"
+#include "data/fit_io.h"
+#include "data/fit_report.h"
+#include "data/fit_state.h"
+#include "data/manifest.h"
+#include "data/measured_capsule_io.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The capsule folders under path: path itself when it holds a manifest, else its subfolders that
+// do (sorted, so that the batch order and the output do not depend on the file system).
+std::vector<std::string> CapsuleFolders(const std::string& path, std::string* error) {
+  std::error_code ec;
+  if (fs::exists(fs::path(path) / capfit::kManifestName, ec)) return {path};
+  std::vector<std::string> folders;
+  if (!fs::is_directory(path, ec)) {
+    *error = path + ": not a capsule folder (no " + capfit::kManifestName + ") nor a directory";
+    return folders;
+  }
+  for (const fs::directory_entry& e : fs::directory_iterator(path, ec))
+    if (e.is_directory() && fs::exists(e.path() / capfit::kManifestName))
+      folders.push_back(e.path().string());
+  std::sort(folders.begin(), folders.end());
+  if (folders.empty()) *error = path + ": no capsule folder (with " + capfit::kManifestName + ") in it";
+  return folders;
+}
+
+// Identifies a capsule folder's content and the options that decide its fit: a stored result
+// with another fingerprint is stale and refitted.
+std::string Fingerprint(const std::string& folder, const FitArgs& a) {
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(folder))
+    if (e.is_regular_file() && e.path().filename() != "truth.json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::ostringstream all;
+  for (const fs::path& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    all << f.filename().string() << '\0' << in.rdbuf() << '\0';
+  }
+  std::ostringstream key;
+  key << std::hex << std::hash<std::string>{}(all.str()) << "-" << a.laws << "-" << a.backend << "-"
+      << a.metric << "-" << a.preset << "-" << a.free_eps;
+  return key.str();
+}
+
+std::string SafeName(std::string id) {
+  for (char& c : id)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
+  return id.empty() ? "_" : id;
+}
+
+// Progress on stderr: a redrawn bar with ETA on a terminal, plain lines otherwise.
+class Progress {
+ public:
+  Progress(int total, bool quiet) : total_(total), quiet_(quiet), tty_(isatty(2)), start_(Clock::now()) {}
+  void Done(const std::string& what) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    if (quiet_) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double eta = done_ < total_ ? elapsed / done_ * (total_ - done_) : 0.0;
+    if (tty_) {
+      const int width = 30, filled = width * done_ / total_;
+      std::fprintf(stderr, "\r[%s%s] %d/%d capsules, %.0f s, ETA %.0f s  %s\033[K",
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                   done_, total_, elapsed, eta, what.c_str());
+      if (done_ == total_) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "capfit fit: %d/%d capsules done (%.0f s, ETA %.0f s): %s\n", done_,
+                   total_, elapsed, eta, what.c_str());
+    }
+  }
+
+ private:
+  int total_, done_ = 0;
+  bool quiet_, tty_;
+  Clock::time_point start_;
+  std::mutex mutex_;
+};
+
+bool ParseOptions(const FitArgs& a, capfit::FitOptions* o, std::string* error) {
+  o->laws.clear();
+  std::stringstream list(a.laws);
+  for (std::string name; std::getline(list, name, ',');) {
+    capfit::FitLaw law;
+    if (!capfit::ParseFitLaw(name, &law)) {
+      *error = "--laws: unknown law '" + name + "' (expected sk, mr, es, nh)";
+      return false;
+    }
+    o->laws.push_back(law);
+  }
+  o->backend = a.backend == "nlopt" ? capfit::FitBackend::kNlopt : capfit::FitBackend::kCeres;
+  for (capfit::ProfileMetric m :
+       {capfit::ProfileMetric::kRmsClosestPoint, capfit::ProfileMetric::kSymmetricRms,
+        capfit::ProfileMetric::kHausdorff, capfit::ProfileMetric::kSymmetricDifferenceArea,
+        capfit::ProfileMetric::kDescriptors})
+    if (a.metric == capfit::ToString(m)) o->metric = m;
+  o->preset = a.preset;
+  o->free_eps = a.free_eps;
+  return o->IsValid(error);
+}
+
+std::string Value(double v, double err, double scale, const char* format) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v * scale);
+  std::string s = buf;
+  if (std::isfinite(err)) {
+    std::snprintf(buf, sizeof buf, format, err * scale);
+    s += " +- " + std::string(buf);
+  }
+  return s;
+}
+
+void PrintTable(const std::vector<capfit::FittedCapsule>& done) {
+  std::printf("%-16s %-5s %-16s %-18s %-18s %-10s %-9s %s\n", "capsule", "law", "alpha (%)",
+              "law parameter", "G_s (N/m)", "rms (R)", "dAIC 2nd", "status");
+  for (const capfit::FittedCapsule& c : done) {
+    const capfit::LawFit* best = capfit::BestLaw(c.fit);
+    if (!best) {
+      std::printf("%-16s %-5s %s: %s\n", c.fit.id.c_str(), "-", capfit::ToString(c.fit.status),
+                  c.fit.message.c_str());
+      continue;
+    }
+    const std::string param =
+        *capfit::LawParameterName(best->law)
+            ? std::string(capfit::LawParameterName(best->law)) + " " +
+                  Value(best->law_parameter, best->law_parameter_error, 1.0, "%.3g")
+            : "-";
+    double second = NAN;
+    for (const capfit::LawFit& l : c.fit.laws)
+      if (&l != best && l.status == capfit::FitStatus::kConverged) {
+        second = l.aic - best->aic;
+        break;
+      }
+    std::string others;
+    for (const capfit::LawFit& l : c.fit.laws)
+      if (l.status != capfit::FitStatus::kConverged)
+        others += std::string(others.empty() ? "" : ", ") + capfit::ToString(l.law) + " " +
+                  capfit::ToString(l.status);
+    std::printf("%-16s %-5s %-16s %-18s %-18s %-10.2e %-9s %s%s%s\n", c.fit.id.c_str(),
+                capfit::ToString(best->law), Value(best->alpha, best->alpha_error, 100.0, "%.2f").c_str(),
+                param.c_str(), Value(best->shear_modulus, best->shear_modulus_error, 1.0, "%.3g").c_str(),
+                best->rms, std::isfinite(second) ? Value(second, NAN, 1.0, "%.1f").c_str() : "-",
+                capfit::ToString(best->status), others.empty() ? "" : "; ", others.c_str());
+  }
+}
+
+}  // namespace
+
+void AddFitOptions(CLI::App* cmd, FitArgs& a) {
+  cmd->add_option("path", a.path, "A capsule folder, or a folder of capsule folders")->required();
+  cmd->add_option("--laws", a.laws, "Candidate laws, comma separated (sk, mr, es, nh)");
+  cmd->add_option("--backend", a.backend, "Optimiser: ceres (trust region) or nlopt (DIRECT-L, BOBYQA)")
+      ->check(CLI::IsMember({"ceres", "nlopt"}));
+  cmd->add_option("--metric", a.metric, "Profile distance minimised by nlopt")
+      ->check(CLI::IsMember({"rms_closest_point", "symmetric_rms", "hausdorff",
+                             "symmetric_difference_area", "descriptors"}));
+  cmd->add_option("--preset", a.preset, "Forward resolution: fast, standard, fine")
+      ->check(CLI::IsMember({"fast", "standard", "fine"}));
+  cmd->add_option("--jobs", a.jobs, "Capsules fitted in parallel")->check(CLI::Range(1, 64));
+  cmd->add_option("--out", a.out, "Output directory (results.json/csv/h5, report.html)");
+  cmd->add_flag("--free-eps", a.free_eps, "Fit each profile's eps even when the manifest gives it");
+  cmd->add_flag("--quiet", a.quiet, "No progress display");
+}
+
+int RunFit(const FitArgs& a) {
+  capfit::FitOptions options;
+  std::string error;
+  if (!ParseOptions(a, &options, &error)) {
+    std::fprintf(stderr, "capfit fit: %s\n", error.c_str());
+    return kUsage;
+  }
+  const std::vector<std::string> folders = CapsuleFolders(a.path, &error);
+  if (folders.empty()) {
+    std::fprintf(stderr, "capfit fit: %s\n", error.c_str());
+    return kIoError;
+  }
+  std::error_code ec;
+  fs::create_directories(fs::path(a.out) / "capsules", ec);
+  if (ec) {
+    std::fprintf(stderr, "capfit fit: cannot create %s: %s\n", a.out.c_str(), ec.message().c_str());
+    return kIoError;
+  }
+  std::vector<capfit::FittedCapsule> results(folders.size());
+  std::vector<bool> finished(folders.size(), false);
+  std::vector<std::string> bad;  // folders that could not be read, with why
+  bool io_failed = false;
+  std::mutex mutex;
+  Progress progress(static_cast<int>(folders.size()), a.quiet);
+
+  // The aggregate files hold every capsule finished so far; rewritten (atomically) after each.
+  const auto write_outputs = [&]() {
+    std::vector<capfit::FittedCapsule> done;
+    for (size_t i = 0; i < folders.size(); ++i)
+      if (finished[i]) done.push_back(results[i]);
+    std::string e;
+    if (!capfit::WriteFitResultsJson(a.out, done, options, &e) ||
+        !capfit::WriteFitResultsCsv(a.out, done, &e) ||
+        !capfit::WriteFitResultsHdf5(a.out, done, options, &e) ||
+        !capfit::WriteFitReport(a.out, done, options, &e)) {
+      std::fprintf(stderr, "capfit fit: %s\n", e.c_str());
+      io_failed = true;
+    }
+  };
+
+  std::atomic<size_t> next{0};
+  const auto worker = [&]() {
+    for (size_t i = next++; i < folders.size(); i = next++) {
+      capfit::FittedCapsule c;
+      std::vector<capfit::ReadError> errors;
+      if (!capfit::LoadMeasuredCapsule(folders[i], &c.measured, &errors)) {
+        std::lock_guard<std::mutex> lock(mutex);
+        std::string why;
+        for (const capfit::ReadError& r : errors) why += "\n  " + r.ToString();
+        bad.push_back(folders[i] + ":" + why);
+        progress.Done(folders[i] + " skipped (invalid input)");
+        continue;
+      }
+      const std::string state = (fs::path(a.out) / "capsules" / (SafeName(c.measured.id) + ".json")).string();
+      const std::string fingerprint = Fingerprint(folders[i], a);
+      capfit::FittedCapsule stored;
+      std::string stored_fingerprint, e;
+      const bool resumed = capfit::ReadFitState(state, &stored, &stored_fingerprint, &e) &&
+                           stored_fingerprint == fingerprint;
+      if (resumed) {
+        c = std::move(stored);
+      } else {
+        c.fit = capfit::FitCapsule(c.measured, options);
+        if (!capfit::WriteFitState(state, c, fingerprint, &e)) {
+          std::lock_guard<std::mutex> lock(mutex);
+          std::fprintf(stderr, "capfit fit: %s\n", e.c_str());
+          io_failed = true;
+        }
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      results[i] = std::move(c);
+      finished[i] = true;
+      write_outputs();
+      const capfit::LawFit* best = capfit::BestLaw(results[i].fit);
+      progress.Done(results[i].fit.id + (resumed ? " (already done)" : "") + ": " +
+                    (best ? std::string("best ") + capfit::ToString(best->law)
+                          : std::string(capfit::ToString(results[i].fit.status))));
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < std::min<int>(a.jobs, static_cast<int>(folders.size())); ++t)
+    threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+
+  std::vector<capfit::FittedCapsule> done;
+  bool all_converged = true;
+  for (size_t i = 0; i < folders.size(); ++i)
+    if (finished[i]) {
+      done.push_back(results[i]);
+      all_converged = all_converged && results[i].fit.status == capfit::FitStatus::kConverged;
+    }
+  if (done.empty()) write_outputs();
+  PrintTable(done);
+  std::printf("(alpha in %%, +- one standard error; results in %s)\n", a.out.c_str());
+  for (const std::string& b : bad) std::fprintf(stderr, "capfit fit: skipped %s\n", b.c_str());
+  if (io_failed) return kIoError;
+  if (!bad.empty()) return kInvalidData;
+  return all_converged ? kOk : kNotConverged;
+}

@@ -1,0 +1,30 @@
+// `capfit fit PATH`: the fit of every capsule folder under PATH (inverse/fit.h), with its output
+// files (data/fit_io.h, data/fit_report.h) and a resumable batch: each finished capsule's result
+// is kept in OUT/capsules/, so that a rerun skips it while its folder and the options are
+// unchanged.
+#ifndef CAPFIT_APPS_FIT_COMMAND_H_
+#define CAPFIT_APPS_FIT_COMMAND_H_
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "inverse/fit.h"
+
+struct FitArgs {
+  std::string path;
+  std::string laws = "sk,mr,es,nh";
+  std::string backend = "ceres";
+  std::string metric = "rms_closest_point";
+  std::string preset = "standard";
+  std::string out = "capfit-fit";
+  int jobs = 1;
+  bool free_eps = false;
+  bool quiet = false;
+};
+
+// Registers the subcommand's flags on cmd.
+void AddFitOptions(CLI::App* cmd, FitArgs& args);
+// Runs it; returns the exit code (apps/exit_codes.h).
+int RunFit(const FitArgs& args);
+
+#endif  // CAPFIT_APPS_FIT_COMMAND_H_
