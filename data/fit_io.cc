@@ -231,6 +231,15 @@ nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,
     cj["wall_seconds"] = JsonNumber(fit.wall_seconds);
     cj["laws"] = nlohmann::json::array();
     for (std::size_t k = 0; k < fit.laws.size(); ++k) cj["laws"].push_back(LawJson(fit, k));
+    const CriticalRouteResult& cr = fit.critical;
+    cj["critical_route"] = {{"status", ToString(cr.status)},
+                            {"message", cr.message},
+                            {"eps_slug", JsonNumber(cr.eps_slug)},
+                            {"eps_parachute", JsonNumber(cr.eps_parachute)},
+                            {"alpha_low", JsonNumber(cr.alpha_low)},
+                            {"alpha_high", JsonNumber(cr.alpha_high)},
+                            {"table_alpha", JsonMatrix(cr.alphas.transpose())[0]},
+                            {"table_eps_c", JsonMatrix(cr.eps_c.transpose())[0]}};
     j["capsules"].push_back(cj);
   }
   return j;

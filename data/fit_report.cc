@@ -205,6 +205,17 @@ void ParameterTable(std::ostringstream& s, const LawFit& l) {
     << l.free_parameters << " free parameters</td></tr>\n</table>\n";
 }
 
+// The paper's Table 1 route: alpha bounded by the measured slug-to-parachute transition.
+void CriticalRouteLine(std::ostringstream& s, const CriticalRouteResult& c) {
+  s << "<p>Critical-capillary route (alpha from the slug-to-parachute transition): ";
+  if (c.status == CriticalRouteResult::Status::kEstimated)
+    s << "eps<sub>c</sub> between " << Cell(c.eps_slug) << " and " << Cell(c.eps_parachute)
+      << ", so &alpha; between " << Cell(100 * c.alpha_low) << " % and " << Cell(100 * c.alpha_high)
+      << " % (- outside the table of eps<sub>c</sub>(&alpha;)).</p>\n";
+  else
+    s << Escape(ToString(c.status)) << ": " << Escape(c.message) << ".</p>\n";
+}
+
 void CapsuleSection(std::ostringstream& s, const FittedCapsule& c) {
   const CapsuleFit& fit = c.fit;
   s << "<section>\n<h2>Capsule " << Escape(fit.id) << "</h2>\n<p>";
@@ -218,6 +229,7 @@ void CapsuleSection(std::ostringstream& s, const FittedCapsule& c) {
     s << "<p>No law converged.</p>\n";
   } else {
     ParameterTable(s, *best);
+    CriticalRouteLine(s, fit.critical);
   }
   for (std::size_t i = 0; i < c.measured.profiles.size(); ++i) {
     const MeasuredProfile& m = c.measured.profiles[i];

@@ -111,6 +111,19 @@ FieldsOf<S, LawFit> Fields(IO& io, S& l) {
 }
 
 template <class IO, class S>
+FieldsOf<S, CriticalRouteResult> Fields(IO& io, S& c) {
+  io("status", c.status);
+  io("message", c.message);
+  io("eps_slug", c.eps_slug);
+  io("eps_parachute", c.eps_parachute);
+  io("alpha_low", c.alpha_low);
+  io("alpha_high", c.alpha_high);
+  io("alphas", c.alphas);
+  io("eps_c", c.eps_c);
+  io("wall_seconds", c.wall_seconds);
+}
+
+template <class IO, class S>
 FieldsOf<S, CapsuleFit> Fields(IO& io, S& f) {
   io("id", f.id);
   io("status", f.status);
@@ -118,6 +131,7 @@ FieldsOf<S, CapsuleFit> Fields(IO& io, S& f) {
   io("size", f.size);
   io("size_spread", f.size_spread);
   io.Array("laws", f.laws);
+  io.Object("critical_route", f.critical);
   io("wall_seconds", f.wall_seconds);
 }
 
@@ -182,6 +196,7 @@ class Writer {
   void operator()(const char* key, FitLaw v) { j_[key] = ToString(v); }
   void operator()(const char* key, FitStatus v) { j_[key] = ToString(v); }
   void operator()(const char* key, SolveStatus v) { j_[key] = ToString(v); }
+  void operator()(const char* key, CriticalRouteResult::Status v) { j_[key] = ToString(v); }
   // A matrix as its rows (a vector as its entries), as the Reader reads it.
   template <class M>
   void operator()(const char* key, const Eigen::PlainObjectBase<M>& m) {
@@ -235,6 +250,9 @@ class Reader {
   void operator()(const char* key, FitLaw& v) { Enum(key, &v, ParseFitLaw); }
   void operator()(const char* key, FitStatus& v) { Enum(key, &v, ParseFitStatus); }
   void operator()(const char* key, SolveStatus& v) { Enum(key, &v, ParseSolveStatus); }
+  void operator()(const char* key, CriticalRouteResult::Status& v) {
+    Enum(key, &v, ParseCriticalRouteStatus);
+  }
   // A matrix from its rows (for a vector: from its entries).
   template <class M>
   void operator()(const char* key, Eigen::PlainObjectBase<M>& m) {

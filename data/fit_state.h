@@ -20,7 +20,7 @@
 
 namespace capfit {
 
-inline constexpr int kFitStateVersion = 1;
+inline constexpr int kFitStateVersion = 2;  // 2: the critical-capillary route
 
 nlohmann::json FitStateJson(const FittedCapsule& capsule, const std::string& input_fingerprint);
 // Returns false with *error set (out untouched) for another version or a missing or ill-typed

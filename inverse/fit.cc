@@ -561,8 +561,15 @@ CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options)
     return ca && a.aic < b.aic;
   });
   if (!out.laws.empty() && out.laws.front().status == FitStatus::kConverged) {
+    const LawFit& best = out.laws.front();
     out.status = FitStatus::kConverged;
-    out.message = std::string("best law: ") + ToString(out.laws.front().law);
+    out.message = std::string("best law: ") + ToString(best.law);
+    if (options.critical_route) {
+      std::vector<double> eps;
+      for (const ProfileFit& p : best.profiles) eps.push_back(p.eps);
+      out.critical = EstimateAlphaFromTransition(
+          capsule, eps, MakeLaw(best.law, std::isfinite(best.law_parameter) ? best.law_parameter : 1.0));
+    }
   } else {
     out.status = out.laws.empty() ? FitStatus::kInvalidInput : out.laws.front().status;
     out.message = "no law could be fitted";

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "forward/capsule.h"
+#include "inverse/critical_route.h"
 #include "inverse/measured_capsule.h"
 #include "inverse/profile_metrics.h"
 
@@ -65,6 +66,7 @@ struct FitOptions {
   int global_evaluations = 40;   // NLopt DIRECT-L stage (at the fast preset); 0 skips it
   double max_wall_seconds = 1800.0;  // per law
   int threads = 1;               // profiles solved in parallel within one residual evaluation
+  bool critical_route = true;    // also bound alpha from the slug-to-parachute transition
   bool IsValid(std::string* error) const;
 };
 
@@ -115,6 +117,7 @@ struct CapsuleFit {
   double size = std::numeric_limits<double>::quiet_NaN();  // a/R used
   double size_spread = std::numeric_limits<double>::quiet_NaN();
   std::vector<LawFit> laws;  // ranked: best (lowest AIC) first; unconverged laws last
+  CriticalRouteResult critical;  // alpha from the transition, with the best law's eps and law
   double wall_seconds = 0.0;
 };
 

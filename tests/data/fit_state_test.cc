@@ -85,6 +85,15 @@ FittedCapsule Sample() {
   f.size = 0.8 / 3.0;
   f.size_spread = 0.002 / 7.0;
   f.wall_seconds = 12.5 / 3.0;
+  f.critical.status = CriticalRouteResult::Status::kEstimated;
+  f.critical.message = "eps_c in (0.012, 0.06)";
+  f.critical.eps_slug = 0.012;
+  f.critical.eps_parachute = 0.06;
+  f.critical.alpha_low = 0.01 / 3.0;
+  f.critical.alpha_high = std::numeric_limits<double>::quiet_NaN();  // above the table
+  f.critical.alphas = Eigen::Vector3d(0.01, 0.025, 0.05);
+  f.critical.eps_c = Eigen::Vector3d(0.02 / 3.0, 0.031, 0.07);
+  f.critical.wall_seconds = 4.0 / 3.0;
 
   LawFit sk;
   sk.law = FitLaw::kSkalak;
@@ -267,6 +276,16 @@ void ExpectSame(const FittedCapsule& a, const FittedCapsule& b) {
   ExpectSame(fa.size, fb.size, "fit.size");
   ExpectSame(fa.size_spread, fb.size_spread, "fit.size_spread");
   ExpectSame(fa.wall_seconds, fb.wall_seconds, "fit.wall_seconds");
+  const CriticalRouteResult &ca = fa.critical, &cb = fb.critical;
+  EXPECT_EQ(ca.status, cb.status);
+  EXPECT_EQ(ca.message, cb.message);
+  ExpectSame(ca.eps_slug, cb.eps_slug, "critical.eps_slug");
+  ExpectSame(ca.eps_parachute, cb.eps_parachute, "critical.eps_parachute");
+  ExpectSame(ca.alpha_low, cb.alpha_low, "critical.alpha_low");
+  ExpectSame(ca.alpha_high, cb.alpha_high, "critical.alpha_high");
+  EXPECT_EQ(ca.alphas, cb.alphas);
+  EXPECT_EQ(ca.eps_c, cb.eps_c);
+  ExpectSame(ca.wall_seconds, cb.wall_seconds, "critical.wall_seconds");
   ASSERT_EQ(fa.laws.size(), fb.laws.size());
   for (std::size_t k = 0; k < fa.laws.size(); ++k)
     ExpectSame(fa.laws[k], fb.laws[k], "fit.laws[" + std::to_string(k) + "]");

@@ -106,5 +106,27 @@ TEST(Fit, RanksTheGeneratingLawFirst) {
   EXPECT_EQ(nh->status, FitStatus::kNoSteadyState) << nh->message;
 }
 
+// The critical-capillary route: Sk (C = 1), alpha = 3%, a/R = 0.8 profiles at eps = 0.02 (a
+// convex rear) and 0.08 (concave) bound eps_c, and the forward model's eps_c(alpha) table (its
+// own Table 1, docs/accuracy.md: eps_c rises with alpha) turns that bracket into one around the
+// truth.
+TEST(CriticalRoute, BracketsThePreInflation) {
+  const MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.8, {0.02, 0.08}, 0.0, 0.0);
+  CriticalRouteOptions o;
+  o.alphas = {0.0125, 0.025, 0.05, 0.1};
+  const CriticalRouteResult r = EstimateAlphaFromTransition(c, {0.02, 0.08}, SkalakLaw{1.0}, o);
+  std::printf("%s: %s (%.1f s)\n", ToString(r.status), r.message.c_str(), r.wall_seconds);
+  ASSERT_EQ(r.status, CriticalRouteResult::Status::kEstimated) << r.message;
+  EXPECT_EQ(r.eps_slug, 0.02);
+  EXPECT_EQ(r.eps_parachute, 0.08);
+  EXPECT_LT(r.alpha_low, 0.03);
+  EXPECT_GT(r.alpha_high, 0.03);
+  for (Eigen::Index k = 1; k < r.eps_c.size(); ++k) EXPECT_GT(r.eps_c[k], r.eps_c[k - 1]);
+  // No transition: two parachutes.
+  const MeasuredCapsule p = Synthetic(SkalakLaw{1.0}, 0.03, 0.8, {0.08, 0.1}, 0.0, 0.0);
+  EXPECT_EQ(EstimateAlphaFromTransition(p, {0.08, 0.1}, SkalakLaw{1.0}, o).status,
+            CriticalRouteResult::Status::kNoTransition);
+}
+
 }  // namespace
 }  // namespace capfit
