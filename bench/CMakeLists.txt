@@ -18,3 +18,8 @@ endif()
 # The paper's table 1 grid of critical capillary numbers (docs/accuracy.md).
 add_executable(critical_table critical_table.cc)
 target_link_libraries(critical_table PRIVATE capfit::forward)
+
+# The fit's accuracy and cost on data/examples (docs/results.md).
+add_executable(fit_table fit_table.cc)
+target_link_libraries(fit_table PRIVATE capfit::inverse capfit::data)
+target_compile_definitions(fit_table PRIVATE CAPFIT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/data/examples")

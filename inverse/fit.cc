@@ -8,6 +8,7 @@
 #include <cmath>
 #include <exception>
 #include <map>
+#include <numeric>
 #include <memory>
 #include <nlopt.hpp>
 #include <sstream>
@@ -151,14 +152,15 @@ class FitResidual {
     const size_t n = capsule_.profiles.size();
     std::vector<ProfileFit> out(n);
     std::vector<std::string> failure(n);
-    const auto solve = [&](size_t i) {
+    std::vector<bool> skipped(n, false);  // after a failure, in the first solves
+    const auto solve = [&](size_t i, const CapsuleSolution& start) {
       const MeasuredProfile& m = capsule_.profiles[i];
       CapsuleParameters p;
       p.law = MakeLaw(law_, layout_.law_index >= 0 ? all[layout_.law_index] : 1.0);
       p.alpha = all[0];
       p.size = capsule_.size;
       p.eps = EpsOf(all, i);
-      out[i] = {m.name, p.eps, kNaN, 0.0, kNaN, {}, solvers_[i]->Solve(p, last_[i])};
+      out[i] = {m.name, p.eps, kNaN, 0.0, kNaN, {}, solvers_[i]->Solve(p, start)};
       const CapsuleSolution& s = out[i].model;
       if (s.status != SolveStatus::kSteady) {
         failure[i] = std::string(ToString(s.status)) + ": " + Summary(s.message);
@@ -175,18 +177,43 @@ class FitResidual {
       out[i].rms = std::sqrt(out[i].distances.squaredNorm() / out[i].distances.size());
       last_[i] = s;
     };
-    std::vector<std::thread> pool;
-    std::atomic<size_t> next{0};
-    const auto work = [&]() {
-      for (size_t i = next++; i < n; i = next++) solve(i);
-    };
-    for (int t = 1; t < std::min<int>(threads_, static_cast<int>(n)); ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    const bool cold = std::any_of(last_.begin(), last_.end(), [](const CapsuleSolution& s) {
+      return s.status != SolveStatus::kSteady;
+    });
+    if (cold) {
+      // First solves: one continuation up the profiles in order of eps, each started from the
+      // one below, rather than one from the sphere per profile; the first failure ends it (a
+      // law with no steady state there has none at the larger eps either).
+      std::vector<size_t> order(n);
+      std::iota(order.begin(), order.end(), 0);
+      std::sort(order.begin(), order.end(),
+                [&](size_t a, size_t b) { return EpsOf(all, a) < EpsOf(all, b); });
+      const CapsuleSolution* start = nullptr;
+      for (size_t i : order) {
+        solve(i, last_[i].status == SolveStatus::kSteady || !start ? last_[i] : *start);
+        if (!failure[i].empty()) break;
+        start = &out[i].model;
+      }
+      for (size_t i = 0; i < n; ++i)
+        if (failure[i].empty() && out[i].distances.size() == 0) skipped[i] = true;
+    } else {
+      std::vector<std::thread> pool;
+      std::atomic<size_t> next{0};
+      const auto work = [&]() {
+        for (size_t i = next++; i < n; i = next++) solve(i, last_[i]);
+      };
+      for (int t = 1; t < std::min<int>(threads_, static_cast<int>(n)); ++t) pool.emplace_back(work);
+      work();
+      for (std::thread& t : pool) t.join();
+    }
 
     bool ok = true;
     int offset = 0;
     for (size_t i = 0; i < n; ++i) {
+      if (skipped[i]) {
+        ok = false;
+        continue;
+      }
       if (!failure[i].empty()) {
         ok = false;
         ++failures_[failure[i]];
