@@ -133,7 +133,9 @@ struct CapsuleSolver::Impl {
   Eigen::MatrixXd geometric;  // last measured (dG/dX) load/eps, reused while shapes are close
   int geometric_iteration = -1000;  // value of `iterations` when it was measured
   static constexpr int kRefreshInterval = 12;
-  double rejected_score = 0.0;  // TailScore at the last rejected remap of this solve
+  // TailScore at the last rejected remap, kept across warm solves (which adopt the start's
+  // nodes) so that a fit's many nearby solves do not retry it; reset by a solve from the sphere.
+  double rejected_score = 0.0;
   Clock::time_point start;
 
   int n() const { return sp.intervals(); }
@@ -857,7 +859,6 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   impl_->operator_evaluations = 0;
   impl_->iterations = 0;
   impl_->geometric_iteration = -1000;
-  impl_->rejected_score = 0.0;
   CapsuleSolution out;
   std::string error;
   if (!p.IsValid(&error) || !options_.IsValid(&error)) {

@@ -518,7 +518,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     fits.clear();
     ok = residual.Evaluate(x.data(), r.data(), &fits, &worst) && ok;
   } else {
-    message = "no steady shape at the initial parameters";
+    std::ostringstream why;
+    for (const auto& [what, count] : residual.failures()) why << what << "; ";
+    message = "no steady shape at the initial parameters: " + why.str();
   }
   out.profiles = std::move(fits);
   out.points = residual.points();
