@@ -884,7 +884,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     }
     // A start with other parameters is only an initial shape: when it leads nowhere, the
     // continuation from the sphere decides.
-    if (!warm || (!same && out.status != SolveStatus::kSteady)) {
+    if (!warm || (!same && options_.cold_fallback && out.status != SolveStatus::kSteady)) {
       impl_->SetMap(MaterialMap{});
       impl_->geometric_iteration = -1000;
       impl_->rejected_score = 0.0;

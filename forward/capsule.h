@@ -91,6 +91,10 @@ struct CapsuleSolverOptions {
   double max_lambda1 = 6.0;          // a larger meridian stretch means no steady state
   double max_length = 10.0;          // likewise for Lx, in R
   double max_wall_seconds = 600.0;
+  // Solve(p, start) with other parameters than start's: when the continuation from start fails,
+  // solve again from the sphere. A fit turns this off: its optimiser treats the failure as an
+  // infeasible point and steps back, which is far cheaper than a failing cold continuation.
+  bool cold_fallback = true;
   SteadyMethod method = SteadyMethod::kNewton;
   // Explicit method: Heun steps dt = explicit_step_factor * eps * (smallest node spacing), until
   // the paper's criteria |dT1max/dt| < 1e-2 G_s Q/(pi R^3) and |d Delta p/dt| < 1e-2 G_s Q/(pi R^4)

@@ -456,6 +456,7 @@ bool FitOptions::IsValid(std::string* error) const {
     what = "parameter bounds outside the laws' ranges (alpha >= 0, C > 0, A >= 1, 0 <= psi <= 1)";
   if (what.empty() && laws.empty()) what = "no law to fit";
   if (what.empty() && !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds > 0.0 &&
+                       max_solve_seconds > 0.0 &&
                        threads >= 1))
     what = "iteration, time and thread limits must be positive";
   std::string preset_error;
@@ -481,7 +482,8 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     out.message = capsule.profiles.empty() ? "no profiles" : "capsule size a/R must be in (0, 1)";
     return out;
   }
-  so.max_wall_seconds = std::min(so.max_wall_seconds, options.max_wall_seconds);
+  so.max_wall_seconds = std::min(so.max_wall_seconds, options.max_solve_seconds);
+  so.cold_fallback = false;
   const ParameterLayout L = MakeLayout(capsule, law, options);
   const double sigma = std::isfinite(capsule.sigma) && capsule.sigma > 0.0 ? capsule.sigma : 1.0;
   FitResidual residual(capsule, law, L, so, sigma, options.threads);

@@ -64,7 +64,10 @@ struct FitOptions {
   bool free_eps = false;         // fit each profile's eps even when the manifest gives it
   int max_iterations = 30;       // Ceres iterations, or NLopt local-stage evaluations / 10
   int global_evaluations = 40;   // NLopt DIRECT-L stage (at the fast preset); 0 skips it
-  double max_wall_seconds = 1800.0;  // per law
+  double max_wall_seconds = 900.0;   // per law
+  // Per forward solve: a solve that takes longer (a continuation crawling towards a turning
+  // point) makes that evaluation infeasible rather than stalling the fit.
+  double max_solve_seconds = 30.0;
   int threads = 1;               // profiles solved in parallel within one residual evaluation
   bool critical_route = true;    // also bound alpha from the slug-to-parachute transition
   bool IsValid(std::string* error) const;
