@@ -82,6 +82,24 @@ TEST(Fit, RecoversSkalakParametersWithKnownEps) {
   }
 }
 
+// Flow rate and viscosity known, G_s fitted (eps_i = mu V_i / G_s): the truth G_s = 0.05 N/m
+// comes back within 5% (the acceptance) and four standard errors, alpha within 0.5
+// percentage point.
+TEST(Fit, RecoversTheShearModulusFromFlowRates) {
+  const double sigma = 0.003, modulus = 0.05;
+  const MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.8, {0.02, 0.1}, sigma, modulus);
+  FitOptions o = Options(FitBackend::kCeres);
+  o.critical_route = false;
+  const LawFit f = FitLawToCapsule(c, FitLaw::kSkalak, o);
+  ASSERT_EQ(f.status, FitStatus::kConverged) << f.message;
+  std::printf("G_s %.5f +- %.5f, alpha %.4f +- %.4f, C %.3f, %d evaluations, %.1f s\n",
+              f.shear_modulus, f.shear_modulus_error, f.alpha, f.alpha_error, f.law_parameter,
+              f.evaluations, f.wall_seconds);
+  EXPECT_NEAR(f.shear_modulus, modulus, 0.05 * modulus);
+  EXPECT_NEAR(f.shear_modulus, modulus, 4 * f.shear_modulus_error);
+  EXPECT_NEAR(f.alpha, 0.03, 0.005);
+}
+
 // Law comparison (the paper's section 5 argument, automated): profiles made with Sk (C = 1,
 // alpha = 3%, a/R = 0.83) at eps = 0.06 and 0.24, sigma = 0.003 R. Sk ranks first by AIC with its
 // RMS at sigma; ES (A from 1 to 50) cannot match both profiles (its strain softening
