@@ -98,22 +98,18 @@ class Progress {
   std::mutex mutex_;
 };
 
+constexpr capfit::ProfileMetric kMetrics[] = {
+    capfit::ProfileMetric::kRmsClosestPoint, capfit::ProfileMetric::kSymmetricRms,
+    capfit::ProfileMetric::kHausdorff, capfit::ProfileMetric::kSymmetricDifferenceArea,
+    capfit::ProfileMetric::kDescriptors};
+
 bool ParseOptions(const FitArgs& a, capfit::FitOptions* o, std::string* error) {
-  o->laws.clear();
-  std::stringstream list(a.laws);
-  for (std::string name; std::getline(list, name, ',');) {
-    capfit::FitLaw law;
-    if (!capfit::ParseFitLaw(name, &law)) {
-      *error = "--laws: unknown law '" + name + "' (expected sk, mr, es, nh)";
-      return false;
-    }
-    o->laws.push_back(law);
+  if (!capfit::ParseFitLawList(a.laws, &o->laws, error)) {
+    *error = "--laws: " + *error;
+    return false;
   }
   o->backend = a.backend == "nlopt" ? capfit::FitBackend::kNlopt : capfit::FitBackend::kCeres;
-  for (capfit::ProfileMetric m :
-       {capfit::ProfileMetric::kRmsClosestPoint, capfit::ProfileMetric::kSymmetricRms,
-        capfit::ProfileMetric::kHausdorff, capfit::ProfileMetric::kSymmetricDifferenceArea,
-        capfit::ProfileMetric::kDescriptors})
+  for (capfit::ProfileMetric m : kMetrics)
     if (a.metric == capfit::ToString(m)) o->metric = m;
   o->preset = a.preset;
   o->free_eps = a.free_eps;
@@ -150,7 +146,7 @@ void PrintTable(const std::vector<capfit::FittedCapsule>& done) {
     double second = NAN;
     for (const capfit::LawFit& l : c.fit.laws)
       if (&l != best && l.status == capfit::FitStatus::kConverged) {
-        second = l.aic - best->aic;
+        second = capfit::DeltaAic(c.fit, l);
         break;
       }
     std::string others;
@@ -173,9 +169,10 @@ void AddFitOptions(CLI::App* cmd, FitArgs& a) {
   cmd->add_option("--laws", a.laws, "Candidate laws, comma separated (sk, mr, es, nh)");
   cmd->add_option("--backend", a.backend, "Optimiser: ceres (trust region) or nlopt (DIRECT-L, BOBYQA)")
       ->check(CLI::IsMember({"ceres", "nlopt"}));
+  std::vector<std::string> metrics;
+  for (capfit::ProfileMetric m : kMetrics) metrics.push_back(capfit::ToString(m));
   cmd->add_option("--metric", a.metric, "Profile distance minimised by nlopt")
-      ->check(CLI::IsMember({"rms_closest_point", "symmetric_rms", "hausdorff",
-                             "symmetric_difference_area", "descriptors"}));
+      ->check(CLI::IsMember(metrics));
   cmd->add_option("--preset", a.preset, "Forward resolution: fast, standard, fine")
       ->check(CLI::IsMember({"fast", "standard", "fine"}));
   cmd->add_option("--jobs", a.jobs, "Capsules fitted in parallel")->check(CLI::Range(1, 64));

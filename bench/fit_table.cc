@@ -40,15 +40,10 @@ int main(int argc, char** argv) {
   o.threads = threads;
   o.critical_route = false;
   std::vector<capfit::FitLaw> fit_laws;
-  for (size_t s = 0; s <= laws.size();) {
-    const size_t e = std::min(laws.find(',', s), laws.size());
-    capfit::FitLaw law;
-    if (!capfit::ParseFitLaw(laws.substr(s, e - s), &law)) {
-      std::fprintf(stderr, "unknown law %s\n", laws.substr(s, e - s).c_str());
-      return 2;
-    }
-    fit_laws.push_back(law);
-    s = e + 1;
+  std::string error;
+  if (!capfit::ParseFitLawList(laws, &fit_laws, &error)) {
+    std::fprintf(stderr, "--laws: %s\n", error.c_str());
+    return 2;
   }
   std::vector<fs::path> folders;
   for (const fs::directory_entry& e : fs::directory_iterator(dir))

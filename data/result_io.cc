@@ -74,11 +74,10 @@ nlohmann::json ToJson(const CapsuleSolution& s) {
     j["U"] = s.U;
     j["volume_error"] = s.volume_error;
     j["residual"] = s.residual;
-    if (std::isfinite(s.max_growth_rate)) j["max_growth_rate"] = s.max_growth_rate;
   } else {
-    if (std::isfinite(s.max_growth_rate)) j["max_growth_rate"] = s.max_growth_rate;
     j["last_steady_eps"] = s.eps;
   }
+  if (std::isfinite(s.max_growth_rate)) j["max_growth_rate"] = s.max_growth_rate;
   j["iterations"] = s.iterations;
   j["operator_evaluations"] = s.operator_evaluations;
   j["continuation_steps"] = s.continuation_steps;
@@ -101,8 +100,7 @@ std::string CapsuleProfileCsv(const CapsuleSolution& s) {
     const MembraneState& m = s.membrane;
     std::snprintf(line, sizeof line, "%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
                   s.map.MaterialAngle(M_PI * i / n), s.nodes(0, i), s.nodes(1, i), m.lambda1[i],
-                  m.lambda2[i], m.T1[i],
-                  m.T2[i], m.C1[i]);
+                  m.lambda2[i], m.T1[i], m.T2[i], m.C1[i]);
     out << line;
   }
   return out.str();

@@ -200,10 +200,10 @@ struct CapsuleSolver::Impl {
   // centred on the largest meridian curvature behind the equator (a parachute's rim), with the
   // node spacing there halved relative to the current map. False when no denser map is wanted
   // or allowed.
-  bool DenserMap(const Eigen::VectorXd& Z, const Evaluation& ev, MaterialMap* map) const {
+  // `score` is TailScore(Z, ev).
+  bool DenserMap(const Evaluation& ev, double score, MaterialMap* map) const {
     static constexpr double kMaxStrength = 0.95;
     if (!options.adapt_nodes) return false;
-    const double score = TailScore(Z, ev);
     if (score <= options.adapt_tail_fraction || score <= 1.5 * rejected_score) return false;
     const double s = sp.map().strength;
     if (s >= kMaxStrength) return false;
@@ -225,7 +225,8 @@ struct CapsuleSolver::Impl {
   void AdaptNodes(const Problem& pr, double eps, double tolerance, Eigen::VectorXd* Z,
                   Evaluation* ev, Eigen::VectorXd* previous, int* remaps) {
     MaterialMap map;
-    while (*remaps < options.max_remaps && DenserMap(*Z, *ev, &map)) {
+    double score = TailScore(*Z, *ev);
+    while (*remaps < options.max_remaps && DenserMap(*ev, score, &map)) {
       ++*remaps;
       const MaterialMap old = sp.map();
       Eigen::VectorXd Zr = Reexpress(*Z, map);
@@ -233,9 +234,9 @@ struct CapsuleSolver::Impl {
       SetMap(map);
       Evaluation trial;
       std::string why;
-      const double score = TailScore(*Z, *ev);
-      if (!Newton(pr, eps, tolerance, 100.0, &Zr, &trial, &why) ||
-          TailScore(Zr, trial) > 0.9 * score) {
+      const bool converged = Newton(pr, eps, tolerance, 100.0, &Zr, &trial, &why);
+      const double new_score = converged ? TailScore(Zr, trial) : score;
+      if (!converged || new_score > 0.9 * score) {
         SetMap(old);
         rejected_score = score;
         return;
@@ -243,6 +244,7 @@ struct CapsuleSolver::Impl {
       *Z = Zr;
       *ev = std::move(trial);
       *previous = Pr;
+      score = new_score;
     }
   }
 

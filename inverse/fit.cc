@@ -417,6 +417,20 @@ bool ParseFitLaw(const std::string& name, FitLaw* law) {
   return false;
 }
 
+bool ParseFitLawList(const std::string& list, std::vector<FitLaw>* laws, std::string* error) {
+  laws->clear();
+  std::stringstream entries(list);
+  for (std::string name; std::getline(entries, name, ',');) {
+    FitLaw law;
+    if (!ParseFitLaw(name, &law)) {
+      if (error) *error = "unknown law '" + name + "' (expected sk, mr, es, nh)";
+      return false;
+    }
+    laws->push_back(law);
+  }
+  return true;
+}
+
 const char* LawParameterName(FitLaw law) {
   switch (law) {
     case FitLaw::kSkalak: return "C";

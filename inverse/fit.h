@@ -38,6 +38,8 @@ namespace capfit {
 enum class FitLaw { kSkalak, kMooneyRivlin, kNeoHookean, kEvansSkalak };
 const char* ToString(FitLaw law);                     // "sk", "mr", "nh", "es"
 bool ParseFitLaw(const std::string& name, FitLaw* law);
+// "sk,mr,es,nh" -> laws; false with *error naming the unknown entry.
+bool ParseFitLawList(const std::string& list, std::vector<FitLaw>* laws, std::string* error);
 const char* LawParameterName(FitLaw law);             // "C" (Sk), "A" (ES), "psi" (MR), "" (NH)
 enum class FitBackend { kCeres, kNlopt };
 const char* ToString(FitBackend backend);             // "ceres", "nlopt"

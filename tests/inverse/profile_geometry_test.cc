@@ -296,18 +296,10 @@ TEST(ProfileGeometry, CapsuleRadiusFromTheMeanVolume) {
 // through 33 nodes is good to ~1e-6; tolerance 1e-5). The capsule's radius from both profiles
 // is then 0.8 within 1e-5/3 relative.
 TEST(ProfileGeometry, ForwardSolverShapesHaveTheImposedVolume) {
-  CapsuleSolverOptions o;
-  o.membrane_intervals = 32;
-  CapsuleSolver solver(o);
-  CapsuleParameters p;
-  p.law = SkalakLaw{1.0};
-  p.alpha = 0.025;
-  p.size = 0.8;
   const double v0 = 4.0 / 3.0 * M_PI * std::pow(0.8, 3);
   std::vector<Eigen::Matrix2Xd> resampled;
-  for (double eps : {0.02, 0.06}) {
-    p.eps = eps;
-    const CapsuleSolution s = solver.Solve(p);
+  for (const CapsuleSolution& s : test::ForwardSolverShapes()) {
+    const double eps = s.parameters.eps;
     ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
     ASSERT_LT(s.volume_error, 1e-10);
     EXPECT_LT(RelativeVolumeError(s.nodes, v0), 4e-3) << "eps " << eps;

@@ -219,16 +219,8 @@ TEST(ProfileMetrics, DescriptorsOfAnalyticShapes) {
 // and 5e-4 for Lx; tolerance 2e-3); Cr from the 4-point pole fit (measured 1.3e-4 and 7.6e-3
 // relative, the parachute's dimple being the coarser fit; tolerance 2e-2).
 TEST(ProfileMetrics, DescriptorsOfForwardSolverShapes) {
-  CapsuleSolverOptions o;
-  o.membrane_intervals = 32;
-  CapsuleSolver solver(o);
-  CapsuleParameters p;
-  p.law = SkalakLaw{1.0};
-  p.alpha = 0.025;
-  p.size = 0.8;
-  for (double eps : {0.02, 0.06}) {
-    p.eps = eps;
-    const CapsuleSolution s = solver.Solve(p);
+  for (const CapsuleSolution& s : test::ForwardSolverShapes()) {
+    const double eps = s.parameters.eps;
     ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
     const ProfileDescriptors d = ComputeDescriptors(s.nodes);
     ASSERT_EQ(d.status, ProfileStatus::kOk) << d.message;

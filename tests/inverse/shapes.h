@@ -18,6 +18,8 @@
 #include <random>
 #include <vector>
 
+#include "forward/capsule.h"
+
 namespace capfit {
 namespace test {
 
@@ -82,6 +84,24 @@ inline Eigen::Matrix2Xd FullOutline(const Eigen::Matrix2Xd& upper, const Eigen::
 }
 
 inline Eigen::Matrix2Xd Reversed(const Eigen::Matrix2Xd& p) { return p.rowwise().reverse(); }
+
+// The forward solver's Skalak capsules (C = 1, alpha 0.025, a/R 0.8, N = 32) at eps 0.02 (convex
+// rear) and 0.06 (parachute, x not monotone along the meridian); the callers check the status.
+inline std::vector<CapsuleSolution> ForwardSolverShapes() {
+  CapsuleSolverOptions o;
+  o.membrane_intervals = 32;
+  CapsuleSolver solver(o);
+  CapsuleParameters p;
+  p.law = SkalakLaw{1.0};
+  p.alpha = 0.025;
+  p.size = 0.8;
+  std::vector<CapsuleSolution> out;
+  for (double eps : {0.02, 0.06}) {
+    p.eps = eps;
+    out.push_back(solver.Solve(p));
+  }
+  return out;
+}
 
 }  // namespace test
 }  // namespace capfit
