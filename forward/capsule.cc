@@ -45,6 +45,10 @@ bool CapsuleSolverOptions::IsValid(std::string* error) const {
   if (!(min_eps_step > 0.0 && min_eps_step <= initial_eps_step && initial_eps_step <= max_eps_step))
     return fail("need 0 < min_eps_step <= initial_eps_step <= max_eps_step");
   if (max_continuation_steps < 1) return fail("max_continuation_steps must be >= 1");
+  if (!(route_alpha > 0.0 && route_eps > 0.0 && route_first_eps > 0.0))
+    return fail("route_alpha, route_eps and route_first_eps must be > 0");
+  if (!(max_start_radius > 0.0 && max_start_radius <= 1.0))
+    return fail("max_start_radius must be in (0, 1]");
   if (!(explicit_step_factor > 0.0 && explicit_window > 0.0 && max_time_steps >= 1))
     return fail("explicit_step_factor, explicit_window and max_time_steps must be > 0");
   return tube.IsValid(error) && quadrature.IsValid(error);
@@ -520,6 +524,7 @@ struct CapsuleSolver::Impl {
   CapsuleSolution Continue(const Problem& pr, Eigen::VectorXd Z, double eps_start);
   CapsuleSolution Sphere(const Problem& pr);
   CapsuleSolution Explicit(const Problem& pr, Eigen::VectorXd Z);
+  CapsuleSolution ViaParachute(const CapsuleParameters& p);
 };
 
 namespace {
@@ -767,6 +772,26 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   return out;
 }
 
+CapsuleSolution CapsuleSolver::Impl::ViaParachute(const CapsuleParameters& p) {
+  CapsuleParameters q = p;
+  q.alpha = options.route_alpha;
+  q.eps = std::max(p.eps, options.route_eps);
+  SetMap(MaterialMap{});
+  geometric_iteration = -1000;
+  rejected_score = 0.0;
+  const double b = std::min(p.size, options.max_start_radius);
+  CapsuleSolution s =
+      Continue(MakeProblem(q), Pack(SpheroidNodes(p.size, b, sp), 2.0 * (1.0 - 0.5 * b * b), 0.0), 0.0);
+  // The pre-inflation removed in equal steps at the parachute's eps, each from the previous shape.
+  constexpr int kAlphaSteps = 5;
+  for (int k = 1; k <= kAlphaSteps && s.status == SolveStatus::kSteady; ++k) {
+    q.alpha = options.route_alpha + (p.alpha - options.route_alpha) * k / kAlphaSteps;
+    s = Continue(MakeProblem(q), Pack(s.nodes, s.U, 0.0), q.eps);
+  }
+  if (s.status != SolveStatus::kSteady || q.eps == p.eps) return s;
+  return Continue(MakeProblem(p), Pack(s.nodes, s.U, 0.0), q.eps);
+}
+
 CapsuleSolution CapsuleSolver::Impl::Explicit(const Problem& pr, Eigen::VectorXd Z) {
   CapsuleSolution out;
   const int n = this->n(), q = shape_unknowns();
@@ -890,10 +915,31 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       impl_->SetMap(MaterialMap{});
       impl_->geometric_iteration = -1000;
       impl_->rejected_score = 0.0;
+      // A capsule nearly as wide as the tube starts squeezed: its inflated sphere would touch
+      // the wall.
+      const double b = std::min(p.size, options_.max_start_radius);
       const Eigen::VectorXd Z =
-          impl_->Pack(SphereNodes(p.size, impl_->sp), 2.0 * (1.0 - 0.5 * p.size * p.size), 0.0);
-      out = options_.method == SteadyMethod::kExplicit ? impl_->Explicit(pr, Z)
-                                                       : impl_->Continue(pr, Z, 0.0);
+          impl_->Pack(SpheroidNodes(p.size, b, impl_->sp), 2.0 * (1.0 - 0.5 * b * b), 0.0);
+      auto from_sphere = [&] {
+        return options_.method == SteadyMethod::kExplicit ? impl_->Explicit(pr, Z)
+                                                          : impl_->Continue(pr, Z, 0.0);
+      };
+      const bool route = options_.method == SteadyMethod::kNewton && options_.parachute_route &&
+                         p.alpha < options_.route_alpha;
+      // In flow strong enough for a parachute the second route is tried first: the continuation
+      // from the sphere then mostly stalls on the compressed branch, after a long search.
+      const bool parachute_first = route && p.eps >= options_.route_first_eps;
+      out = parachute_first ? impl_->ViaParachute(p) : from_sphere();
+      if (route && out.status == SolveStatus::kNotConverged) {
+        CapsuleSolution other = parachute_first ? from_sphere() : impl_->ViaParachute(p);
+        if (other.status == SolveStatus::kSteady) {
+          out = std::move(other);
+        } else {
+          const char* names[] = {"from the sphere: ", "via the pre-inflated parachute: "};
+          out.message = names[parachute_first] + out.message + "; " + names[!parachute_first] +
+                        other.message;
+        }
+      }
     }
   }
   out.parameters = p;

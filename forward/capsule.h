@@ -95,6 +95,22 @@ struct CapsuleSolverOptions {
   // solve again from the sphere. A fit turns this off: its optimiser treats the failure as an
   // infeasible point and steps back, which is far cheaper than a failing cold continuation.
   bool cold_fallback = true;
+  // The continuation starts from the inflated sphere, or, for a capsule wider than this (in R),
+  // from the prolate spheroid of the same volume with this equatorial radius.
+  double max_start_radius = 0.95;
+  // Without pre-inflation the rear is compressed in weak flow, and the continuation from the
+  // sphere can end on an unstable compressed equilibrium (see check_stability) or stall, while a
+  // stable parachute exists (the paper's alpha = 0 capsule has a concave rear at eps = 0.012).
+  // When a solve from the sphere with alpha < route_alpha does not converge, it is tried again
+  // along a second route: the capsule pre-inflated by route_alpha (no compression) continued to
+  // max(eps, route_eps), a parachute; the pre-inflation taken back to alpha there; the
+  // continuation down to eps along the parachute branch. From route_first_eps on, this route is
+  // tried first (the parachute branch of an Sk capsule with alpha = 0 at a/R = 0.8 reaches down
+  // to eps = 0.02 at N = 48; below, the sphere's compressed branch is stable up to some eps).
+  bool parachute_route = true;
+  double route_alpha = 0.025;
+  double route_eps = 0.2;
+  double route_first_eps = 0.02;
   SteadyMethod method = SteadyMethod::kNewton;
   // Explicit method: Heun steps dt = explicit_step_factor * eps * (smallest node spacing), until
   // the paper's criteria |dT1max/dt| < 1e-2 G_s Q/(pi R^3) and |d Delta p/dt| < 1e-2 G_s Q/(pi R^4)

@@ -19,9 +19,14 @@ bool MembraneModel::IsValid(std::string* error) const {
 }
 
 Eigen::Matrix2Xd SphereNodes(double a, const MeridianSpectral& spectral) {
+  return SpheroidNodes(a, a, spectral);
+}
+
+Eigen::Matrix2Xd SpheroidNodes(double a, double b, const MeridianSpectral& spectral) {
   const Eigen::VectorXd& t = spectral.material_angle();
+  const double c = a * a * a / (b * b);
   Eigen::Matrix2Xd X(2, t.size());
-  for (int i = 0; i < t.size(); ++i) X.col(i) = a * Eigen::Vector2d(std::cos(t[i]), std::sin(t[i]));
+  for (int i = 0; i < t.size(); ++i) X.col(i) = Eigen::Vector2d(c * std::cos(t[i]), b * std::sin(t[i]));
   X(1, 0) = X(1, t.size() - 1) = 0.0;
   return X;
 }

@@ -57,6 +57,9 @@ bool ComputeMembraneState(const Eigen::Matrix2Xd& X, const MembraneModel& model,
 
 // Nodes of the sphere of radius a centred at the origin, at the material angles of `spectral`.
 Eigen::Matrix2Xd SphereNodes(double a, const MeridianSpectral& spectral);
+// Nodes of the prolate spheroid of the sphere's volume with equatorial radius b <= a (the node at
+// material angle theta at (c cos theta, b sin theta), c = a^3/b^2).
+Eigen::Matrix2Xd SpheroidNodes(double a, double b, const MeridianSpectral& spectral);
 
 }  // namespace capfit
 

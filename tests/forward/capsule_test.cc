@@ -82,7 +82,7 @@ TEST(Capsule, IndependentOfTruncation) {
   const CapsuleSolution a = near_ends.Solve(p), b = far_ends.Solve(p);
   ASSERT_EQ(a.status, SolveStatus::kSteady);
   ASSERT_EQ(b.status, SolveStatus::kSteady);
-  EXPECT_NEAR(a.Lx, b.Lx, 1e-5);
+  EXPECT_NEAR(a.Lx, b.Lx, 1e-6);
   EXPECT_NEAR(a.Cr, b.Cr, 1e-5);
   EXPECT_NEAR(a.U, b.U, 1e-5);
   EXPECT_NEAR(a.dp, b.dp, 1e-4 * b.dp);
@@ -121,6 +121,18 @@ TEST(Capsule, PreInflationDelaysParachute) {
   CapsuleSolution s = SolveSteady(Skalak(0.025, 0.8, 0.06), 48);
   EXPECT_LT(s.Cr, 0.0);
   EXPECT_GT(s.Lx - s.Lfr, 0.0);  // the rim reaches behind the rear pole
+}
+
+// Paper, section 4.2: an unstressed capsule (alpha = 0, a/R = 0.8) has a concave rear at
+// eps = 0.012. The branch from the sphere is compressed and buckles there (critical_test.cc); the
+// parachute is reached along the solver's second route (CapsuleSolverOptions::parachute_route),
+// stable and resolved. At eps = 0.012 that takes N = 64 (`capfit solve --alpha 0 --eps 0.012
+// --preset fine`: Cr = -1.228); here eps = 0.05 at N = 32 (Cr = -1.239; -1.220 at N = 48).
+TEST(Capsule, UnstressedCapsuleHasAConcaveRear) {
+  const CapsuleSolution s = SolveSteady(Skalak(0.0, 0.8, 0.05));
+  EXPECT_LT(s.Cr, -1.0);
+  EXPECT_GT(s.Lx - s.Lfr, 0.0);
+  EXPECT_FALSE(s.max_growth_rate > 0.0);  // NaN when no tension is compressive
 }
 
 // Paper, section 4.1: B = 0 and B = 1e-5 profiles of a Sk capsule superimpose: every material
@@ -249,7 +261,8 @@ TEST(Capsule, StableAtTheExtremes) {
       {SkalakLaw{1.0}, 0.10, 0.8},       {SkalakLaw{1.0}, 0.15, 0.8},
       {SkalakLaw{1.0}, 0.025, 0.5},      {SkalakLaw{10.0}, 0.025, 0.8},
       {EvansSkalakLaw{10.0}, 0.025, 0.8}, {MooneyRivlinLaw{0.0}, 0.025, 0.8},
-      {MooneyRivlinLaw{1.0}, 0.025, 0.8}, {SkalakLaw{1.0}, 0.025, 0.8}};
+      {MooneyRivlinLaw{1.0}, 0.025, 0.8}, {SkalakLaw{1.0}, 0.025, 0.8},
+      {SkalakLaw{1.0}, 0.025, 1.0}};
   std::vector<CapsuleSolution> out;
   for (const Case& c : cases) {
     CapsuleParameters p = Skalak(c.alpha, c.size, 0.05);
@@ -262,6 +275,23 @@ TEST(Capsule, StableAtTheExtremes) {
   }
   EXPECT_GT(out[1].Cr, out[0].Cr);  // 15% vs 10% pre-inflation
   EXPECT_LT(std::abs(out[3].Lx - 1.6), std::abs(out[7].Lx - 1.6));  // C = 10 vs C = 1
+}
+
+// A capsule as wide as the tube starts from a squeezed spheroid (max_start_radius) since its
+// inflated sphere would touch the wall. The start does not select the steady shape: at a/R = 0.98,
+// where the sphere start works too, both reach the same shape on the same (uniform) nodes
+// (measured |dLx| 4e-9, |dCr| 4e-7, relative dp 1e-7: the Newton tolerance's level).
+TEST(Capsule, SqueezedStartReachesTheSameShape) {
+  const CapsuleParameters p = Skalak(0.025, 0.98, 0.03);
+  CapsuleSolverOptions from_sphere = Options(48, false);
+  from_sphere.max_start_radius = 1.0;
+  CapsuleSolver sphere_solver(from_sphere), squeezed_solver(Options(48, false));
+  const CapsuleSolution a = sphere_solver.Solve(p), b = squeezed_solver.Solve(p);
+  ASSERT_EQ(a.status, SolveStatus::kSteady) << a.message;
+  ASSERT_EQ(b.status, SolveStatus::kSteady) << b.message;
+  EXPECT_NEAR(a.Lx, b.Lx, 1e-6);
+  EXPECT_NEAR(a.Cr, b.Cr, 1e-5);
+  EXPECT_NEAR(a.dp, b.dp, 1e-6 * a.dp);
 }
 
 // The paper's explicit time integration from the inflated sphere, stopped by its steady
@@ -287,7 +317,9 @@ TEST(Capsule, ExplicitReferenceAgreesWithNewton) {
 // pre-inflated shapes of the other tests have all rates negative. It is reported, not printed as
 // steady.
 TEST(Capsule, UnstableCompressedEquilibriumIsNotSteady) {
-  CapsuleSolver solver(Options());
+  CapsuleSolverOptions o = Options();
+  o.parachute_route = false;  // the check itself, not the second route
+  CapsuleSolver solver(o);
   const CapsuleSolution s = solver.Solve(Skalak(0.0, 0.8, 0.005));
   EXPECT_EQ(s.status, SolveStatus::kNotConverged);
   EXPECT_NE(s.message.find("unstable"), std::string::npos) << s.message;
