@@ -172,6 +172,7 @@ int Critical(const SolveArgs& args) {
     j["alpha"] = p.alpha;
     j["size"] = p.size;
     if (found) {
+      j["transition"] = capfit::ToString(r.transition);
       j["eps_c"] = r.eps_c;
       j["eps_lo"] = r.eps_lo;
       j["eps_hi"] = r.eps_hi;
@@ -181,8 +182,8 @@ int Critical(const SolveArgs& args) {
     j["preset"] = args.preset;
     std::cout << j.dump(2) << "\n";
   } else if (found) {
-    std::printf("eps_c %.5f  (Cr > 0 at %.5f, < 0 at %.5f; %d solves, %.1f s)\n", r.eps_c,
-                r.eps_lo, r.eps_hi, r.solves, r.wall_seconds);
+    std::printf("eps_c %.5f  (%s: a stable slug at %.5f, none at %.5f; %d solves, %.1f s)\n",
+                r.eps_c, r.message.c_str(), r.eps_lo, r.eps_hi, r.solves, r.wall_seconds);
   } else {
     std::printf("eps_c not found: %s\n", r.message.c_str());
   }

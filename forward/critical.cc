@@ -11,8 +11,9 @@
 namespace capfit {
 
 bool CriticalOptions::IsValid(std::string* error) const {
-  if (!(eps_start > 0.0 && eps_step > 0.0 && eps_max > eps_start && tolerance > 0.0)) {
-    if (error) *error = "need 0 < eps_start < eps_max, eps_step > 0, tolerance > 0";
+  if (!(eps_min > 0.0 && eps_start >= eps_min && eps_step > 0.0 && eps_max > eps_start &&
+        tolerance > 0.0)) {
+    if (error) *error = "need 0 < eps_min <= eps_start < eps_max, eps_step > 0, tolerance > 0";
     return false;
   }
   return true;
@@ -20,28 +21,51 @@ bool CriticalOptions::IsValid(std::string* error) const {
 
 namespace {
 
-// Cr(eps) by steady solves warm-started from the nearest steady solution seen so far.
-struct RearCurvature {
+// One point of the slug branch: a steady solve warm-started from the nearest steady solution
+// seen so far, classified as a stable slug or not, with the value whose sign change Brent
+// refines (Cr, or minus the growth rate once the loss is known to be by buckling).
+struct SlugBranch {
   CapsuleSolver* solver = nullptr;
   CapsuleParameters p;
-  CapsuleSolution lo, hi;  // last solutions with Cr > 0 and Cr < 0
+  CapsuleSolution lo, hi;     // last steady solutions with Cr > 0 and Cr < 0
+  double lo_eps = 0.0, hi_eps = 0.0;  // last eps with and without a stable slug
+  bool have_lo = false, have_hi = false;
+  SlugLoss transition = SlugLoss::kRearInversion;
   int solves = 0;
   std::string failure;
 
-  bool Evaluate(double eps, double* cr) {
+  // False when the solve failed otherwise than by buckling; *slug tells which side eps is on.
+  bool Evaluate(double eps, bool* slug, double* value) {
     p.eps = eps;
-    const CapsuleSolution& start = (hi.status == SolveStatus::kSteady &&
-                                    std::abs(hi.eps - eps) < std::abs(lo.eps - eps)) ? hi : lo;
+    // Past the buckling onset a warm start can slide onto the buckled (rippled) branch, which is
+    // stable: the onset is located on the branch from the sphere, solved cold.
+    const CapsuleSolution& start = transition == SlugLoss::kBuckling ? CapsuleSolution{}
+                                   : (hi.status == SolveStatus::kSteady &&
+                                      std::abs(hi.eps - eps) < std::abs(lo.eps - eps)) ? hi : lo;
     CapsuleSolution s = solver->Solve(p, start);
     ++solves;
-    if (s.status != SolveStatus::kSteady) {
-      char buf[256];
+    const bool buckled = s.status == SolveStatus::kNotConverged && s.max_growth_rate > 0.0;
+    if (s.status != SolveStatus::kSteady && !buckled) {
+      char buf[320];
       std::snprintf(buf, sizeof buf, "no steady shape at eps = %.5g: %s", eps, s.message.c_str());
       failure = buf;
       return false;
     }
-    *cr = s.Cr;
-    (s.Cr > 0.0 ? lo : hi) = std::move(s);
+    *slug = !buckled && s.Cr > 0.0;
+    if (transition == SlugLoss::kRearInversion)
+      *value = buckled ? -1.0 : s.Cr;
+    else  // a slug without compression has no growth rate: it is simply stable
+      *value = std::isnan(s.max_growth_rate) ? (*slug ? 1.0 : -1.0) : -s.max_growth_rate;
+    if (*slug) {
+      lo_eps = eps;
+      have_lo = true;
+      lo = std::move(s);
+    } else {
+      hi_eps = eps;
+      have_hi = true;
+      if (buckled) transition = SlugLoss::kBuckling;
+      if (s.status == SolveStatus::kSteady) hi = std::move(s);
+    }
     return true;
   }
 };
@@ -54,42 +78,57 @@ CriticalResult FindCriticalCapillary(CapsuleSolver& solver, CapsuleParameters p,
   CriticalResult r;
   p.eps = o.eps_start;
   if (!o.IsValid(&r.message) || !p.IsValid(&r.message)) return r;
-  RearCurvature f;
-  f.solver = &solver;
+  CapsuleSolverOptions branch_options = solver.options();
+  branch_options.parachute_route = false;
+  CapsuleSolver branch(branch_options);
+  SlugBranch f;
+  f.solver = &branch;
   f.p = p;
   auto finish = [&](SolveStatus status, const std::string& message) {
     r.status = status;
     r.message = message;
+    r.transition = f.transition;
     r.solves = f.solves;
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   };
-  // Bracket.
-  double cr = 0.0, eps = o.eps_start;
-  if (!f.Evaluate(eps, &cr)) return finish(SolveStatus::kNotConverged, f.failure);
-  if (cr <= 0.0) return finish(SolveStatus::kNotConverged, "Cr <= 0 already at eps_start: lower it");
-  while (cr > 0.0) {
-    eps += o.eps_step;
-    if (eps > o.eps_max) return finish(SolveStatus::kNotConverged, "Cr stays positive up to eps_max");
-    if (!f.Evaluate(eps, &cr)) return finish(SolveStatus::kNotConverged, f.failure);
+  // A slug to start from: eps_start, halved while the rear is already concave or buckled.
+  bool slug = false;
+  double value = 0.0;
+  for (double eps = o.eps_start; !slug; eps *= 0.5) {
+    if (eps < o.eps_min)
+      return finish(SolveStatus::kNotConverged, "no stable slug down to eps_min");
+    if (!f.Evaluate(eps, &slug, &value)) return finish(SolveStatus::kNotConverged, f.failure);
   }
-  // Refine with Brent on Cr(eps).
+  // Bracket: march up from the last slug; a step that fails otherwise is halved.
+  double step = o.eps_step;
+  while (!f.have_hi || f.hi_eps < f.lo_eps) {
+    const double eps = f.lo_eps + step;
+    if (eps > o.eps_max)
+      return finish(SolveStatus::kNotConverged, "the rear stays convex and stable up to eps_max");
+    if (!f.Evaluate(eps, &slug, &value)) {
+      step *= 0.5;
+      if (step < o.tolerance) return finish(SolveStatus::kNotConverged, f.failure);
+    }
+  }
+  // Refine with Brent on the value whose sign changes at the transition found.
   SilenceGslErrors();
   struct Callback {
-    RearCurvature* f;
+    SlugBranch* f;
     bool ok = true;
   } cb{&f};
   gsl_function F;
   F.function = [](double x, void* v) {
     Callback* c = static_cast<Callback*>(v);
+    bool slug = false;
     double value = 0.0;
-    if (c->ok && !c->f->Evaluate(x, &value)) c->ok = false;
+    if (c->ok && !c->f->Evaluate(x, &slug, &value)) c->ok = false;
     return c->ok ? value : 0.0;
   };
   F.params = &cb;
   gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
   // set() re-solves both ends; if they no longer straddle zero there is no bracket to refine.
-  int status = gsl_root_fsolver_set(s, &F, f.lo.eps, f.hi.eps) == GSL_SUCCESS ? GSL_CONTINUE
+  int status = gsl_root_fsolver_set(s, &F, f.lo_eps, f.hi_eps) == GSL_SUCCESS ? GSL_CONTINUE
                                                                                : GSL_EINVAL;
   for (int it = 0; it < 60 && status == GSL_CONTINUE && cb.ok; ++it) {
     gsl_root_fsolver_iterate(s);
@@ -102,13 +141,16 @@ CriticalResult FindCriticalCapillary(CapsuleSolver& solver, CapsuleParameters p,
   gsl_root_fsolver_free(s);
   if (!cb.ok) return finish(SolveStatus::kNotConverged, f.failure);
   if (status == GSL_EINVAL)
-    return finish(SolveStatus::kNotConverged, "Cr does not change sign on the re-solved bracket");
+    return finish(SolveStatus::kNotConverged, "no sign change on the re-solved bracket");
   if (status != GSL_SUCCESS) return finish(SolveStatus::kNotConverged, "root finder did not converge");
-  // The final bracket must still straddle the sign change.
-  double cr_lo = 0.0, cr_hi = 0.0;
-  if (!f.Evaluate(r.eps_lo, &cr_lo) || !f.Evaluate(r.eps_hi, &cr_hi) || !(cr_lo > 0.0 && cr_hi <= 0.0))
-    return finish(SolveStatus::kNotConverged, "final bracket does not straddle Cr = 0");
-  return finish(SolveStatus::kSteady, "Cr changes sign");
+  // The final bracket must still straddle the transition.
+  bool slug_lo = false, slug_hi = true;
+  if (!f.Evaluate(r.eps_lo, &slug_lo, &value) || !f.Evaluate(r.eps_hi, &slug_hi, &value) ||
+      !(slug_lo && !slug_hi))
+    return finish(SolveStatus::kNotConverged, "final bracket does not straddle the transition");
+  return finish(SolveStatus::kSteady, f.transition == SlugLoss::kRearInversion
+                                          ? "Cr changes sign"
+                                          : "the compressed convex rear buckles (growth rate 0)");
 }
 
 }  // namespace capfit

@@ -1,10 +1,17 @@
 // Critical capillary number (Lefebvre & Barthes-Biesel 2007, section 4.3 and table 1): the eps_c
-// at which the rear curvature Cr changes sign, i.e. the capsule turns from slug to parachute.
+// at which the capsule turns from slug (convex rear, Cr > 0) to parachute.
 //
-// March in eps with warm-started steady solves (capsule.h) until Cr < 0, then refine the bracket
-// with GSL's Brent root finder on Cr(eps), each evaluation warm-started from the nearest steady
-// solution. Near eps_c the rear tension passes through zero and Cr falls very steeply, so the
-// bracket is found before the root is refined (design/forward-solver.md).
+// March in eps along the branch continued from the inflated sphere, with warm-started steady
+// solves (capsule.h), until the slug is lost, then refine the bracket with GSL's Brent root
+// finder, each evaluation warm-started from the nearest steady solution. The slug is lost in
+// one of two ways:
+//  - the rear curvature changes sign (Cr = 0): near eps_c the rear tension passes through zero
+//    and Cr falls very steeply, so the bracket is found before the root is refined
+//    (design/forward-solver.md);
+//  - the convex rear, compressed (no or little pre-inflation, the paper's section 4.1), loses its
+//    linear stability: beyond, the shape buckles to the parachute branch. Brent then refines the
+//    root of the largest growth rate (CapsuleSolverOptions::check_stability), which is smooth
+//    in eps on the compressed branch.
 #ifndef CAPFIT_FORWARD_CRITICAL_H_
 #define CAPFIT_FORWARD_CRITICAL_H_
 
@@ -15,24 +22,36 @@
 namespace capfit {
 
 struct CriticalOptions {
-  double eps_start = 0.005;  // first eps tried; Cr must be > 0 there
+  double eps_start = 0.005;  // first eps tried; halved (down to eps_min) until a slug is found
+  double eps_min = 1e-4;
   double eps_step = 0.01;    // marching step
   double eps_max = 0.3;      // give up beyond
-  double tolerance = 1e-4;   // on eps_c (absolute)
+  double tolerance = 1e-5;   // on eps_c (absolute)
 
   bool IsValid(std::string* error) const;
 };
 
+enum class SlugLoss {
+  kRearInversion,  // Cr changes sign
+  kBuckling,       // the compressed convex rear becomes linearly unstable
+};
+
+inline const char* ToString(SlugLoss t) {
+  return t == SlugLoss::kRearInversion ? "rear_inversion" : "buckling";
+}
+
 struct CriticalResult {
   SolveStatus status = SolveStatus::kNotConverged;  // kSteady: eps_c found
   std::string message;
+  SlugLoss transition = SlugLoss::kRearInversion;
   double eps_c = 0.0;
-  double eps_lo = 0.0, eps_hi = 0.0;  // final bracket: Cr(eps_lo) > 0 > Cr(eps_hi)
+  double eps_lo = 0.0, eps_hi = 0.0;  // final bracket: a stable slug at eps_lo, none at eps_hi
   int solves = 0;
   double wall_seconds = 0.0;
 };
 
-// p.eps is ignored. The solver's options (resolution) apply to every solve.
+// p.eps is ignored. The solver's options (resolution) apply to every solve, except that the
+// search stays on the branch from the sphere (no parachute route).
 CriticalResult FindCriticalCapillary(CapsuleSolver& solver, CapsuleParameters p,
                                      const CriticalOptions& options = {});
 

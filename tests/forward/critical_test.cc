@@ -48,5 +48,16 @@ TEST(Critical, SensitiveToPreInflationNotToSize) {
   EXPECT_NEAR(Find(0.05, 0.8, 48).eps_c, base, 0.2 * base);
 }
 
+// Without pre-inflation the slug's rear is compressed (paper section 4.1) and the slug is lost by
+// buckling, not by a smooth change of sign of Cr: the largest growth rate of the branch from the
+// sphere at a/R = 0.8 is -4.517 at eps = 0.002 and +4.407 at 0.0025 at N = 48, 64 and 96 (four
+// digits alike: a resolved instability), so the onset lies in (0.002, 0.0025); N = 32 finds 0.0024.
+TEST(Critical, UnstressedSlugIsLostByBuckling) {
+  const CriticalResult r = Find(0.0, 0.8, 32);
+  EXPECT_EQ(r.transition, SlugLoss::kBuckling);
+  EXPECT_GT(r.eps_c, 0.002);
+  EXPECT_LT(r.eps_c, 0.0025);
+}
+
 }  // namespace
 }  // namespace capfit
