@@ -243,7 +243,10 @@ int Sweep(const SweepArgs& a) {
         s.alpha = alpha;
         s.size = size;
         capfit::CapsuleParameters p;
-        if (!CapsuleSetup(s, epss.front(), &options, &p, &error)) return Fail(error, kUsage);
+        // eps is checked at both ends of its (sorted) list, the branch starts at the first.
+        if (!CapsuleSetup(s, epss.back(), &options, &p, &error) ||
+            !CapsuleSetup(s, epss.front(), &options, &p, &error))
+          return Fail(error, kUsage);
         grid.push_back(p);
       }
   if (mkdir(a.out.c_str(), 0755) != 0 && errno != EEXIST)
@@ -338,8 +341,11 @@ int RunImport(const std::string& folder) {
   }
   // The folder is valid; now in tube units, as the fit will see it.
   capfit::MeasuredCapsule capsule;
-  std::vector<capfit::ReadError> geometry;
-  if (!capfit::ToMeasuredCapsule(f, &capsule, &geometry)) {
+  std::vector<capfit::ReadError> geometry, warnings;
+  const bool valid = capfit::ToMeasuredCapsule(f, &capsule, &geometry, &warnings);
+  for (const capfit::ReadError& w : warnings)
+    std::cerr << g_command << ": warning: " << w.ToString() << "\n";
+  if (!valid) {
     for (const capfit::ReadError& e : geometry) std::cerr << g_command << ": " << e.ToString() << "\n";
     return kInvalidData;
   }

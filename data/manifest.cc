@@ -144,8 +144,9 @@ class Loader {
  public:
   explicit Loader(ManifestResult* result) : r_(result) {}
 
-  void Error(const std::string& key, int line, const std::string& what) {
-    r_->errors.push_back({r_->manifest.file, line, key + ": " + what, false});
+  // io: the error is a file that cannot be read (a profile file that does not exist).
+  void Error(const std::string& key, int line, const std::string& what, bool io = false) {
+    r_->errors.push_back({r_->manifest.file, line, key + ": " + what, io});
     error_keys_.push_back(key);
   }
   int Line(std::string key) const {  // where the key, or the nearest enclosing table, was written
@@ -370,7 +371,8 @@ void ReadProfiles(Keys* top, const fs::path& folder, CapsuleManifest* m, Loader*
       if (!fs::exists(p.path, ec))
         loader->Error(
             keys.Path("file"), LineOf(*keys.Get("file")),
-            "no such file '" + p.path + "': expected a profile file next to the manifest");
+            "no such file '" + p.path + "': expected a profile file next to the manifest",
+            true);
       else if (!fs::is_regular_file(p.path, ec))
         loader->Error(keys.Path("file"), LineOf(*keys.Get("file")),
                       "'" + p.path + "' is not a file: expected a profile file");
@@ -492,11 +494,19 @@ ManifestResult ParseManifest(std::string_view text, const std::string& file) {
 ManifestResult LoadManifest(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   std::error_code ec;
+  ManifestResult r;
+  r.manifest.file = file;
   if (!in || fs::is_directory(file, ec)) {
-    ManifestResult r;
-    r.manifest.file = file;
     r.errors.push_back(
         {file, 0, "cannot be read: expected a capsule manifest (docs/formats.md)", true});
+    return r;
+  }
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (!ec && size > kMaxManifestBytes) {
+    r.errors.push_back({file, 0,
+                        "file of " + std::to_string(size) + " bytes: expected a capsule manifest "
+                        "of at most " + std::to_string(kMaxManifestBytes) + " bytes",
+                        false});
     return r;
   }
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

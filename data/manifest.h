@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -20,6 +21,7 @@
 namespace capfit {
 
 inline constexpr const char* kManifestName = "capsule.toml";
+inline constexpr std::uintmax_t kMaxManifestBytes = 1 << 20;  // larger ones are refused unread
 
 enum class LengthUnit { kPixel, kMicrometre, kMillimetre, kTubeRadius };
 const char* ToString(LengthUnit unit);  // "px", "um", "mm", "R"

@@ -508,6 +508,8 @@ bool ProfileReadOptions::IsValid(std::string* error) const {
     *error = "min_points must be at least 1";
   else if (max_bytes < 1)
     *error = "max_bytes must be positive";
+  else if (max_points < min_points)
+    *error = "max_points must be at least min_points";
   else
     return true;
   return false;
@@ -521,7 +523,7 @@ ProfileReadResult ParseProfile(std::string_view text, const std::string& file,
   try {
     if (static_cast<long>(text.size()) > options.max_bytes)
       throw Failure{0, "file of " + std::to_string(text.size()) + " bytes: expected at most " +
-                           std::to_string(options.max_bytes)};
+                           std::to_string(options.max_bytes) + " bytes"};
     r.format = options.format;
     if (r.format == ProfileFormat::kAuto && StartsWithBrace(text))
       r.format = ProfileFormat::kWpdJson;
@@ -544,6 +546,17 @@ ProfileReadResult ParseProfile(std::string_view text, const std::string& file,
         r.contours = {ReadDelimited(lines, std::filesystem::path(file).stem().string(),
                                     options.min_points, &r.layout)};
       }
+    }
+    long total = 0;
+    for (const RawContour& c : r.contours) {
+      if (total + c.points.cols() > options.max_points) {
+        const long first_beyond = options.max_points - total;
+        throw Failure{c.lines[first_beyond],
+                      "more than " + std::to_string(options.max_points) +
+                          " points: expected at most " + std::to_string(options.max_points) +
+                          " per file (thin the contour out)"};
+      }
+      total += c.points.cols();
     }
     r.ok = true;
   } catch (const Failure& f) {
@@ -573,7 +586,7 @@ ProfileReadResult ReadProfile(const std::string& path, const ProfileReadOptions&
   if (size > static_cast<std::uintmax_t>(options.max_bytes)) {
     r.error = {path, 0,
                "file of " + std::to_string(size) + " bytes: expected at most " +
-                   std::to_string(options.max_bytes),
+                   std::to_string(options.max_bytes) + " bytes",
                false};
     return r;
   }

@@ -44,7 +44,10 @@ struct ReadError {
 struct ProfileReadOptions {
   ProfileFormat format = ProfileFormat::kAuto;
   int min_points = 3;          // per contour; fewer cannot describe a shape
-  long max_bytes = 64L << 20;  // larger files are refused rather than read into memory
+  // Limits that keep the cost of a file bounded (ordering the points is O(n^2)): a larger file
+  // is refused before it is read, more points (all contours together) once they are counted.
+  long max_bytes = 16L << 20;
+  long max_points = 10000;
   bool IsValid(std::string* error) const;
 };
 

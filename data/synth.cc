@@ -172,8 +172,10 @@ bool SynthOptions::IsValid(std::string* error) const {
   for (double e : eps)
     if (!Positive(e)) return bad("eps: expected positive capillary numbers, found " + Format("%g", e));
   CapsuleParameters p = capsule;
-  p.eps = eps.front();
-  if (!p.IsValid(error)) return false;
+  for (double e : eps) {
+    p.eps = e;
+    if (!p.IsValid(error)) return false;
+  }
   CapsuleSolverOptions solver;
   if (!ApplyPreset(preset, &solver, error)) return false;
   if (points < 8 || points > 100000) return bad("points: expected 8 to 100000 per half-profile");

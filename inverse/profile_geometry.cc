@@ -143,6 +143,33 @@ Fold SplitAtAxis(const Eigen::Matrix2Xd& ring) {
   return f;
 }
 
+// The gap of the ordered points (HalfProfileResult::gap_length); repeated points are skipped.
+void FindGap(const Eigen::Matrix2Xd& points, const std::vector<int>& order, bool closed,
+             double ratio, HalfProfileResult* out) {
+  std::vector<int> v;  // the order without consecutive repeats
+  for (int i : order)
+    if (v.empty() || points.col(i) != points.col(v.back())) v.push_back(i);
+  if (closed)
+    while (v.size() > 1 && points.col(v.back()) == points.col(v.front())) v.pop_back();
+  const int m = static_cast<int>(v.size());
+  const int edges = closed ? m : m - 1;
+  if (edges < 2) return;
+  const auto length = [&](int k) {
+    return Distance(points, v[((k % m) + m) % m], v[(((k + 1) % m) + m) % m]);
+  };
+  for (int k = 0; k < edges; ++k) {
+    double neighbours = 0.0;
+    if (closed || k > 0) neighbours = std::max(neighbours, length(k - 1));
+    if (closed || k + 1 < edges) neighbours = std::max(neighbours, length(k + 1));
+    const double e = length(k);
+    if (e > ratio * neighbours && e > out->gap_length) {
+      out->gap_length = e;
+      out->gap_from = v[k];
+      out->gap_to = v[(k + 1) % m];
+    }
+  }
+}
+
 }  // namespace
 
 bool FrameTransform::IsValid(std::string* error) const {
@@ -330,6 +357,10 @@ bool HalfProfileOptions::IsValid(std::string* error) const {
     SetMessage(error, "HalfProfileOptions: resample_points must be 0 (keep) or at least 2");
     return false;
   }
+  if (!(gap_ratio > 1) || !std::isfinite(gap_ratio)) {
+    SetMessage(error, "HalfProfileOptions: gap_ratio must be finite and > 1");
+    return false;
+  }
   return true;
 }
 
@@ -343,8 +374,13 @@ HalfProfileResult MakeHalfProfile(const Eigen::Matrix2Xd& points,
   out.status = CheckProfilePoints(points, &out.message);
   if (out.status != ProfileStatus::kOk) return out;
   out.folded = IsFullOutline(points, options.full_outline_fraction);
-  const Eigen::Matrix2Xd ordered =
-      options.reorder ? Gather(points, ContourOrder(points, out.folded)) : points;
+  std::vector<int> order(points.cols());
+  if (options.reorder)
+    order = ContourOrder(points, out.folded);
+  else
+    std::iota(order.begin(), order.end(), 0);
+  const Eigen::Matrix2Xd ordered = Gather(points, order);
+  FindGap(points, order, out.folded, options.gap_ratio, &out);
   if (!out.folded) {
     Eigen::Matrix2Xd half = OrientFrontFirst(ordered);
     half.row(1) = half.row(1).cwiseMax(0.0);

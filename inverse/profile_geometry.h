@@ -104,6 +104,8 @@ struct HalfProfileOptions {
   double full_outline_fraction = 0.25; // see IsFullOutline; noise below the axis stays below this
   int resample_points = 0;             // > 0: resample the half-profile by arc length to this many
                                        // points; a fold uses it, else the larger half's count
+  double gap_ratio = 4.0;              // an edge this many times longer than both its neighbours
+                                       // is a gap (see HalfProfileResult::gap_length)
 
   bool IsValid(std::string* error) const;
 };
@@ -115,6 +117,11 @@ struct HalfProfileResult {
   bool folded = false;       // the input was a full outline
   double fold_rms = 0.0;     // RMS distance of the upper and mirrored lower halves, in R
   double fold_max = 0.0;     // their largest distance, in R
+  // A missing piece of the contour shows as a gap: the longest edge of the ordered points (for a
+  // full outline, its closing edge included) that is gap_ratio times longer than each of its
+  // neighbouring edges, in R, and its end points (columns of the input); 0 and -1 when none.
+  double gap_length = 0.0;
+  int gap_from = -1, gap_to = -1;
 };
 
 // Points in tube units (ToTubeFrame), any order, half-profile or full outline, to an oriented

@@ -82,6 +82,15 @@ add_test(NAME capfit_import_bad_folder
          COMMAND capfit import ${CMAKE_CURRENT_SOURCE_DIR}/data/capsules/bad)
 set_tests_properties(capfit_import_bad_folder PROPERTIES WILL_FAIL TRUE)
 
+# The bad-input corpus (tests/data/bad/cases.toml; docs/reliability.md, "Bad input"): every case
+# through capfit, its exit code and error message checked, no crash, no hang. The driver needs
+# Python 3.11 (tomllib), standard library only.
+find_package(Python3 3.11 REQUIRED COMPONENTS Interpreter)
+add_test(NAME capfit_bad_input
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.py
+                 --capfit $<TARGET_FILE:capfit> --work ${CMAKE_CURRENT_BINARY_DIR}/bad_input)
+set_tests_properties(capfit_bad_input PROPERTIES TIMEOUT 900)
+
 capfit_add_test(inverse_tests
   SOURCES inverse/profile_geometry_test.cc inverse/profile_metrics_test.cc
   LIBS capfit::inverse)

@@ -57,14 +57,18 @@ TEST(MeasuredCapsuleIo, CircleInPixelsYDownFlowTowardsMinusX) {
 }
 
 // A folder written by the test: the circle's full outline under a manifest given as text.
+// Or, given profile, that text as full.csv.
 class TempFolder {
  public:
-  explicit TempFolder(const std::string& manifest)
+  explicit TempFolder(const std::string& manifest, const std::string& profile = "")
       : path_(std::filesystem::temp_directory_path() /
-              ("capfit_mcio_" + std::to_string(std::hash<std::string>{}(manifest)))) {
+              ("capfit_mcio_" + std::to_string(std::hash<std::string>{}(manifest + profile)))) {
     std::filesystem::create_directories(path_);
-    std::filesystem::copy_file(kCircle + "/full.csv", path_ / "full.csv",
-                               std::filesystem::copy_options::overwrite_existing);
+    if (profile.empty())
+      std::filesystem::copy_file(kCircle + "/full.csv", path_ / "full.csv",
+                                 std::filesystem::copy_options::overwrite_existing);
+    else
+      std::ofstream(path_ / "full.csv") << profile;
     std::ofstream(path_ / "capsule.toml") << manifest;
   }
   ~TempFolder() { std::filesystem::remove_all(path_); }
@@ -99,6 +103,93 @@ TEST(MeasuredCapsuleIo, OutlineThatContradictsTheManifestNamesTheFile) {
   EXPECT_NE(errors[0].what.find("profile[1]"), std::string::npos) << errors[0].ToString();
   EXPECT_NE(errors[0].what.find("outline = \"half\""), std::string::npos) << errors[0].ToString();
   EXPECT_NE(errors[0].what.find("capsule.toml:7"), std::string::npos) << errors[0].ToString();
+}
+
+const std::string kFullEntry = "[[profile]]\nfile = \"full.csv\"\noutline = \"full\"\neps = 0.1\n";
+const std::string kHalfEntry = "[[profile]]\nfile = \"full.csv\"\noutline = \"half\"\neps = 0.1\n";
+
+// The circle of radius 40 px about (300, 100) from angle a0 to a1 (degrees), 10 degree steps, as
+// a CSV with a header: point k on line k + 2.
+std::string Arc(int a0, int a1, double ry = 40) {
+  std::string csv = "x,y\n";
+  for (int a = a0; a <= a1; a += 10) {
+    const double t = a * M_PI / 180;
+    csv += std::to_string(300 + 40 * std::cos(t)) + "," + std::to_string(100 - ry * std::sin(t)) + "\n";
+  }
+  return csv;
+}
+
+MeasuredCapsule Load(const TempFolder& f, std::vector<ReadError>* errors,
+                     std::vector<ReadError>* warnings = nullptr) {
+  MeasuredCapsule c;
+  LoadMeasuredCapsule(f.path(), &c, errors, warnings);
+  return c;
+}
+
+// Exact repeats (a polygon's closing point, a point given twice) are dropped with one warning
+// that names the first repeat's line: the profile is the one without them.
+TEST(MeasuredCapsuleIo, DropsRepeatedPointsWithAWarning) {
+  std::vector<ReadError> errors, warnings;
+  const MeasuredCapsule clean = Load(TempFolder(kHead + kFullEntry, Arc(0, 350)), &errors, &warnings);
+  ASSERT_TRUE(errors.empty()) << Messages(errors);
+  EXPECT_TRUE(warnings.empty()) << Messages(warnings);
+  const std::string arc = Arc(0, 350);
+  const std::string second = arc.substr(4, arc.find('\n', 4) - 3);  // line 2, the first point
+  const MeasuredCapsule c =
+      Load(TempFolder(kHead + kFullEntry, arc + second + second), &errors, &warnings);
+  ASSERT_TRUE(errors.empty()) << Messages(errors);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].what.find("2 repeated points dropped (the first, (340, 100) on line 38, "
+                                  "repeats line 2)"),
+            std::string::npos)
+      << warnings[0].ToString();
+  ASSERT_EQ(c.profiles.size(), 1u);
+  EXPECT_EQ(c.profiles[0].points, clean.profiles[0].points);
+}
+
+// Each refusal names the profile file, the offending point's line and the manifest entry.
+TEST(MeasuredCapsuleIo, RefusesPointsBeyondTheWall) {
+  std::vector<ReadError> errors;
+  // Half-height 60 px in a tube of R = 50 px: the top point (angle 90, line 11) is 1.2 R out.
+  Load(TempFolder(kHead + kFullEntry, Arc(0, 350, 60)), &errors);
+  ASSERT_EQ(errors.size(), 1u) << Messages(errors);
+  EXPECT_EQ(errors[0].line, 11);
+  EXPECT_NE(errors[0].what.find("profile[1]"), std::string::npos);
+  EXPECT_NE(errors[0].what.find("point (300, 40) lies 1.2 R from the tube axis, beyond the wall"),
+            std::string::npos)
+      << errors[0].ToString();
+  // 52 px is 1.04 R: within 3 sigma (sigma = 1 px = 0.02 R) of the wall's 1.01 R, accepted.
+  Load(TempFolder("sigma = 1\n" + kHead + kFullEntry, Arc(0, 350, 52)), &errors);
+  EXPECT_TRUE(errors.empty()) << Messages(errors);
+}
+
+TEST(MeasuredCapsuleIo, RefusesPartialContours) {
+  std::vector<ReadError> errors;
+  // The front quarter as a half outline: its rear end (300, 60), line 11, is 0.8 R off the axis.
+  Load(TempFolder(kHead + kHalfEntry, Arc(0, 90)), &errors);
+  ASSERT_EQ(errors.size(), 1u) << Messages(errors);
+  EXPECT_EQ(errors[0].line, 11);
+  EXPECT_NE(errors[0].what.find("the half outline's rear end (300, 60) lies 0.8 R from the tube axis"),
+            std::string::npos)
+      << errors[0].ToString();
+  // The front half as a full outline: the closing edge from -100 to 100 degrees is the gap.
+  Load(TempFolder(kHead + kFullEntry, Arc(-100, 100)), &errors);
+  ASSERT_EQ(errors.size(), 1u) << Messages(errors);
+  EXPECT_NE(errors[0].what.find("the contour has a gap of 1.58 R"), std::string::npos)
+      << errors[0].ToString();
+  EXPECT_NE(errors[0].what.find("on line 22"), std::string::npos) << errors[0].ToString();
+  // The upper half as a half outline is complete.
+  Load(TempFolder(kHead + kHalfEntry, Arc(0, 180)), &errors);
+  EXPECT_TRUE(errors.empty()) << Messages(errors);
+}
+
+TEST(MeasuredCapsuleIo, RefusesACapsuleWiderThanTheTube) {
+  std::vector<ReadError> errors;
+  Load(TempFolder("a = 60\n" + kHead + kFullEntry), &errors);
+  ASSERT_EQ(errors.size(), 1u) << Messages(errors);
+  EXPECT_NE(errors[0].what.find("a: 60 px is larger than the tube radius R = 50 px"),
+            std::string::npos)
+      << errors[0].ToString();
 }
 
 TEST(MeasuredCapsuleIo, MissingFolderIsAnIoError) {

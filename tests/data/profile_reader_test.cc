@@ -200,6 +200,26 @@ TEST(ProfileReader, ParsesFromStringAndRejectsInfinity) {
   EXPECT_NE(r.error.what.find("finite"), std::string::npos);
 }
 
+// The limits that bound a file's cost: bytes before reading, points once counted (across the
+// datasets of a WebPlotDigitizer file), each refusal naming what was expected.
+TEST(ProfileReader, RefusesFilesBeyondTheLimits) {
+  ProfileReadOptions o;
+  o.max_points = 4;
+  ASSERT_TRUE(ParseProfile("1 2\n3 4\n5 6\n7 8\n", "s.txt", o).ok);
+  ProfileReadResult r = ParseProfile("# four\n1 2\n3 4\n5 6\n7 8\n9 10\n", "s.txt", o);
+  ASSERT_FALSE(r.ok);
+  EXPECT_EQ(r.error.ToString(), "s.txt:6: more than 4 points: expected at most 4 per file (thin the contour out)");
+  r = ParseProfile("A,,B,\nX,Y,X,Y\n1,2,5,6\n3,4,7,8\n5,6,9,1\n", "w.csv", o);
+  ASSERT_FALSE(r.ok);
+  EXPECT_EQ(r.error.line, 4);  // the fifth point: B's second
+  o.max_bytes = 10;
+  r = ParseProfile("1 2\n3 4\n5 6\n", "s.txt", o);
+  ASSERT_FALSE(r.ok);
+  EXPECT_EQ(r.error.what, "file of 12 bytes: expected at most 10 bytes");
+  o.max_points = 2;
+  EXPECT_FALSE(o.IsValid(&r.error.what));  // fewer than min_points
+}
+
 TEST(ProfileReader, FormatNamesRoundTrip) {
   for (ProfileFormat f : {ProfileFormat::kAuto, ProfileFormat::kDelimited, ProfileFormat::kWpdCsv,
                           ProfileFormat::kWpdJson}) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -266,6 +267,31 @@ TEST(ProfileGeometry, OrientsHalfProfilesFrontFirst) {
   EXPECT_FALSE(r.folded);
   EXPECT_DOUBLE_EQ(r.profile(0, 0), 0.4);
   EXPECT_EQ(r.profile(1, 40), 0.0);
+}
+
+// A gap: the sphere's outline (65-point halves, spacing 0.8 pi/64 = 0.039) with an arc of the
+// upper half removed leaves one edge across it, more than gap_ratio (4) times its neighbours;
+// the whole outline has none, and a half-profile's open path none either.
+TEST(ProfileGeometry, ReportsTheGapOfAnIncompleteOutline) {
+  const Eigen::Matrix2Xd half = test::Sphere(0.8).Profile(64);
+  const Eigen::Matrix2Xd full = test::FullOutline(half, half);
+  HalfProfileResult r = MakeHalfProfile(test::Shuffled(full, 3));
+  ASSERT_EQ(r.status, ProfileStatus::kOk) << r.message;
+  EXPECT_EQ(r.gap_length, 0.0);
+  EXPECT_EQ(r.gap_from, -1);
+  EXPECT_EQ(MakeHalfProfile(half).gap_length, 0.0);
+  // Upper-half points 20..29 removed: the edge from 19 to 30 spans 11 intervals of the 64.
+  Eigen::Matrix2Xd cut(2, full.cols() - 10);
+  cut << full.leftCols(20), full.rightCols(full.cols() - 30);
+  r = MakeHalfProfile(cut);
+  ASSERT_EQ(r.status, ProfileStatus::kOk) << r.message;
+  EXPECT_NEAR(r.gap_length, 2 * 0.8 * std::sin(11 * M_PI / 128), 1e-12);  // the chord
+  EXPECT_EQ(std::min(r.gap_from, r.gap_to), 19);  // the points either side of the cut
+  EXPECT_EQ(std::max(r.gap_from, r.gap_to), 20);
+  EXPECT_NEAR(MakeHalfProfile(test::Shuffled(cut, 3)).gap_length, r.gap_length, 1e-12);
+  HalfProfileOptions o;
+  o.gap_ratio = 1.0;
+  EXPECT_EQ(MakeHalfProfile(cut, o).status, ProfileStatus::kInvalidOptions);
 }
 
 // Three spheres a = 0.79, 0.80, 0.81 at n = 64: each polyline volume carries the same relative
