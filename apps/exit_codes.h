@@ -6,7 +6,8 @@ enum ExitCode {
   kOk = 0,
   kUsage = 2,          // invalid command line or parameter
   kNotConverged = 3,   // a solver or fit did not converge
-  kIoError = 4,        // an input file could not be read or an output file written
+  kIoError = 4,        // an input file could not be read (or does not exist) or an output file
+                       // written
   kNoSteadyState = 5,  // the capsule keeps elongating
   kInvalidData = 6     // a manifest or profile file is invalid
 };
