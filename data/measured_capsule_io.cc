@@ -77,7 +77,8 @@ std::string DropRepeats(FilePoints* p) {
   std::string what = std::to_string(dropped) + " repeated point" + (dropped == 1 ? "" : "s") +
                      " dropped (the first, " + Point(p->xy.col(first_repeat));
   const int line = p->lines[first_repeat], original = p->lines[repeats_of[first_repeat]];
-  what += line > 0 ? " on line " + std::to_string(line) + ", repeats line " + std::to_string(original)
+  what += line > 0 ? " on line " + std::to_string(line) + ", repeats line " +
+                         std::to_string(original)
                    : ", is point " + std::to_string(first_repeat + 1) + " and repeats point " +
                          std::to_string(repeats_of[first_repeat] + 1);
   *p = std::move(kept);
@@ -178,8 +179,8 @@ bool ToMeasuredCapsule(const CapsuleFolder& folder, MeasuredCapsule* out,
                     "the contour has a gap of %.3g R between %s%s and %s%s, several times the "
                     "spacing on either side: expected a complete outline (a partial contour?)",
                     half.gap_length, Point(raw.xy.col(half.gap_from)).c_str(),
-                    OnLine(raw.lines[half.gap_from]).c_str(), Point(raw.xy.col(half.gap_to)).c_str(),
-                    OnLine(raw.lines[half.gap_to]).c_str());
+                    OnLine(raw.lines[half.gap_from]).c_str(),
+                    Point(raw.xy.col(half.gap_to)).c_str(), OnLine(raw.lines[half.gap_to]).c_str());
       fail(raw.lines[half.gap_from], what);
       continue;
     }
@@ -204,9 +205,10 @@ bool ToMeasuredCapsule(const CapsuleFolder& folder, MeasuredCapsule* out,
     const Eigen::Index pinch = AxisPinch(half.profile, kPoleGap + slack, 2 * (kPoleGap + slack));
     if (pinch >= 0) {
       const Eigen::Index k = NearestColumn(tube, half.profile.col(pinch));
-      fail(raw.lines[k], "the contour crosses itself or comes back to the tube axis between its "
-                         "poles, near " + Point(raw.xy.col(k)) +
-                         ": expected the outline of one capsule, on the axis at its two poles only");
+      fail(raw.lines[k],
+           "the contour crosses itself or comes back to the tube axis between its poles, near " +
+               Point(raw.xy.col(k)) +
+               ": expected the outline of one capsule, on the axis at its two poles only");
       continue;
     }
     if (!IsSimpleMeridian(half.profile)) {

@@ -22,9 +22,10 @@
 // file, the line of the offending point where there is one, and the manifest entry: a point
 // beyond the tube wall (|r| > 1.01 R); a gap in the ordered contour (an edge longer than 0.1 R
 // and 4 times both its neighbours: a missing piece, e.g. a contour of the front only); a half
-// outline whose ends are not both within 0.1 R of the axis (a partial contour); a contour that
-// crosses itself; a/R > 1 (the model's capsule must fit in the tube). With the manifest's sigma
-// the tolerances grow by 3 sigma. Exact repeats of a point are dropped with a warning (they are
+// outline whose ends are not both within 0.1 R of the axis (a partial contour); a half-profile
+// that comes back within 0.1 R of the axis between its poles (a figure of eight, two capsules)
+// or whose meridian intersects itself; a/R > 1 (the model's capsule must fit in the tube).
+// With the manifest's sigma the tolerances grow by 3 sigma. Exact repeats of a point are dropped with a warning (they are
 // harmless, but would weigh twice in a fit).
 #ifndef CAPFIT_DATA_MEASURED_CAPSULE_IO_H_
 #define CAPFIT_DATA_MEASURED_CAPSULE_IO_H_
@@ -43,7 +44,8 @@ namespace capfit {
 // entry). An error with io = true means a file could not be read at all. *warnings (when given)
 // gets what was corrected without failing (repeated points dropped).
 bool LoadMeasuredCapsule(const std::string& folder, MeasuredCapsule* out,
-                         std::vector<ReadError>* errors, std::vector<ReadError>* warnings = nullptr);
+                         std::vector<ReadError>* errors,
+                         std::vector<ReadError>* warnings = nullptr);
 
 // The same from a folder already loaded (LoadCapsuleFolder), e.g. to print it as well.
 bool ToMeasuredCapsule(const CapsuleFolder& folder, MeasuredCapsule* out,

@@ -99,7 +99,7 @@ def main():
             generate(kind, os.path.join(a.work, kind))
         for c in cases:
             why = run_case(c, os.path.abspath(a.capfit), a.work)
-            print(f"{'ok  ' if why is None else 'FAIL'} {c['name']}" + ("" if why is None else ": " + why))
+            print(f"ok   {c['name']}" if why is None else f"FAIL {c['name']}: {why}")
             failed += why is not None
     finally:
         shutil.rmtree(a.work, ignore_errors=True)

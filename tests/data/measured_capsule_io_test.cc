@@ -114,7 +114,8 @@ std::string Arc(int a0, int a1, double ry = 40) {
   std::string csv = "x,y\n";
   for (int a = a0; a <= a1; a += 10) {
     const double t = a * M_PI / 180;
-    csv += std::to_string(300 + 40 * std::cos(t)) + "," + std::to_string(100 - ry * std::sin(t)) + "\n";
+    csv += std::to_string(300 + 40 * std::cos(t)) + "," + std::to_string(100 - ry * std::sin(t)) +
+           "\n";
   }
   return csv;
 }
@@ -130,7 +131,8 @@ MeasuredCapsule Load(const TempFolder& f, std::vector<ReadError>* errors,
 // that names the first repeat's line: the profile is the one without them.
 TEST(MeasuredCapsuleIo, DropsRepeatedPointsWithAWarning) {
   std::vector<ReadError> errors, warnings;
-  const MeasuredCapsule clean = Load(TempFolder(kHead + kFullEntry, Arc(0, 350)), &errors, &warnings);
+  const MeasuredCapsule clean =
+      Load(TempFolder(kHead + kFullEntry, Arc(0, 350)), &errors, &warnings);
   ASSERT_TRUE(errors.empty()) << Messages(errors);
   EXPECT_TRUE(warnings.empty()) << Messages(warnings);
   const std::string arc = Arc(0, 350);
@@ -169,8 +171,9 @@ TEST(MeasuredCapsuleIo, RefusesPartialContours) {
   Load(TempFolder(kHead + kHalfEntry, Arc(0, 90)), &errors);
   ASSERT_EQ(errors.size(), 1u) << Messages(errors);
   EXPECT_EQ(errors[0].line, 11);
-  EXPECT_NE(errors[0].what.find("the half outline's rear end (300, 60) lies 0.8 R from the tube axis"),
-            std::string::npos)
+  EXPECT_NE(
+      errors[0].what.find("the half outline's rear end (300, 60) lies 0.8 R from the tube axis"),
+      std::string::npos)
       << errors[0].ToString();
   // The front half as a full outline: the closing edge from -100 to 100 degrees is the gap.
   Load(TempFolder(kHead + kFullEntry, Arc(-100, 100)), &errors);

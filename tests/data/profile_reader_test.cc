@@ -208,7 +208,8 @@ TEST(ProfileReader, RefusesFilesBeyondTheLimits) {
   ASSERT_TRUE(ParseProfile("1 2\n3 4\n5 6\n7 8\n", "s.txt", o).ok);
   ProfileReadResult r = ParseProfile("# four\n1 2\n3 4\n5 6\n7 8\n9 10\n", "s.txt", o);
   ASSERT_FALSE(r.ok);
-  EXPECT_EQ(r.error.ToString(), "s.txt:6: more than 4 points: expected at most 4 per file (thin the contour out)");
+  EXPECT_EQ(r.error.ToString(),
+            "s.txt:6: more than 4 points: expected at most 4 per file (thin the contour out)");
   r = ParseProfile("A,,B,\nX,Y,X,Y\n1,2,5,6\n3,4,7,8\n5,6,9,1\n", "w.csv", o);
   ASSERT_FALSE(r.ok);
   EXPECT_EQ(r.error.line, 4);  // the fifth point: B's second
