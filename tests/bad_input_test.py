@@ -9,6 +9,7 @@ input is too large to commit are generated in the scratch folder first and remov
   tests/bad_input_test.py --capfit build/apps/capfit --work build/tests/bad_input [NAME ...]
 """
 import argparse
+import math
 import os
 import re
 import resource
@@ -41,7 +42,6 @@ def write_folder(folder, case, rows, repeat):
 
 def generate(kind, folder):
     # Points on the circle of radius 80 px about (300, 120): valid but for their number.
-    import math
     block = "".join(f"{300 + 80 * math.cos(k * 0.01):.4f},{120 - 80 * math.sin(k * 0.01):.4f}\n"
                     for k in range(1000))
     if kind == "big_file":  # 100 MB
