@@ -110,8 +110,8 @@ TEST(Fit, RanksTheGeneratingLawFirst) {
   MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.83, {0.06, 0.24}, sigma, 0.0);
   FitOptions o = Options(FitBackend::kCeres);
   o.laws = {FitLaw::kEvansSkalak, FitLaw::kNeoHookean, FitLaw::kSkalak};
-  // The neo-Hookean solve at eps = 0.24 takes about 20 s to establish that no steady state exists;
-  // on a loaded machine the default 30 s limit could turn that verdict into not_converged.
+  // The neo-Hookean solve at eps = 0.24 took 29 s to establish that no steady state exists on a
+  // loaded 2-core machine: the default 30 s limit could turn that verdict into not_converged.
   o.max_solve_seconds = 300.0;
   const CapsuleFit f = FitCapsule(c, o);
   for (const LawFit& l : f.laws)
