@@ -2,6 +2,7 @@
 
 #include <gsl/gsl_roots.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,8 +13,9 @@ namespace capfit {
 
 bool CriticalOptions::IsValid(std::string* error) const {
   if (!(eps_min > 0.0 && eps_start >= eps_min && eps_step > 0.0 && eps_max > eps_start &&
-        tolerance > 0.0)) {
-    if (error) *error = "need 0 < eps_min <= eps_start < eps_max, eps_step > 0, tolerance > 0";
+        tolerance > 0.0 && relative_tolerance > 0.0)) {
+    if (error)
+      *error = "need 0 < eps_min <= eps_start < eps_max, eps_step > 0, tolerances > 0";
     return false;
   }
   return true;
@@ -92,13 +94,16 @@ CriticalResult FindCriticalCapillary(CapsuleSolver& solver, CapsuleParameters p,
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   };
-  // A slug to start from: eps_start, halved while the rear is already concave or buckled.
+  // A slug to start from: eps_start, halved while the rear is already concave or buckled, or
+  // the solve fails (a compressed rear can also be too sharp to resolve or stall the solver).
   bool slug = false;
   double value = 0.0;
   for (double eps = o.eps_start; !slug; eps *= 0.5) {
     if (eps < o.eps_min)
-      return finish(SolveStatus::kNotConverged, "no stable slug down to eps_min");
-    if (!f.Evaluate(eps, &slug, &value)) return finish(SolveStatus::kNotConverged, f.failure);
+      return finish(SolveStatus::kNotConverged,
+                    "no stable slug down to eps_min" +
+                        (f.failure.empty() ? std::string() : " (last failure: " + f.failure + ")"));
+    if (f.Evaluate(eps, &slug, &value)) f.failure.clear();
   }
   // Bracket: march up from the last slug; a step that fails otherwise is halved.
   double step = o.eps_step;
@@ -132,8 +137,8 @@ CriticalResult FindCriticalCapillary(CapsuleSolver& solver, CapsuleParameters p,
                                                                                : GSL_EINVAL;
   for (int it = 0; it < 60 && status == GSL_CONTINUE && cb.ok; ++it) {
     gsl_root_fsolver_iterate(s);
-    status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s),
-                                    o.tolerance, 0.0);
+    const double lo = gsl_root_fsolver_x_lower(s), hi = gsl_root_fsolver_x_upper(s);
+    status = hi - lo < std::min(o.tolerance, o.relative_tolerance * lo) ? GSL_SUCCESS : GSL_CONTINUE;
   }
   r.eps_c = gsl_root_fsolver_root(s);
   r.eps_lo = gsl_root_fsolver_x_lower(s);

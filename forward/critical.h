@@ -26,7 +26,8 @@ struct CriticalOptions {
   double eps_min = 1e-4;
   double eps_step = 0.01;    // marching step
   double eps_max = 0.3;      // give up beyond
-  double tolerance = 1e-5;   // on eps_c (absolute)
+  double tolerance = 1e-4;   // on eps_c: the bracket narrower than both (absolute and
+  double relative_tolerance = 1e-2;  // relative to eps_c)
 
   bool IsValid(std::string* error) const;
 };
