@@ -84,11 +84,7 @@ struct CapsuleSolverOptions {
   QuadratureOptions quadrature;
   double velocity_tolerance = 1e-8;  // max |u - U e_x - kappa n| at a steady state, in V
   int max_newton_iterations = 60;    // per continuation step
-  // The first continuation step: the pseudo-transient iteration relaxes the sphere straight to
-  // the steady shape up to about eps = 0.06, with 2-3 times fewer operator evaluations than
-  // steps of 0.01 (Sk 2.5% and 10%, C = 10, ES, neo-Hookean, a/R 0.5 and 0.8; Mooney-Rivlin
-  // Psi = 0 is the exception, 2.5 times dearer), and 20-30% more beyond (eps 0.12, 0.24).
-  double initial_eps_step = 0.06;
+  double initial_eps_step = 0.01;
   double max_eps_step = 0.1;
   double min_eps_step = 2e-4;
   int max_continuation_steps = 200;
