@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <iterator>
 
 #include "forward/gsl_errors.h"
 #include "forward/membrane_boundary.h"
@@ -154,7 +155,13 @@ struct CapsuleSolver::Impl {
     return Z;
   }
 
-  bool OutOfTime() const { return Seconds(start) > options.max_wall_seconds; }
+  bool OutOfTime() const {
+    return Seconds(start) > options.max_wall_seconds || (options.stop && options.stop());
+  }
+  // Why OutOfTime() is true.
+  const char* StopReason() const {
+    return options.stop && options.stop() ? "stopped by request" : "wall-time limit reached";
+  }
 
   // Uses the material nodes of `map` from now on; the measured shape sensitivity belongs to the
   // old nodes and is dropped.
@@ -473,7 +480,7 @@ struct CapsuleSolver::Impl {
         return false;
       }
       if (OutOfTime()) {
-        *why = "wall-time limit reached";
+        *why = StopReason();
         return false;
       }
       ++iterations;
@@ -552,6 +559,17 @@ bool SameLaw(const MembraneLaw& a, const MembraneLaw& b) {
   if (const auto* sk = std::get_if<SkalakLaw>(&a)) return sk->C == std::get<SkalakLaw>(b).C;
   if (const auto* mr = std::get_if<MooneyRivlinLaw>(&a)) return mr->psi == std::get<MooneyRivlinLaw>(b).psi;
   return std::get<EvansSkalakLaw>(a).A == std::get<EvansSkalakLaw>(b).A;
+}
+
+// Every number a steady solution reports is finite: a NaN that passed the residual check (in a
+// descriptor's maximisation, say) must not become a result.
+bool FiniteSolution(const CapsuleSolution& s) {
+  const double v[] = {s.U,  s.dp,  s.dp_reciprocal, s.Lx,    s.Ly,          s.Lfr,
+                      s.Lm, s.Cf,  s.Cr,            s.T1f,   s.T1r,         s.T1max,
+                      s.lambda1_max, s.volume_error, s.residual};
+  return s.nodes.allFinite() && std::all_of(std::begin(v), std::end(v), [](double x) {
+           return std::isfinite(x);
+         });
 }
 
 // Largest value of f(theta) on [0, pi]: dense samples, then Brent around the best one.
@@ -750,7 +768,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   // Classify the failure: a branch that lengthens ever faster, or stretches beyond the bounds,
   // has no steady state beyond; anything else did not converge.
   if (steps >= options.max_continuation_steps) why = "continuation step limit reached";
-  if (OutOfTime()) why = "wall-time limit reached";
+  if (OutOfTime()) why = StopReason();
   // The slope of the branch needs two converged points along it (the first one's predecessor
   // is only the start).
   const double slope = converged_steps >= 2 && eps_c != eps_prev
@@ -794,7 +812,7 @@ CapsuleSolution CapsuleSolver::Impl::Explicit(const Problem& pr, Eigen::VectorXd
   };
   for (int step = 0; step < options.max_time_steps; ++step) {
     if (OutOfTime()) {
-      out.message = "wall-time limit reached before the steady criteria held";
+      out.message = std::string(StopReason()) + " before the steady criteria held";
       return out;
     }
     if (!rate(Z, &ev, &v1, &U)) {
@@ -897,6 +915,10 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     }
   }
   out.parameters = p;
+  if (out.status == SolveStatus::kSteady && !FiniteSolution(out)) {
+    out.status = SolveStatus::kNotConverged;
+    out.message = "converged, but a descriptor or node is not finite";
+  }
   out.iterations = impl_->iterations;
   out.operator_evaluations = impl_->operator_evaluations;
   out.wall_seconds = Seconds(t0);

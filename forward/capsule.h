@@ -42,7 +42,8 @@
 // kNoSteadyState when the continuation cannot pass an eps below the target
 // while the capsule keeps lengthening (turning point of the steady branch, or stretch/length
 // beyond the set bounds: the neo-Hookean case at large eps); kNotConverged otherwise. Every loop
-// is bounded (iterations, steps, wall time).
+// is bounded (iterations, steps, wall time, CapsuleSolverOptions::stop); a residual, Newton step
+// or descriptor that is not finite is kNotConverged with the reason, never a steady result.
 //
 // Thread safety: a CapsuleSolver caches its tube factorisation and is not safe to share between
 // threads; use one solver per thread. Distinct solvers are independent (GSL's error handler is
@@ -51,6 +52,7 @@
 #define CAPFIT_FORWARD_CAPSULE_H_
 
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -91,6 +93,10 @@ struct CapsuleSolverOptions {
   double max_lambda1 = 6.0;          // a larger meridian stretch means no steady state
   double max_length = 10.0;          // likewise for Lx, in R
   double max_wall_seconds = 600.0;
+  // Polled with the wall-time limit (once per Newton iteration or time step): when it returns
+  // true the solve stops as kNotConverged, "stopped by request" (a fit's own time limit, or an
+  // interrupted batch). Empty: never.
+  std::function<bool()> stop;
   // Solve(p, start) with other parameters than start's: when the continuation from start fails,
   // solve again from the sphere. A fit turns this off: its optimiser treats the failure as an
   // infeasible point and steps back, which is far cheaper than a failing cold continuation.

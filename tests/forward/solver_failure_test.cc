@@ -1,0 +1,66 @@
+// Solver failure (docs/reliability.md): a forward solve that cannot give a trustworthy steady
+// shape says so (status and reason) and never reports numbers as steady. Failures are injected:
+// a law whose tensions overflow, a stop predicate, a wall-time limit already passed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "forward/capsule.h"
+
+namespace capfit {
+namespace {
+
+CapsuleParameters Skalak(double C, double eps) {
+  CapsuleParameters p;
+  p.law = SkalakLaw{C};
+  p.alpha = 0.03;
+  p.size = 0.8;
+  p.eps = eps;
+  return p;
+}
+
+CapsuleSolverOptions Fast() {
+  CapsuleSolverOptions o;
+  o.membrane_intervals = 32;
+  return o;
+}
+
+// C = 1e308 is a valid Skalak parameter (finite, >= 0), but its tensions overflow to infinity and
+// the load is not finite: the solve is not_converged with that as its reason.
+TEST(SolverFailure, OverflowingLawIsNotConvergedWithReason) {
+  CapsuleSolver solver(Fast());
+  const CapsuleSolution s = solver.Solve(Skalak(1e308, 0.05));
+  EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+  EXPECT_NE(s.message.find("not finite"), std::string::npos) << s.message;
+}
+
+// The stop predicate (an interrupted batch, or a fit's own deadline) ends the solve within its
+// first Newton iteration: not_converged, "stopped by request", and the predicate was polled.
+TEST(SolverFailure, StopPredicateEndsTheSolve) {
+  CapsuleSolverOptions o = Fast();
+  int polls = 0;
+  o.stop = [&polls] { return ++polls > 0; };
+  CapsuleSolver solver(o);
+  const CapsuleSolution s = solver.Solve(Skalak(1.0, 0.05));
+  EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+  EXPECT_NE(s.message.find("stopped by request"), std::string::npos) << s.message;
+  EXPECT_GT(polls, 0);
+  EXPECT_LE(s.iterations, 1);
+}
+
+// A wall-time limit that has passed before the first iteration: the Newton continuation and the
+// explicit time integration both stop with the limit as the reason.
+TEST(SolverFailure, WallTimeLimitIsTheReason) {
+  for (SteadyMethod method : {SteadyMethod::kNewton, SteadyMethod::kExplicit}) {
+    CapsuleSolverOptions o = Fast();
+    o.max_wall_seconds = 1e-9;
+    o.method = method;
+    CapsuleSolver solver(o);
+    const CapsuleSolution s = solver.Solve(Skalak(1.0, 0.05));
+    EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+    EXPECT_NE(s.message.find("wall-time limit reached"), std::string::npos) << s.message;
+  }
+}
+
+}  // namespace
+}  // namespace capfit
