@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
+#include <functional>
 #include <map>
 #include <numeric>
 #include <memory>
@@ -116,15 +118,44 @@ ParameterLayout MakeLayout(const MeasuredCapsule& c, FitLaw law, const FitOption
   return L;
 }
 
+// A forward solve's failure reason (EvaluationFailure), from its status and message.
+EvaluationFailure Classify(const CapsuleSolution& s) {
+  if (s.status == SolveStatus::kNoSteadyState) return EvaluationFailure::kNoSteadyState;
+  const auto has = [&](const char* what) { return s.message.find(what) != std::string::npos; };
+  if (has("under-resolved")) return EvaluationFailure::kUnderResolved;
+  if (has("unstable")) return EvaluationFailure::kUnstable;
+  if (has("wall-time limit")) return EvaluationFailure::kTimeLimit;
+  if (has("stopped by request")) return EvaluationFailure::kStopped;
+  if (has("non-finite") || has("not finite")) return EvaluationFailure::kNonFinite;
+  return EvaluationFailure::kNotConverged;
+}
+
+// Why a fit must stop before its optimiser does: the law's wall-time limit, or the caller's stop.
+enum class Halt { kNone, kTimeLimit, kStopped };
+
+// The halt of one law fit, shared by its residuals and their forward solvers.
+struct HaltCheck {
+  Clock::time_point deadline = Clock::time_point::max();
+  std::function<bool()> stop;
+  Halt operator()() const {
+    if (stop && stop()) return Halt::kStopped;
+    return Clock::now() > deadline ? Halt::kTimeLimit : Halt::kNone;
+  }
+};
+
 // The residual of the fit, shared by both backends: one forward solve per profile (warm started
 // from the last steady solution of that profile), then the distances of the measured points to
 // the model curve with the axial offset optimised, divided by sigma. Returns false when a
-// profile has no steady shape at these parameters (an infeasible point for the optimiser).
+// profile has no steady shape at these parameters, or a number on the way is not finite (an
+// infeasible point for the optimiser), and at once, without solving, once `halt` says so.
 class FitResidual {
  public:
   FitResidual(const MeasuredCapsule& capsule, FitLaw law, const ParameterLayout& layout,
-              const CapsuleSolverOptions& solver_options, double sigma, int threads)
-      : capsule_(capsule), law_(law), layout_(layout), sigma_(sigma), threads_(threads) {
+              CapsuleSolverOptions solver_options, double sigma, int threads,
+              const HaltCheck* halt)
+      : capsule_(capsule), law_(law), layout_(layout), sigma_(sigma), threads_(threads),
+        halt_(halt) {
+    solver_options.stop = [halt] { return (*halt)() != Halt::kNone; };
     for (size_t i = 0; i < capsule.profiles.size(); ++i) {
       solvers_.push_back(std::make_unique<CapsuleSolver>(solver_options));
       last_.emplace_back();
@@ -136,6 +167,7 @@ class FitResidual {
   int evaluations() const { return evaluations_; }
   int failed() const { return failed_; }
   const std::map<std::string, int>& failures() const { return failures_; }
+  const std::array<int, kEvaluationFailureKinds>& reasons() const { return reasons_; }
 
   double EpsOf(const std::vector<double>& all, size_t i) const {
     if (layout_.modulus_index >= 0) return capsule_.profiles[i].mu_V / all[layout_.modulus_index];
@@ -150,8 +182,23 @@ class FitResidual {
     ++evaluations_;
     const std::vector<double> all = layout_.Full(x);
     const size_t n = capsule_.profiles.size();
+    const auto fail_all = [&](EvaluationFailure why, const std::string& message) {
+      ++failed_;
+      ++failures_[message];
+      ++reasons_[static_cast<int>(why)];
+      if (worst) *worst = SolveStatus::kNotConverged;
+      return false;
+    };
+    if (const Halt h = (*halt_)(); h != Halt::kNone)
+      return h == Halt::kStopped ? fail_all(EvaluationFailure::kStopped, "stopped by request")
+                                 : fail_all(EvaluationFailure::kTimeLimit, "wall-time limit");
+    for (size_t i = 0; i < n; ++i)
+      if (!std::isfinite(all[0]) || !std::isfinite(EpsOf(all, i)) ||
+          (layout_.law_index >= 0 && !std::isfinite(all[layout_.law_index])))
+        return fail_all(EvaluationFailure::kNonFinite, "non-finite parameter");
     std::vector<ProfileFit> out(n);
     std::vector<std::string> failure(n);
+    std::vector<EvaluationFailure> reason(n, EvaluationFailure::kNotConverged);
     std::vector<bool> skipped(n, false);  // after a failure, in the first solves
     const auto solve = [&](size_t i, const CapsuleSolution& start) {
       const MeasuredProfile& m = capsule_.profiles[i];
@@ -164,16 +211,23 @@ class FitResidual {
       const CapsuleSolution& s = out[i].model;
       if (s.status != SolveStatus::kSteady) {
         failure[i] = std::string(ToString(s.status)) + ": " + Summary(s.message);
+        reason[i] = Classify(s);
         return;
       }
       const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(s, kCurvePoints);
       const ProfileDistance d = ComputeProfileDistance(m.points, curve);
       if (d.status != ProfileStatus::kOk) {
         failure[i] = "profile distance: " + d.message;
+        reason[i] = EvaluationFailure::kProfileDistance;
         return;
       }
       out[i].offset = d.offset;
       out[i].distances = PointDistances(m.points, curve, d.offset);
+      if (!std::isfinite(d.offset) || !out[i].distances.allFinite()) {
+        failure[i] = "profile distance: not finite";
+        reason[i] = EvaluationFailure::kNonFinite;
+        return;
+      }
       out[i].rms = std::sqrt(out[i].distances.squaredNorm() / out[i].distances.size());
       last_[i] = s;
     };
@@ -215,6 +269,12 @@ class FitResidual {
         continue;
       }
       if (!failure[i].empty()) {
+        if (ok) {  // the evaluation's reason: its first failing profile's
+          const Halt h = (*halt_)();
+          ++reasons_[static_cast<int>(h == Halt::kStopped     ? EvaluationFailure::kStopped
+                                      : h == Halt::kTimeLimit ? EvaluationFailure::kTimeLimit
+                                                              : reason[i])];
+        }
         ok = false;
         ++failures_[failure[i]];
         if (worst && out[i].model.status != SolveStatus::kSteady) *worst = out[i].model.status;
@@ -241,11 +301,13 @@ class FitResidual {
   const ParameterLayout& layout_;
   double sigma_;
   int threads_;
+  const HaltCheck* halt_;
   int points_ = 0;
   std::vector<std::unique_ptr<CapsuleSolver>> solvers_;
   std::vector<CapsuleSolution> last_;
   int evaluations_ = 0, failed_ = 0;
   std::map<std::string, int> failures_;
+  std::array<int, kEvaluationFailureKinds> reasons_{};
 };
 
 // Ceres's view of the residual; exceptions become a failed evaluation.
@@ -280,13 +342,36 @@ std::unique_ptr<ceres::Problem> MakeCeresProblem(FitResidual* residual, const Pa
   return problem;
 }
 
-bool RunCeres(ceres::Problem* problem, const FitOptions& o, std::string* message) {
+// Ends the Ceres iterations once the fit must halt (the residual then fails at once, so the
+// remaining iterations would only shrink the trust region).
+class HaltCallback : public ceres::IterationCallback {
+ public:
+  explicit HaltCallback(const HaltCheck* halt) : halt_(halt) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return (*halt_)() == Halt::kNone ? ceres::SOLVER_CONTINUE : ceres::SOLVER_ABORT;
+  }
+
+ private:
+  const HaltCheck* halt_;
+};
+
+// Seconds left before the deadline (the optimisers' own time limits); large when there is none.
+double SecondsLeft(const HaltCheck& halt) {
+  if (halt.deadline == Clock::time_point::max()) return 1e9;
+  // At least 1 ms: NLopt reads a zero maxtime as no limit.
+  return std::max(1e-3, std::chrono::duration<double>(halt.deadline - Clock::now()).count());
+}
+
+bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& halt,
+              std::string* message) {
   ceres::Solver::Options so;
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = o.max_iterations;
   so.initial_trust_region_radius = 0.1;  // the default 1e4 jumps to the bounds at once
-  so.max_solver_time_in_seconds = o.max_wall_seconds;
+  so.max_solver_time_in_seconds = SecondsLeft(halt);
+  HaltCallback callback(&halt);
+  so.callbacks.push_back(&callback);
   so.function_tolerance = 1e-6;
   so.parameter_tolerance = 1e-5;
   so.logging_type = ceres::SILENT;
@@ -309,6 +394,7 @@ struct NloptObjective {
   std::vector<double> r;
   std::exception_ptr error;
   nlopt::opt* opt = nullptr;
+  const HaltCheck* halt = nullptr;  // force-stops the stage once the fit must halt
   static constexpr double kInfeasible = 1e12;
 
   static double Call(unsigned n, const double* x, double* grad, void* data) {
@@ -325,6 +411,10 @@ struct NloptObjective {
   }
 
   double Value(const double* x) {
+    if ((*halt)() != Halt::kNone) {
+      opt->force_stop();
+      return kInfeasible;
+    }
     r.resize(residual->points());
     std::vector<ProfileFit> fits;
     if (!residual->Evaluate(x, r.data(), metric == ProfileMetric::kRmsClosestPoint ? nullptr : &fits))
@@ -337,7 +427,7 @@ struct NloptObjective {
     for (size_t i = 0; i < fits.size(); ++i) {
       const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(fits[i].model, kCurvePoints);
       const ProfileDistance d = ComputeProfileDistance(capsule->profiles[i].points, curve, po);
-      if (d.status != ProfileStatus::kOk) return kInfeasible;
+      if (d.status != ProfileStatus::kOk || !std::isfinite(d.value)) return kInfeasible;
       sum += d.value * d.value;
     }
     return sum;
@@ -348,15 +438,15 @@ struct NloptObjective {
 // standard ones, docs/accuracy.md, far below what separates the global stage's samples), the
 // local one on `residual`.
 bool RunNlopt(FitResidual* residual, FitResidual* coarse, const MeasuredCapsule& capsule,
-              const ParameterLayout& L, const FitOptions& o, std::vector<double>* x,
-              std::string* message) {
+              const ParameterLayout& L, const FitOptions& o, const HaltCheck& halt,
+              std::vector<double>* x, std::string* message) {
   const unsigned n = static_cast<unsigned>(x->size());
   std::vector<double> lo(n), hi(n);
   for (unsigned k = 0; k < n; ++k) {
     lo[k] = L.specs[L.free[k]].lower;
     hi[k] = L.specs[L.free[k]].upper;
   }
-  NloptObjective objective{residual, &capsule, o.metric, {}, nullptr};
+  NloptObjective objective{residual, &capsule, o.metric, {}, nullptr, nullptr, &halt};
   double best = NloptObjective::kInfeasible;
   std::ostringstream log;
   const auto stage = [&](nlopt::algorithm algorithm, int evaluations, const char* name) {
@@ -367,7 +457,7 @@ bool RunNlopt(FitResidual* residual, FitResidual* coarse, const MeasuredCapsule&
     opt.set_upper_bounds(hi);
     opt.set_min_objective(&NloptObjective::Call, &objective);
     opt.set_maxeval(evaluations);
-    opt.set_maxtime(o.max_wall_seconds);
+    opt.set_maxtime(SecondsLeft(halt));
     opt.set_xtol_rel(1e-5);
     std::vector<double> trial = *x;
     double value = NloptObjective::kInfeasible;
@@ -455,6 +545,31 @@ const char* ToString(FitStatus status) {
   return "?";
 }
 
+static_assert(static_cast<int>(EvaluationFailure::kStopped) + 1 == kEvaluationFailureKinds);
+
+const char* ToString(EvaluationFailure failure) {
+  switch (failure) {
+    case EvaluationFailure::kNoSteadyState: return "no_steady_state";
+    case EvaluationFailure::kNotConverged: return "not_converged";
+    case EvaluationFailure::kUnderResolved: return "under_resolved";
+    case EvaluationFailure::kUnstable: return "unstable";
+    case EvaluationFailure::kTimeLimit: return "time_limit";
+    case EvaluationFailure::kNonFinite: return "non_finite";
+    case EvaluationFailure::kProfileDistance: return "profile_distance";
+    case EvaluationFailure::kStopped: return "stopped";
+  }
+  return "not_converged";
+}
+
+bool ParseEvaluationFailure(const std::string& name, EvaluationFailure* failure) {
+  for (int k = 0; k < kEvaluationFailureKinds; ++k)
+    if (name == ToString(static_cast<EvaluationFailure>(k))) {
+      *failure = static_cast<EvaluationFailure>(k);
+      return true;
+    }
+  return false;
+}
+
 bool FitOptions::IsValid(std::string* error) const {
   std::string what;
   const auto check = [&](const FitParameter& p, const char* name) {
@@ -469,10 +584,9 @@ bool FitOptions::IsValid(std::string* error) const {
                        mooney_psi.lower < 0.0 || mooney_psi.upper > 1.0))
     what = "parameter bounds outside the laws' ranges (alpha >= 0, C > 0, A >= 1, 0 <= psi <= 1)";
   if (what.empty() && laws.empty()) what = "no law to fit";
-  if (what.empty() && !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds > 0.0 &&
-                       max_solve_seconds > 0.0 &&
-                       threads >= 1))
-    what = "iteration, time and thread limits must be positive";
+  if (what.empty() && !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds >= 0.0 &&
+                       std::isfinite(max_wall_seconds) && max_solve_seconds > 0.0 && threads >= 1))
+    what = "iteration, solve-time and thread limits must be positive (max_wall_seconds >= 0)";
   std::string preset_error;
   CapsuleSolverOptions probe;
   if (what.empty() && !ApplyPreset(preset, &probe, &preset_error)) what = preset_error;
@@ -499,8 +613,22 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   so.max_wall_seconds = std::min(so.max_wall_seconds, options.max_solve_seconds);
   so.cold_fallback = false;
   const ParameterLayout L = MakeLayout(capsule, law, options);
+  for (size_t i = 0; i < L.specs.size(); ++i) {
+    const FitParameter& spec = L.specs[i];
+    if (!(std::isfinite(spec.initial) && std::isfinite(spec.lower) && std::isfinite(spec.upper))) {
+      out.status = FitStatus::kInvalidInput;
+      out.message = L.names[i] + ": start or bounds not finite" +
+                    (static_cast<int>(i) == L.modulus_index ? " (guessed from the profiles' mu V)" : "");
+      return out;
+    }
+  }
   const double sigma = std::isfinite(capsule.sigma) && capsule.sigma > 0.0 ? capsule.sigma : 1.0;
-  FitResidual residual(capsule, law, L, so, sigma, options.threads);
+  HaltCheck halt;
+  if (options.max_wall_seconds > 0.0)
+    halt.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(options.max_wall_seconds));
+  halt.stop = options.stop;
+  FitResidual residual(capsule, law, L, so, sigma, options.threads, &halt);
   std::vector<double> x;
   for (int k : L.free) x.push_back(L.specs[k].initial);
 
@@ -516,27 +644,38 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     try {
       if (options.backend == FitBackend::kCeres) {
         problem = MakeCeresProblem(&residual, L, &x);
-        ok = RunCeres(problem.get(), options, &message);
+        ok = RunCeres(problem.get(), options, halt, &message);
       } else {
         CapsuleSolverOptions fast;
         ApplyPreset("fast", &fast, nullptr);
         fast.max_wall_seconds = so.max_wall_seconds;
-        FitResidual coarse(capsule, law, L, fast, sigma, options.threads);
-        ok = RunNlopt(&residual, &coarse, capsule, L, options, &x, &message);
+        FitResidual coarse(capsule, law, L, fast, sigma, options.threads, &halt);
+        ok = RunNlopt(&residual, &coarse, capsule, L, options, halt, &x, &message);
         out.evaluations += coarse.evaluations();
         out.failed_evaluations += coarse.failed();
+        for (int k = 0; k < kEvaluationFailureKinds; ++k) out.failures[k] += coarse.reasons()[k];
         problem = MakeCeresProblem(&residual, L, &x);  // for the covariance
       }
     } catch (const std::exception& e) {
       ok = false;
       message = std::string("fit aborted: ") + e.what();
     }
+    // The profiles at the result (none when the fit was halted: they would fail at once).
     fits.clear();
-    ok = residual.Evaluate(x.data(), r.data(), &fits, &worst) && ok;
-  } else {
+    ok = halt() == Halt::kNone && residual.Evaluate(x.data(), r.data(), &fits, &worst) && ok;
+  } else if (halt() == Halt::kNone) {
     std::ostringstream why;
     for (const auto& [what, count] : residual.failures()) why << what << "; ";
     message = "no steady shape at the initial parameters: " + why.str();
+  }
+  if (const Halt h = halt(); h != Halt::kNone) {
+    ok = false;
+    worst = SolveStatus::kNotConverged;
+    fits.clear();  // solves cut short: nothing to report per profile
+    char limit[96];
+    std::snprintf(limit, sizeof limit, "wall-time limit (%g s per law) reached", options.max_wall_seconds);
+    message = (h == Halt::kStopped ? std::string("stopped by request") : std::string(limit)) +
+              (message.empty() ? "" : "; " + message);
   }
   out.profiles = std::move(fits);
   out.points = residual.points();
@@ -562,13 +701,16 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     co.null_space_rank = -1;
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
-    if (k > 0 && covariance.Compute(blocks, problem.get())) {
-      out.covariance.resize(k, k);
-      covariance.GetCovarianceBlock(x.data(), x.data(), out.covariance.data());
+    Eigen::MatrixXd cov(k, k);
+    if (k > 0 && covariance.Compute(blocks, problem.get()) &&
+        covariance.GetCovarianceBlock(x.data(), x.data(), cov.data()) && cov.allFinite()) {
+      out.covariance = cov;
       if (!(std::isfinite(capsule.sigma) && capsule.sigma > 0.0) && n > k)
         out.covariance *= 2.0 * out.cost / (n - k);
       const Eigen::VectorXd sd = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
-      out.correlation = out.covariance.cwiseQuotient(sd * sd.transpose());
+      // A parameter with zero variance has no correlation (NaN, not 0/0 or x/0).
+      out.correlation = out.covariance.cwiseQuotient(sd * sd.transpose()).unaryExpr(
+          [](double c) { return std::isfinite(c) ? c : kNaN; });
       for (int j = 0; j < k; ++j) {
         const int idx = L.free[j];
         if (idx == 0) out.alpha_error = sd[j];
@@ -589,6 +731,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   out.failure_summary = failures.str();
   out.evaluations += residual.evaluations();
   out.failed_evaluations += residual.failed();
+  for (int k = 0; k < kEvaluationFailureKinds; ++k) out.failures[k] += residual.reasons()[k];
   out.wall_seconds = Seconds(t0);
   return out;
 }

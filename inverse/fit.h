@@ -10,7 +10,10 @@
 // model's axial position optimised per profile (inverse/profile_metrics.h), sigma the
 // digitisation error (1 R when unknown; the covariance is then scaled by the residual variance).
 // a/R is the capsule's volume radius (measured_capsule.h). A profile whose forward solve has no
-// steady shape makes the point infeasible (FitResidual returns false), never an abort.
+// steady shape, or any non-finite number on the way (parameter, solve, distance), makes the
+// point infeasible (FitResidual returns false), never an abort; each failed evaluation is counted
+// by reason (LawFit::failures). A fit that reaches FitOptions::max_wall_seconds, or whose
+// FitOptions::stop says so, ends within one forward-solver iteration with status not_converged.
 // Backends: Ceres (trust region on the residual vector, bounds, numeric central differences,
 // ceres::Covariance for standard errors) and NLopt (a global DIRECT-L stage on a coarse budget,
 // at the fast preset, then BOBYQA, on 1/2 |r|^2 or on the sum over profiles of the squared
@@ -24,6 +27,8 @@
 #define CAPFIT_INVERSE_FIT_H_
 
 #include <Eigen/Core>
+#include <array>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -45,6 +50,18 @@ enum class FitBackend { kCeres, kNlopt };
 const char* ToString(FitBackend backend);             // "ceres", "nlopt"
 enum class FitStatus { kConverged, kNoSteadyState, kNotConverged, kInvalidInput };
 const char* ToString(FitStatus status);               // "converged", "no_steady_state", ...
+// Why a residual evaluation failed. Classified from the failing forward solve: its status, then
+// its message (under-resolved, unstable equilibrium, wall-time limit, non-finite number);
+// kTimeLimit covers FitOptions::max_solve_seconds and max_wall_seconds.
+enum class EvaluationFailure {
+  kNoSteadyState, kNotConverged, kUnderResolved, kUnstable, kTimeLimit, kNonFinite,
+  kProfileDistance, kStopped
+};
+inline constexpr int kEvaluationFailureKinds = 8;
+// "no_steady_state", "not_converged", "under_resolved", "unstable", "time_limit", "non_finite",
+// "profile_distance", "stopped"
+const char* ToString(EvaluationFailure failure);
+bool ParseEvaluationFailure(const std::string& name, EvaluationFailure* failure);
 
 // One fitted quantity: start, bounds, whether it is held fixed.
 struct FitParameter {
@@ -66,12 +83,16 @@ struct FitOptions {
   bool free_eps = false;         // fit each profile's eps even when the manifest gives it
   int max_iterations = 30;       // Ceres iterations, or NLopt local-stage evaluations / 10
   int global_evaluations = 40;   // NLopt DIRECT-L stage (at the fast preset); 0 skips it
-  double max_wall_seconds = 900.0;   // per law
+  // Per law: a fit still running then stops (status not_converged, "wall-time limit"); 0: none.
+  double max_wall_seconds = 900.0;
   // Per forward solve: a solve that takes longer (a continuation crawling towards a turning
   // point) makes that evaluation infeasible rather than stalling the fit.
   double max_solve_seconds = 30.0;
   int threads = 1;               // profiles solved in parallel within one residual evaluation
   bool critical_route = true;    // also bound alpha from the slug-to-parachute transition
+  // Polled between residual evaluations and inside the forward solves: when it returns true the
+  // fit stops as not_converged, "stopped by request" (capfit fit: SIGINT). Empty: never.
+  std::function<bool()> stop;
   bool IsValid(std::string* error) const;
 };
 
@@ -111,7 +132,10 @@ struct LawFit {
   int points = 0, free_parameters = 0;
   int evaluations = 0;         // residual evaluations (each: one forward solve per profile)
   int failed_evaluations = 0;  // of which some profile had no steady shape or did not converge
-  std::string failure_summary; // the most frequent failure messages, with counts
+  // failed_evaluations by reason (index: EvaluationFailure), each failed evaluation once, under
+  // its first failing profile's reason; they sum to failed_evaluations.
+  std::array<int, kEvaluationFailureKinds> failures{};
+  std::string failure_summary; // the failure messages (numbers stripped), with counts
   double wall_seconds = 0.0;
 };
 

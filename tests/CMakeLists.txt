@@ -88,7 +88,8 @@ capfit_add_test(inverse_tests
   LIBS capfit::inverse)
 target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
-capfit_add_test(fit_tests SOURCES inverse/fit_test.cc LIBS capfit::inverse)
+capfit_add_test(fit_tests SOURCES inverse/fit_test.cc inverse/fit_failure_test.cc
+                LIBS capfit::inverse)
 target_include_directories(fit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # capfit fit on a bundled example capsule (one law, fast preset), its rerun resumes (nothing is

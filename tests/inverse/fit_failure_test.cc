@@ -1,0 +1,140 @@
+// Solver failure inside a fit (docs/reliability.md): a forward solve that fails is an infeasible
+// point counted by reason, a non-finite start is refused, and the wall-time limit and the stop
+// predicate end the fit as not_converged with their reason, for both backends. Failures are
+// injected through the options (extreme law parameter, limits) or the measured data (mu V).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "inverse/fit.h"
+
+namespace capfit {
+namespace {
+
+// Any valid capsule: the fits below fail before its shape matters. Two half-circles of radius
+// 0.8 (the inflated sphere's profile) with known eps.
+MeasuredCapsule Circles() {
+  MeasuredCapsule c;
+  c.id = "circles";
+  c.size = 0.8;
+  for (double eps : {0.02, 0.04}) {
+    MeasuredProfile m;
+    m.name = "eps" + std::to_string(eps);
+    m.eps = eps;
+    m.points.resize(2, 41);
+    for (int j = 0; j <= 40; ++j)
+      m.points.col(j) << 0.8 * std::cos(M_PI * j / 40), 0.8 * std::sin(M_PI * j / 40);
+    c.profiles.push_back(m);
+  }
+  return c;
+}
+
+FitOptions Options(FitBackend backend) {
+  FitOptions o;
+  o.backend = backend;
+  o.preset = "fast";
+  o.global_evaluations = 5;
+  o.critical_route = false;
+  return o;
+}
+
+int Sum(const LawFit& f) { return std::accumulate(f.failures.begin(), f.failures.end(), 0); }
+int Count(const LawFit& f, EvaluationFailure why) { return f.failures[static_cast<int>(why)]; }
+
+// A Skalak C of 1e308 overflows the tensions: the initial point is infeasible, the law
+// not_converged (no numbers as results: no cost, no AIC), and the failed evaluation is counted
+// as non_finite.
+TEST(FitFailure, OverflowingLawParameterIsCountedNonFinite) {
+  FitOptions o = Options(FitBackend::kCeres);
+  o.skalak_C = {1e308, 1e307, 1e308};
+  const LawFit f = FitLawToCapsule(Circles(), FitLaw::kSkalak, o);
+  EXPECT_EQ(f.status, FitStatus::kNotConverged) << f.message;
+  EXPECT_NE(f.message.find("no steady shape at the initial parameters"), std::string::npos)
+      << f.message;
+  EXPECT_TRUE(std::isnan(f.cost) && std::isnan(f.aic));
+  EXPECT_EQ(f.failed_evaluations, 1);
+  EXPECT_EQ(Count(f, EvaluationFailure::kNonFinite), 1) << f.failure_summary;
+  EXPECT_EQ(Sum(f), f.failed_evaluations);
+}
+
+// mu V of 1e308 makes the guessed G_s (median mu V / 0.05) infinite: refused as invalid input
+// naming G_s, before any solve, rather than fitting eps = mu V / inf = 0.
+TEST(FitFailure, NonFiniteGuessedModulusIsRefused) {
+  MeasuredCapsule c = Circles();
+  for (MeasuredProfile& p : c.profiles) {
+    p.eps = std::numeric_limits<double>::quiet_NaN();
+    p.mu_V = 1e308;
+  }
+  const LawFit f = FitLawToCapsule(c, FitLaw::kSkalak, Options(FitBackend::kCeres));
+  EXPECT_EQ(f.status, FitStatus::kInvalidInput);
+  EXPECT_NE(f.message.find("G_s"), std::string::npos) << f.message;
+  EXPECT_EQ(f.evaluations, 0);
+}
+
+// A wall-time limit shorter than the first cold continuation (fast preset: about a second):
+// the solve in progress is stopped, the fit is not_converged with "wall-time limit" as its
+// reason, the failed evaluation is counted as time_limit, and no profile is reported.
+TEST(FitFailure, WallTimeLimitEndsTheFit) {
+  FitOptions o = Options(FitBackend::kCeres);
+  o.max_wall_seconds = 1e-3;
+  const LawFit f = FitLawToCapsule(Circles(), FitLaw::kSkalak, o);
+  EXPECT_EQ(f.status, FitStatus::kNotConverged);
+  EXPECT_EQ(f.message.rfind("wall-time limit", 0), 0u) << f.message;
+  EXPECT_EQ(Count(f, EvaluationFailure::kTimeLimit), 1) << f.failure_summary;
+  EXPECT_EQ(Sum(f), f.failed_evaluations);
+  EXPECT_TRUE(f.profiles.empty());
+  EXPECT_TRUE(std::isnan(f.aic));
+}
+
+// The stop predicate (capfit fit's SIGINT) before the first evaluation: "stopped by request",
+// counted as stopped.
+TEST(FitFailure, StopPredicateEndsTheFit) {
+  FitOptions o = Options(FitBackend::kCeres);
+  o.stop = [] { return true; };
+  const LawFit f = FitLawToCapsule(Circles(), FitLaw::kSkalak, o);
+  EXPECT_EQ(f.status, FitStatus::kNotConverged);
+  EXPECT_EQ(f.message.rfind("stopped by request", 0), 0u) << f.message;
+  EXPECT_EQ(Count(f, EvaluationFailure::kStopped), 1);
+  EXPECT_EQ(f.failed_evaluations, 1);
+}
+
+// The same once the optimiser runs, for each backend: at eps = 0 every solve is the inflated
+// sphere (no solver iterations, so the predicate is polled once per residual evaluation, and
+// by the optimiser); it turns true after the initial, feasible evaluation. Ceres (iteration
+// callback, failed evaluation) and NLopt (force-stop) both end not_converged, "stopped by
+// request", without the final evaluation at the result.
+TEST(FitFailure, StopDuringTheOptimisationEndsBothBackends) {
+  MeasuredCapsule c = Circles();
+  for (MeasuredProfile& p : c.profiles) p.eps = 0.0;
+  for (FitBackend backend : {FitBackend::kCeres, FitBackend::kNlopt}) {
+    FitOptions o = Options(backend);
+    int polls = 0;
+    o.stop = [&polls] { return ++polls > 1; };
+    const LawFit f = FitLawToCapsule(c, FitLaw::kSkalak, o);
+    EXPECT_EQ(f.status, FitStatus::kNotConverged) << ToString(backend);
+    EXPECT_EQ(f.message.rfind("stopped by request", 0), 0u) << f.message;
+    EXPECT_GE(f.evaluations, 1) << ToString(backend);
+    EXPECT_EQ(Sum(f), f.failed_evaluations) << ToString(backend);
+    EXPECT_TRUE(f.profiles.empty()) << ToString(backend);
+  }
+}
+
+// The reasons' names round-trip, and a negative or non-finite limit is refused.
+TEST(FitFailure, ReasonNamesAndLimitValidity) {
+  for (int k = 0; k < kEvaluationFailureKinds; ++k) {
+    EvaluationFailure parsed;
+    ASSERT_TRUE(ParseEvaluationFailure(ToString(static_cast<EvaluationFailure>(k)), &parsed));
+    EXPECT_EQ(static_cast<int>(parsed), k);
+  }
+  FitOptions o;
+  o.max_wall_seconds = 0.0;  // no limit
+  EXPECT_TRUE(o.IsValid(nullptr));
+  for (double bad : {-1.0, std::numeric_limits<double>::infinity()}) {
+    o.max_wall_seconds = bad;
+    EXPECT_FALSE(o.IsValid(nullptr)) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace capfit
