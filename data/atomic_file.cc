@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
 namespace capfit {
@@ -49,6 +50,22 @@ bool WriteFileAtomically(const std::string& path, const std::string& content, st
     return fail("rename failed", saved);
   }
   return true;
+}
+
+int RemoveStaleTemporaries(const std::string& directory) {
+  namespace fs = std::filesystem;
+  int removed = 0;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(directory, ec)) {
+    if (!e.is_regular_file(ec)) continue;
+    const std::string name = e.path().filename().string();
+    const std::size_t dot = name.rfind(".tmp");
+    const bool hdf5 = dot != std::string::npos && dot > 0 && dot + 4 == name.size();
+    const bool mkstemp = dot != std::string::npos && dot > 0 && dot + 11 == name.size() &&
+                         name[dot + 4] == '.';
+    if ((hdf5 || mkstemp) && fs::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 }  // namespace capfit

@@ -11,6 +11,11 @@ namespace capfit {
 // Returns false and sets *error (naming the path) on failure; nothing is left behind then.
 bool WriteFileAtomically(const std::string& path, const std::string& content, std::string* error);
 
+// Removes the temporary files a killed process left in `directory` (not recursive): the names
+// WriteFileAtomically (<name>.tmp.XXXXXX) and WriteHdf5Atomically (<name>.tmp) write. Only for a
+// directory no other process is writing into; returns how many were removed.
+int RemoveStaleTemporaries(const std::string& directory);
+
 }  // namespace capfit
 
 #endif  // CAPFIT_DATA_ATOMIC_FILE_H_

@@ -64,6 +64,7 @@ nlohmann::json LawJson(const CapsuleFit& fit, std::size_t rank) {
   j["free_parameters"] = l.free_parameters;
   j["evaluations"] = l.evaluations;
   j["failed_evaluations"] = l.failed_evaluations;
+  j["failures"] = FailureCountsJson(l.failures);
   j["failure_summary"] = l.failure_summary;
   j["wall_seconds"] = JsonNumber(l.wall_seconds);
   j["parameter_names"] = l.parameter_names;
@@ -151,6 +152,9 @@ void LawGroup(H5::Group& laws, const CapsuleFit& fit, std::size_t rank) {
                                                 {"evaluations", l.evaluations},
                                                 {"failed_evaluations", l.failed_evaluations}};
   for (const auto& [name, v] : counts) IntAttribute(g, name, v);
+  for (int k = 0; k < kEvaluationFailureKinds; ++k)
+    IntAttribute(g, std::string("failed_") + ToString(static_cast<EvaluationFailure>(k)),
+                 l.failures[k]);
   EigenDataset(g, "covariance", l.covariance, Join(l.parameter_names));
   EigenDataset(g, "correlation", l.correlation, Join(l.parameter_names));
   H5::Group model = g.createGroup("model");
@@ -186,6 +190,22 @@ void CapsuleGroup(H5::Group& capsules, const FittedCapsule& c) {
 
 }  // namespace
 
+nlohmann::json FailureCountsJson(const std::array<int, kEvaluationFailureKinds>& counts) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int k = 0; k < kEvaluationFailureKinds; ++k)
+    j[ToString(static_cast<EvaluationFailure>(k))] = counts[k];
+  return j;
+}
+
+std::string FailureCountsText(const std::array<int, kEvaluationFailureKinds>& counts) {
+  std::string s;
+  for (int k = 0; k < kEvaluationFailureKinds; ++k)
+    if (counts[k] > 0)
+      s += (s.empty() ? "" : ", ") + std::to_string(counts[k]) + " " +
+           ToString(static_cast<EvaluationFailure>(k));
+  return s;
+}
+
 std::string FitOutputPath(const std::string& directory, const char* name) {
   return directory.empty() ? name : directory + "/" + name;
 }
@@ -217,6 +237,7 @@ nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,
   o["metric"] = ToString(options.metric);
   o["preset"] = options.preset;
   o["free_eps"] = options.free_eps;
+  o["max_wall_seconds"] = options.max_wall_seconds;
   j["capsules"] = nlohmann::json::array();
   for (const FittedCapsule& c : capsules) {
     const CapsuleFit& fit = c.fit;

@@ -36,6 +36,10 @@ std::string FitOutputPath(const std::string& directory, const char* name);
 
 // The first converged law of a ranked CapsuleFit (the best), or nullptr when none converged.
 const LawFit* BestLaw(const CapsuleFit& fit);
+// LawFit::failures as {"no_steady_state": n, ...} (every reason), and as text naming the reasons
+// that occurred ("3 no_steady_state, 1 time_limit"; empty when none).
+nlohmann::json FailureCountsJson(const std::array<int, kEvaluationFailureKinds>& counts);
+std::string FailureCountsText(const std::array<int, kEvaluationFailureKinds>& counts);
 // AIC of the law minus the best finite AIC among the capsule's laws; NaN if either is missing.
 double DeltaAic(const CapsuleFit& fit, const LawFit& law);
 

@@ -182,7 +182,9 @@ void ComparisonTable(std::ostringstream& s, const CapsuleFit& fit) {
     s << "<tr class=\"" << row << "\"><td>" << k + 1 << "</td><td>" << ToString(l.law)
       << "</td><td>" << StatusCell(l) << "</td><td>" << Cell(l.rms) << "</td><td>" << Cell(l.aic)
       << "</td><td>" << Cell(DeltaAic(fit, l)) << "</td><td>" << Cell(l.bic) << "</td><td>"
-      << l.evaluations << "</td><td>" << l.failed_evaluations << "</td></tr>\n";
+      << l.evaluations << "</td><td>" << l.failed_evaluations;
+    if (l.failed_evaluations > 0) s << " (" << Escape(FailureCountsText(l.failures)) << ")";
+    s << "</td></tr>\n";
   }
   s << "</table>\n";
 }

@@ -17,6 +17,7 @@ namespace capfit {
 namespace {
 
 constexpr const char* kFormatName = "capfit fit state";
+using FailureCounts = std::array<int, kEvaluationFailureKinds>;
 
 // Each structure's fields are listed once, in a Fields overload that a Writer (S const) and a
 // Reader (S mutable) both visit: io(key, field) for a value, io.Object / io.Array for nested
@@ -107,6 +108,7 @@ FieldsOf<S, LawFit> Fields(IO& io, S& l) {
   io("free_parameters", l.free_parameters);
   io("evaluations", l.evaluations);
   io("failed_evaluations", l.failed_evaluations);
+  io("failures", l.failures);
   io("failure_summary", l.failure_summary);
 }
 
@@ -197,6 +199,7 @@ class Writer {
   void operator()(const char* key, FitStatus v) { j_[key] = ToString(v); }
   void operator()(const char* key, SolveStatus v) { j_[key] = ToString(v); }
   void operator()(const char* key, CriticalRouteResult::Status v) { j_[key] = ToString(v); }
+  void operator()(const char* key, const FailureCounts& v) { j_[key] = FailureCountsJson(v); }
   // A matrix as its rows (a vector as its entries), as the Reader reads it.
   template <class M>
   void operator()(const char* key, const Eigen::PlainObjectBase<M>& m) {
@@ -252,6 +255,13 @@ class Reader {
   void operator()(const char* key, SolveStatus& v) { Enum(key, &v, ParseSolveStatus); }
   void operator()(const char* key, CriticalRouteResult::Status& v) {
     Enum(key, &v, ParseCriticalRouteStatus);
+  }
+  // Every reason's count, by name.
+  void operator()(const char* key, FailureCounts& v) {
+    const nlohmann::json& o = j_.at(key);
+    if (!o.is_object()) throw std::runtime_error(std::string("'") + key + "' is not an object");
+    for (int k = 0; k < kEvaluationFailureKinds; ++k)
+      o.at(ToString(static_cast<EvaluationFailure>(k))).get_to(v[k]);
   }
   // A matrix from its rows (for a vector: from its entries).
   template <class M>
@@ -351,6 +361,23 @@ bool ParseFitState(const nlohmann::json& j, FittedCapsule* out, std::string* fin
     std::string f = j.at("fingerprint").get<std::string>();
     *out = std::move(capsule);
     if (fingerprint) *fingerprint = std::move(f);
+    return true;
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+}
+
+nlohmann::json CapsuleSolutionJson(const CapsuleSolution& solution) {
+  return Writer::Write(solution);
+}
+
+bool ParseCapsuleSolution(const nlohmann::json& j, CapsuleSolution* out, std::string* error) {
+  try {
+    CapsuleSolution s;
+    Reader r(j);
+    Fields(r, s);
+    *out = std::move(s);
     return true;
   } catch (const std::exception& e) {
     if (error) *error = e.what();

@@ -20,13 +20,17 @@
 
 namespace capfit {
 
-inline constexpr int kFitStateVersion = 2;  // 2: the critical-capillary route
+inline constexpr int kFitStateVersion = 3;  // 2: the critical-capillary route; 3: failures by reason
 
 nlohmann::json FitStateJson(const FittedCapsule& capsule, const std::string& input_fingerprint);
 // Returns false with *error set (out untouched) for another version or a missing or ill-typed
 // field.
 bool ParseFitState(const nlohmann::json& j, FittedCapsule* out, std::string* fingerprint,
                    std::string* error);
+
+// One CapsuleSolution alone, by the same rules (for the sweep's state, sweep_io.h).
+nlohmann::json CapsuleSolutionJson(const CapsuleSolution& solution);
+bool ParseCapsuleSolution(const nlohmann::json& j, CapsuleSolution* out, std::string* error);
 
 // The file at `path`, written atomically (atomic_file.h); errors name the path.
 bool WriteFitState(const std::string& path, const FittedCapsule& capsule,

@@ -30,10 +30,22 @@ void IntAttribute(H5::H5Object& obj, const std::string& name, int value) {
   a.write(H5::PredType::NATIVE_INT, &value);
 }
 
+namespace {
+
+// Without the objects' creation and modification times, equal content gives equal bytes (a
+// resumed sweep's file is then identical to an uninterrupted run's).
+H5::DSetCreatPropList Untimed() {
+  H5::DSetCreatPropList p;
+  H5Pset_obj_track_times(p.getId(), false);
+  return p;
+}
+
+}  // namespace
+
 void StringDataset(H5::Group& g, const std::string& name, const std::vector<std::string>& v) {
   const hsize_t dims[1] = {v.size()};
   const H5::StrType t = Utf8String();
-  H5::DataSet d = g.createDataSet(name, t, H5::DataSpace(1, dims));
+  H5::DataSet d = g.createDataSet(name, t, H5::DataSpace(1, dims), Untimed());
   std::vector<const char*> ptrs;
   for (const std::string& s : v) ptrs.push_back(s.c_str());
   if (!v.empty()) d.write(ptrs.data(), t);
@@ -42,7 +54,8 @@ void StringDataset(H5::Group& g, const std::string& name, const std::vector<std:
 H5::DataSet MatrixDataset(H5::Group& g, const std::string& name, const double* data,
                           const std::vector<hsize_t>& dims, const std::string& columns) {
   H5::DataSet d = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE,
-                                  H5::DataSpace(static_cast<int>(dims.size()), dims.data()));
+                                  H5::DataSpace(static_cast<int>(dims.size()), dims.data()),
+                                  Untimed());
   hsize_t size = 1;
   for (hsize_t n : dims) size *= n;
   if (size > 0) d.write(data, H5::PredType::NATIVE_DOUBLE);

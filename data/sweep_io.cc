@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "data/atomic_file.h"
+#include "data/fit_state.h"
 #include "data/hdf5_writer.h"
 #include "data/units.h"
 
@@ -23,6 +25,9 @@ std::vector<double> Descriptors(const CapsuleSolution& s) {
 std::vector<double> Parameters(const CapsuleParameters& p) {
   return {AreaModulusRatio(p.law), p.alpha, p.size, p.eps, p.bending};
 }
+
+constexpr const char* kBranchFormat = "capfit sweep branch";
+constexpr int kBranchVersion = 1;
 
 const std::vector<std::string> kParameterNames{"Ks_over_Gs", "alpha", "size", "eps", "bending"};
 
@@ -96,6 +101,42 @@ bool WriteSweepHdf5(const std::string& path, const std::vector<CapsuleSolution>&
     StringDataset(f, "law", laws);
     StringDataset(f, "status", status);
   }, error);
+}
+
+bool WriteSweepBranch(const std::string& path, const std::vector<CapsuleSolution>& rows,
+                      const std::string& fingerprint, std::string* error) {
+  nlohmann::json j;
+  j["format"] = kBranchFormat;
+  j["format_version"] = kBranchVersion;
+  j["fingerprint"] = fingerprint;
+  j["rows"] = nlohmann::json::array();
+  for (const CapsuleSolution& s : rows) j["rows"].push_back(CapsuleSolutionJson(s));
+  return WriteFileAtomically(path, j.dump(1) + "\n", error);
+}
+
+bool ReadSweepBranch(const std::string& path, std::vector<CapsuleSolution>* rows,
+                     std::string* fingerprint, std::string* error) {
+  const auto fail = [&](const std::string& why) {
+    if (error) *error = path + ": " + why;
+    return false;
+  };
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail("cannot open");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return fail("not valid JSON (truncated?)");
+  if (j.value("format", "") != kBranchFormat || j.value("format_version", 0) != kBranchVersion ||
+      !j.contains("fingerprint") || !j["fingerprint"].is_string() || !j.contains("rows") ||
+      !j["rows"].is_array())
+    return fail(std::string("not a ") + kBranchFormat + " of version " +
+                std::to_string(kBranchVersion));
+  std::vector<CapsuleSolution> out(j["rows"].size());
+  std::string why;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (!ParseCapsuleSolution(j["rows"][i], &out[i], &why))
+      return fail("row " + std::to_string(i) + ": " + why);
+  *rows = std::move(out);
+  if (fingerprint) *fingerprint = j["fingerprint"].get<std::string>();
+  return true;
 }
 
 }  // namespace capfit

@@ -24,6 +24,17 @@ bool WriteSweepCsv(const std::string& path, const std::vector<CapsuleSolution>& 
 bool WriteSweepHdf5(const std::string& path, const std::vector<CapsuleSolution>& rows,
                     const std::string& created_by, std::string* error);
 
+// One finished branch of a sweep (its rows, every eps), kept so that an interrupted sweep resumes
+// without solving it again: a JSON document with a format version, the caller's fingerprint (the
+// sweep's options and the branch's parameters) and the rows, exact as in the fit state
+// (fit_state.h: every CapsuleSolution field but `membrane`, which the sweep files do not use), so
+// that the resumed sweep's files equal an uninterrupted run's. Written atomically; reading
+// fails (false, *error naming the path) on another version, malformed or truncated JSON.
+bool WriteSweepBranch(const std::string& path, const std::vector<CapsuleSolution>& rows,
+                      const std::string& fingerprint, std::string* error);
+bool ReadSweepBranch(const std::string& path, std::vector<CapsuleSolution>* rows,
+                     std::string* fingerprint, std::string* error);
+
 }  // namespace capfit
 
 #endif  // CAPFIT_DATA_SWEEP_IO_H_

@@ -71,6 +71,8 @@ FittedCapsule Sample() {
   sk.free_parameters = 2;
   sk.evaluations = 42;
   sk.failed_evaluations = 3;
+  sk.failures[static_cast<int>(EvaluationFailure::kUnderResolved)] = 2;
+  sk.failures[static_cast<int>(EvaluationFailure::kTimeLimit)] = 1;
   ProfileFit p;
   p.name = m.name;
   p.eps = 0.05;
@@ -138,6 +140,12 @@ TEST(FitIo, JsonParsesWithValuesAndNullForNaN) {
   EXPECT_TRUE(sk["G_s"].is_null());  // eps given per profile: no G_s
   EXPECT_DOUBLE_EQ(sk["covariance"][1][1].get<double>(), 0.09);
   EXPECT_EQ(sk["parameter_names"], nlohmann::json({"alpha", "C"}));
+  // Failed evaluations by reason: every reason named, the counts as set.
+  EXPECT_EQ(sk["failures"].size(), static_cast<std::size_t>(kEvaluationFailureKinds));
+  EXPECT_EQ(sk["failures"]["under_resolved"], 2);
+  EXPECT_EQ(sk["failures"]["time_limit"], 1);
+  EXPECT_EQ(sk["failures"]["no_steady_state"], 0);
+  EXPECT_EQ(FailureCountsText(Sample().fit.laws[0].failures), "2 under_resolved, 1 time_limit");
   EXPECT_DOUBLE_EQ(sk["profiles"][0]["offset"].get<double>(), 0.05);
   EXPECT_DOUBLE_EQ(sk["profiles"][0]["model"]["Cr"].get<double>(), 1 / 0.82);
   const nlohmann::json& nh = c["laws"][1];
@@ -226,6 +234,9 @@ TEST(FitIo, Hdf5ReadsBack) {
   EXPECT_DOUBLE_EQ(ReadDouble(sk, "aic"), -60.0);
   EXPECT_TRUE(std::isnan(ReadDouble(sk, "G_s")));
   EXPECT_EQ(ReadString(sk, "status"), "converged");
+  int failed = 0;
+  sk.openAttribute("failed_time_limit").read(H5::PredType::NATIVE_INT, &failed);
+  EXPECT_EQ(failed, 1);
   std::vector<double> cov = ReadMatrix(sk.openDataSet("covariance"), &rows, &cols);
   ASSERT_EQ(rows, 2u);
   ASSERT_EQ(cols, 2u);

@@ -121,6 +121,8 @@ FittedCapsule Sample() {
   sk.evaluations = 42;
   sk.failed_evaluations = 3;
   sk.failure_summary = "2x no steady shape; 1x not converged";
+  sk.failures[static_cast<int>(EvaluationFailure::kNoSteadyState)] = 2;
+  sk.failures[static_cast<int>(EvaluationFailure::kTimeLimit)] = 1;
   sk.wall_seconds = 8.0 / 3.0;
   for (int i = 0; i < 2; ++i) {
     ProfileFit p;
@@ -248,6 +250,7 @@ void ExpectSame(const LawFit& a, const LawFit& b, const std::string& w) {
   EXPECT_EQ(a.evaluations, b.evaluations) << w;
   EXPECT_EQ(a.failed_evaluations, b.failed_evaluations) << w;
   EXPECT_EQ(a.failure_summary, b.failure_summary) << w;
+  EXPECT_EQ(a.failures, b.failures) << w;
   ExpectSame(a.wall_seconds, b.wall_seconds, w + ".wall_seconds");
 }
 

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <utility>
 
 #include "data/units.h"
 
@@ -84,6 +86,51 @@ TEST(SweepIo, CsvHasUnitsAndEmptyDescriptorsWhenNotSteady) {
   EXPECT_NE(lines[1].find(kUnitsNote), std::string::npos);
   EXPECT_EQ(lines[3].rfind("Sk(C=1),", 0), 0u);
   EXPECT_NE(lines[4].find("no_steady_state,,,"), std::string::npos);
+}
+
+// A branch's state reads back exactly (the fields the sweep files use, and the fingerprint), so
+// that a resumed sweep writes the same bytes; a truncated file or another format is an error
+// naming the path.
+TEST(SweepIo, BranchStateRoundTripsAndRejectsTruncation) {
+  const std::string dir = TempDir(), path = dir + "/0.json";
+  std::vector<CapsuleSolution> rows = Rows();
+  rows[0].Lx = 1.0 / 3.0;  // not exact in decimal to 15 digits
+  rows[0].dp = std::numeric_limits<double>::quiet_NaN();
+  std::string error;
+  ASSERT_TRUE(WriteSweepBranch(path, rows, "key 1", &error)) << error;
+  std::vector<CapsuleSolution> back;
+  std::string fingerprint;
+  ASSERT_TRUE(ReadSweepBranch(path, &back, &fingerprint, &error)) << error;
+  EXPECT_EQ(fingerprint, "key 1");
+  ASSERT_EQ(back.size(), rows.size());
+  std::string csv_a, csv_b;
+  ASSERT_TRUE(WriteSweepCsv(dir + "/a.csv", rows, &error) && WriteSweepCsv(dir + "/b.csv", back, &error))
+      << error;
+  for (auto [name, text] : {std::pair{"/a.csv", &csv_a}, std::pair{"/b.csv", &csv_b}}) {
+    std::ifstream in(dir + name);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    *text = ss.str();
+  }
+  EXPECT_EQ(csv_a, csv_b);
+  EXPECT_EQ(back[0].Lx, rows[0].Lx);
+  EXPECT_TRUE(std::isnan(back[0].dp));
+  EXPECT_EQ(back[0].nodes, rows[0].nodes);
+  EXPECT_EQ(back[1].status, SolveStatus::kNoSteadyState);
+  EXPECT_EQ(back[1].nodes.cols(), 0);
+
+  std::string text;
+  {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  std::ofstream(path, std::ios::trunc) << text.substr(0, text.size() / 2);
+  EXPECT_FALSE(ReadSweepBranch(path, &back, &fingerprint, &error));
+  EXPECT_NE(error.find(path), std::string::npos) << error;
+  std::ofstream(path, std::ios::trunc) << "{\"format\": \"capfit fit state\"}";
+  EXPECT_FALSE(ReadSweepBranch(path, &back, &fingerprint, &error));
 }
 
 }  // namespace
