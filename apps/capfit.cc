@@ -24,21 +24,22 @@
 //
 // Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
 // converge, 4 an output file could not be written (or an input file read), 5 no steady state
-// exists (the capsule keeps elongating), 6 invalid input data (a manifest or profile file).
-#include <sys/stat.h>
+// exists (the capsule keeps elongating), 6 invalid input data (a manifest or profile file),
+// 130 fit or sweep stopped by SIGINT or SIGTERM (what was finished is written; apps/interrupt.h).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "apps/exit_codes.h"
 #include "apps/fit_command.h"
+#include "apps/interrupt.h"
 #include "data/atomic_file.h"
 #include "data/manifest.h"
 #include "data/measured_capsule_io.h"
@@ -246,23 +247,61 @@ int Sweep(const SweepArgs& a) {
         if (!CapsuleSetup(s, epss.front(), &options, &p, &error)) return Fail(error, kUsage);
         grid.push_back(p);
       }
-  if (mkdir(a.out.c_str(), 0755) != 0 && errno != EEXIST)
-    return Fail(a.out + ": cannot create the output folder", kIoError);
+  const std::string branches = a.out + "/branches";
+  std::error_code ec;
+  std::filesystem::create_directories(branches, ec);
+  if (ec) return Fail(a.out + ": cannot create the output folder: " + ec.message(), kIoError);
+  capfit::RemoveStaleTemporaries(a.out);
+  capfit::RemoveStaleTemporaries(branches);
+  // What decides the rows: a stored branch with another key is stale and solved again.
+  std::string key = a.base.law + " " + a.base.preset + " " + a.base.method;
+  char buf[64];
+  for (const std::vector<double>* list : {&law_params, &alphas, &sizes, &epss}) {
+    key += " |";
+    for (double v : *list) {
+      std::snprintf(buf, sizeof buf, " %.17g", v);
+      key += buf;
+    }
+  }
+  std::snprintf(buf, sizeof buf, " | %.17g %.17g", a.base.bending, a.base.end_gap);
+  key += buf;
+  options.stop = Interrupted;  // a branch cut short is not kept
   std::vector<capfit::CapsuleSolution> rows;
   const std::string created_by = "capfit sweep (" + a.base.preset + " preset)";
-  for (const capfit::CapsuleParameters& p0 : grid) {
-    capfit::CapsuleSolver solver(options);  // one per branch: it keeps what it learnt
-    capfit::CapsuleSolution previous;
-    for (double eps : epss) {
-      capfit::CapsuleParameters p = p0;
-      p.eps = eps;
-      capfit::CapsuleSolution s = solver.Solve(p, previous);
+  int reused = 0;
+  for (std::size_t k = 0; k < grid.size() && !Interrupted(); ++k) {
+    const capfit::CapsuleParameters& p0 = grid[k];
+    const std::string state = branches + "/" + std::to_string(k) + ".json";
+    const std::string fingerprint = key + " | branch " + std::to_string(k);
+    std::vector<capfit::CapsuleSolution> branch;
+    std::string stored;
+    if (capfit::ReadSweepBranch(state, &branch, &stored, nullptr) && stored == fingerprint &&
+        branch.size() == epss.size()) {
+      ++reused;
       if (!a.quiet)
-        std::fprintf(stderr, "%s alpha %g a/R %g eps %g: %s (%.1f s)\n", capfit::LawLabel(p.law).c_str(),
-                     p.alpha, p.size, eps, capfit::ToString(s.status), s.wall_seconds);
-      if (s.status == capfit::SolveStatus::kSteady) previous = s;
-      rows.push_back(std::move(s));
+        std::fprintf(stderr, "%s alpha %g a/R %g: reused %s\n", capfit::LawLabel(p0.law).c_str(),
+                     p0.alpha, p0.size, state.c_str());
+    } else {
+      branch.clear();
+      capfit::CapsuleSolver solver(options);  // one per branch: it keeps what it learnt
+      capfit::CapsuleSolution previous;
+      for (double eps : epss) {
+        capfit::CapsuleParameters p = p0;
+        p.eps = eps;
+        capfit::CapsuleSolution s = solver.Solve(p, previous);
+        if (Interrupted()) break;
+        if (!a.quiet)
+          std::fprintf(stderr, "%s alpha %g a/R %g eps %g: %s (%.1f s)\n",
+                       capfit::LawLabel(p.law).c_str(), p.alpha, p.size, eps,
+                       capfit::ToString(s.status), s.wall_seconds);
+        if (s.status == capfit::SolveStatus::kSteady) previous = s;
+        branch.push_back(std::move(s));
+      }
+      if (Interrupted()) break;
+      if (!capfit::WriteSweepBranch(state, branch, fingerprint, &error)) return Fail(error, kIoError);
     }
+    rows.insert(rows.end(), std::make_move_iterator(branch.begin()),
+                std::make_move_iterator(branch.end()));
     // Rewritten after every branch: an interrupted sweep keeps the branches already finished.
     if (!capfit::WriteSweepCsv(a.out + "/sweep.csv", rows, &error) ||
         !capfit::WriteSweepHdf5(a.out + "/sweep.h5", rows, created_by, &error))
@@ -270,8 +309,14 @@ int Sweep(const SweepArgs& a) {
   }
   int steady = 0;
   for (const capfit::CapsuleSolution& s : rows) steady += s.status == capfit::SolveStatus::kSteady;
-  std::printf("%d of %zu points steady; wrote %s/sweep.csv and %s/sweep.h5\n", steady, rows.size(),
-              a.out.c_str(), a.out.c_str());
+  if (Interrupted()) {
+    std::fprintf(stderr, "%s: interrupted; %zu of %zu branches finished and written to %s\n",
+                 g_command.c_str(), rows.size() / epss.size(), grid.size(), a.out.c_str());
+    return kInterrupted;
+  }
+  std::printf("%d of %zu points steady (%d of %zu branches reused); wrote %s/sweep.csv and "
+              "%s/sweep.h5\n", steady, rows.size(), reused, grid.size(), a.out.c_str(),
+              a.out.c_str());
   return kOk;
 }
 
@@ -487,6 +532,7 @@ int main(int argc, char** argv) {
     return code == 0 ? kOk : kUsage;
   }
   for (CLI::App* sub : app.get_subcommands()) g_command = "capfit " + sub->get_name();
+  if (fit_cmd->parsed() || sweep_cmd->parsed()) InstallInterruptHandlers();
   if (fit_cmd->parsed()) return RunFit(fit);
   if (cmd->parsed()) return solve.law == "rigid" ? SolveRigid(solve) : SolveCapsule(solve);
   if (crit->parsed()) return Critical(critical);

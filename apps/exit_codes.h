@@ -8,7 +8,9 @@ enum ExitCode {
   kNotConverged = 3,   // a solver or fit did not converge
   kIoError = 4,        // an input file could not be read or an output file written
   kNoSteadyState = 5,  // the capsule keeps elongating
-  kInvalidData = 6     // a manifest or profile file is invalid
+  kInvalidData = 6,    // a manifest or profile file is invalid
+  kInterrupted = 130   // stopped by SIGINT or SIGTERM after writing what was finished (128 + 2,
+                       // as shells report a SIGINT)
 };
 
 #endif  // CAPFIT_APPS_EXIT_CODES_H_

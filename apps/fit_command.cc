@@ -15,6 +15,8 @@
 #include <thread>
 
 #include "apps/exit_codes.h"
+#include "apps/interrupt.h"
+#include "data/atomic_file.h"
 #include "data/fit_io.h"
 #include "data/fit_report.h"
 #include "data/fit_state.h"
@@ -59,7 +61,7 @@ std::string Fingerprint(const std::string& folder, const FitArgs& a) {
   }
   std::ostringstream key;
   key << std::hex << std::hash<std::string>{}(all.str()) << "-" << a.laws << "-" << a.backend << "-"
-      << a.metric << "-" << a.preset << "-" << a.free_eps;
+      << a.metric << "-" << a.preset << "-" << a.free_eps << "-" << std::hexfloat << a.max_seconds;
   return key.str();
 }
 
@@ -113,6 +115,8 @@ bool ParseOptions(const FitArgs& a, capfit::FitOptions* o, std::string* error) {
     if (a.metric == capfit::ToString(m)) o->metric = m;
   o->preset = a.preset;
   o->free_eps = a.free_eps;
+  o->max_wall_seconds = a.max_seconds;
+  o->stop = Interrupted;
   return o->IsValid(error);
 }
 
@@ -160,6 +164,13 @@ void PrintTable(const std::vector<capfit::FittedCapsule>& done) {
                 best->rms, std::isfinite(second) ? Value(second, NAN, 1.0, "%.1f").c_str() : "-",
                 capfit::ToString(best->status), others.empty() ? "" : "; ", others.c_str());
   }
+  // Failed evaluations by reason (inverse/fit.h, EvaluationFailure).
+  for (const capfit::FittedCapsule& c : done)
+    for (const capfit::LawFit& l : c.fit.laws)
+      if (l.failed_evaluations > 0)
+        std::printf("  %s %s: %d of %d evaluations failed (%s)\n", c.fit.id.c_str(),
+                    capfit::ToString(l.law), l.failed_evaluations, l.evaluations,
+                    capfit::FailureCountsText(l.failures).c_str());
 }
 
 }  // namespace
@@ -177,6 +188,10 @@ void AddFitOptions(CLI::App* cmd, FitArgs& a) {
       ->check(CLI::IsMember({"fast", "standard", "fine"}));
   cmd->add_option("--jobs", a.jobs, "Capsules fitted in parallel")->check(CLI::Range(1, 64));
   cmd->add_option("--out", a.out, "Output directory (results.json/csv/h5, report.html)");
+  cmd->add_option("--max-seconds", a.max_seconds,
+                  "Wall-time limit of each law's fit of each capsule, in s (0: none); a fit that "
+                  "reaches it is not_converged, 'wall-time limit'")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--free-eps", a.free_eps, "Fit each profile's eps even when the manifest gives it");
   cmd->add_flag("--quiet", a.quiet, "No progress display");
 }
@@ -199,6 +214,9 @@ int RunFit(const FitArgs& a) {
     std::fprintf(stderr, "capfit fit: cannot create %s: %s\n", a.out.c_str(), ec.message().c_str());
     return kIoError;
   }
+  // Left by a run that was killed while writing.
+  capfit::RemoveStaleTemporaries(a.out);
+  capfit::RemoveStaleTemporaries((fs::path(a.out) / "capsules").string());
   std::vector<capfit::FittedCapsule> results(folders.size());
   std::vector<bool> finished(folders.size(), false);
   std::vector<std::string> bad;  // folders that could not be read, with why
@@ -223,6 +241,7 @@ int RunFit(const FitArgs& a) {
 
   std::atomic<size_t> next{0};
   const auto worker = [&]() {
+    // After an interrupt only the stored results are still collected (cheap, and finished).
     for (size_t i = next++; i < folders.size(); i = next++) {
       capfit::FittedCapsule c;
       std::vector<capfit::ReadError> errors;
@@ -243,7 +262,9 @@ int RunFit(const FitArgs& a) {
       if (resumed) {
         c = std::move(stored);
       } else {
+        if (Interrupted()) continue;
         c.fit = capfit::FitCapsule(c.measured, options);
+        if (Interrupted()) continue;  // a fit cut short is neither kept nor written
         if (!capfit::WriteFitState(state, c, fingerprint, &e)) {
           std::lock_guard<std::mutex> lock(mutex);
           std::fprintf(stderr, "capfit fit: %s\n", e.c_str());
@@ -276,6 +297,11 @@ int RunFit(const FitArgs& a) {
   if (done.empty()) write_outputs();
   PrintTable(done);
   std::printf("(alpha in %%, +- one standard error; results in %s)\n", a.out.c_str());
+  if (Interrupted()) {
+    std::fprintf(stderr, "capfit fit: interrupted; %zu of %zu capsules finished and written to %s\n",
+                 done.size(), folders.size(), a.out.c_str());
+    return kInterrupted;
+  }
   for (const std::string& b : bad) std::fprintf(stderr, "capfit fit: skipped %s\n", b.c_str());
   if (io_failed) return kIoError;
   if (!bad.empty()) return kInvalidData;

@@ -1,7 +1,7 @@
 // `capfit fit PATH`: the fit of every capsule folder under PATH (inverse/fit.h), with its output
 // files (data/fit_io.h, data/fit_report.h) and a resumable batch: each finished capsule's result
 // is kept in OUT/capsules/, so that a rerun skips it while its folder and the options are
-// unchanged.
+// unchanged. SIGINT or SIGTERM (apps/interrupt.h) stops it after writing the finished capsules.
 #ifndef CAPFIT_APPS_FIT_COMMAND_H_
 #define CAPFIT_APPS_FIT_COMMAND_H_
 
@@ -18,6 +18,7 @@ struct FitArgs {
   std::string preset = "standard";
   std::string out = "capfit-fit";
   int jobs = 1;
+  double max_seconds = capfit::FitOptions{}.max_wall_seconds;  // per capsule and law; 0: none
   bool free_eps = false;
   bool quiet = false;
 };
