@@ -318,6 +318,7 @@ bool WriteFitResultsHdf5(const std::string& directory, const std::vector<FittedC
         StringAttribute(f, "backend", ToString(options.backend));
         StringAttribute(f, "metric", ToString(options.metric));
         StringAttribute(f, "preset", options.preset);
+        DoubleAttribute(f, "max_wall_seconds", options.max_wall_seconds);
         H5::Group g = f.createGroup("capsules");
         for (const FittedCapsule& c : capsules) CapsuleGroup(g, c);
       },

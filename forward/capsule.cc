@@ -296,7 +296,7 @@ struct CapsuleSolver::Impl {
     }
     const MembraneBoundary m(X, sp);
     Extent(m, &ev->x_min, &ev->x_max);
-    if (ev->x_max - ev->x_min > options.max_length) {
+    if (!(ev->x_max - ev->x_min <= options.max_length)) {  // NaN too: the tube needs a length
       ev->error = "capsule length beyond max_length";
       return false;
     }

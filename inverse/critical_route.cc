@@ -90,6 +90,7 @@ CriticalRouteResult EstimateAlphaFromTransition(const MeasuredCapsule& capsule,
                 "the profiles do not turn from a convex to a concave rear");
   CapsuleSolverOptions so;
   ApplyPreset(options.preset, &so, nullptr);
+  so.stop = options.stop;
   CapsuleSolver solver(so);
   std::vector<double> alphas, eps_c;
   for (double alpha : options.alphas) {
@@ -103,6 +104,8 @@ CriticalRouteResult EstimateAlphaFromTransition(const MeasuredCapsule& capsule,
     alphas.push_back(alpha);
     eps_c.push_back(c.eps_c);
   }
+  if (options.stop && options.stop())
+    return done(CriticalRouteResult::Status::kFailed, "stopped by request");
   r.alphas = Eigen::Map<const Eigen::VectorXd>(alphas.data(), alphas.size());
   r.eps_c = Eigen::Map<const Eigen::VectorXd>(eps_c.data(), eps_c.size());
   if (r.alphas.size() < 2)

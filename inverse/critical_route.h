@@ -11,6 +11,7 @@
 #define CAPFIT_INVERSE_CRITICAL_ROUTE_H_
 
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ namespace capfit {
 struct CriticalRouteOptions {
   std::vector<double> alphas = {0.01, 0.025, 0.05, 0.1, 0.15};  // the eps_c(alpha) table
   std::string preset = "fast";
+  std::function<bool()> stop;  // CapsuleSolverOptions::stop of its solves; when true: kFailed
   bool IsValid(std::string* error) const;
 };
 

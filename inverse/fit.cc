@@ -755,8 +755,11 @@ CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options)
     if (options.critical_route) {
       std::vector<double> eps;
       for (const ProfileFit& p : best.profiles) eps.push_back(p.eps);
+      CriticalRouteOptions route;
+      route.stop = options.stop;
       out.critical = EstimateAlphaFromTransition(
-          capsule, eps, MakeLaw(best.law, std::isfinite(best.law_parameter) ? best.law_parameter : 1.0));
+          capsule, eps, MakeLaw(best.law, std::isfinite(best.law_parameter) ? best.law_parameter : 1.0),
+          route);
     }
   } else {
     out.status = out.laws.empty() ? FitStatus::kInvalidInput : out.laws.front().status;
