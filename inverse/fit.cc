@@ -261,7 +261,7 @@ class FitResidual {
       for (std::thread& t : pool) t.join();
     }
 
-    bool ok = true;
+    bool ok = true, counted = false;
     int offset = 0;
     for (size_t i = 0; i < n; ++i) {
       if (skipped[i]) {
@@ -269,7 +269,8 @@ class FitResidual {
         continue;
       }
       if (!failure[i].empty()) {
-        if (ok) {  // the evaluation's reason: its first failing profile's
+        if (!counted) {  // the evaluation's reason: its first failing profile's
+          counted = true;
           const Halt h = (*halt_)();
           ++reasons_[static_cast<int>(h == Halt::kStopped     ? EvaluationFailure::kStopped
                                       : h == Halt::kTimeLimit ? EvaluationFailure::kTimeLimit
@@ -584,9 +585,10 @@ bool FitOptions::IsValid(std::string* error) const {
                        mooney_psi.lower < 0.0 || mooney_psi.upper > 1.0))
     what = "parameter bounds outside the laws' ranges (alpha >= 0, C > 0, A >= 1, 0 <= psi <= 1)";
   if (what.empty() && laws.empty()) what = "no law to fit";
+  // max_wall_seconds up to 1e9 (30 years): a deadline the clock can represent.
   if (what.empty() && !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds >= 0.0 &&
-                       std::isfinite(max_wall_seconds) && max_solve_seconds > 0.0 && threads >= 1))
-    what = "iteration, solve-time and thread limits must be positive (max_wall_seconds >= 0)";
+                       max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && threads >= 1))
+    what = "iteration, solve-time and thread limits must be positive, max_wall_seconds in [0, 1e9]";
   std::string preset_error;
   CapsuleSolverOptions probe;
   if (what.empty() && !ApplyPreset(preset, &probe, &preset_error)) what = preset_error;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include "inverse/fit.h"
 
@@ -44,11 +45,14 @@ int Count(const LawFit& f, EvaluationFailure why) { return f.failures[static_cas
 
 // A Skalak C of 1e308 overflows the tensions: the initial point is infeasible, the law
 // not_converged (no numbers as results: no cost, no AIC), and the failed evaluation is counted
-// as non_finite.
+// as non_finite. The profiles are listed largest eps first, so that the first solves (in order
+// of eps) fail at the second profile and skip the first: the reason is counted all the same.
 TEST(FitFailure, OverflowingLawParameterIsCountedNonFinite) {
   FitOptions o = Options(FitBackend::kCeres);
   o.skalak_C = {1e308, 1e307, 1e308};
-  const LawFit f = FitLawToCapsule(Circles(), FitLaw::kSkalak, o);
+  MeasuredCapsule c = Circles();
+  std::swap(c.profiles[0], c.profiles[1]);
+  const LawFit f = FitLawToCapsule(c, FitLaw::kSkalak, o);
   EXPECT_EQ(f.status, FitStatus::kNotConverged) << f.message;
   EXPECT_NE(f.message.find("no steady shape at the initial parameters"), std::string::npos)
       << f.message;
@@ -120,7 +124,7 @@ TEST(FitFailure, StopDuringTheOptimisationEndsBothBackends) {
   }
 }
 
-// The reasons' names round-trip, and a negative or non-finite limit is refused.
+// The reasons' names round-trip, and a negative, unrepresentable or infinite limit is refused.
 TEST(FitFailure, ReasonNamesAndLimitValidity) {
   for (int k = 0; k < kEvaluationFailureKinds; ++k) {
     EvaluationFailure parsed;
@@ -130,7 +134,7 @@ TEST(FitFailure, ReasonNamesAndLimitValidity) {
   FitOptions o;
   o.max_wall_seconds = 0.0;  // no limit
   EXPECT_TRUE(o.IsValid(nullptr));
-  for (double bad : {-1.0, std::numeric_limits<double>::infinity()}) {
+  for (double bad : {-1.0, 1e300, std::numeric_limits<double>::infinity()}) {
     o.max_wall_seconds = bad;
     EXPECT_FALSE(o.IsValid(nullptr)) << bad;
   }
