@@ -104,6 +104,14 @@ add_test(NAME capfit_fit_resume
                  --preset fast --out ${CMAKE_CURRENT_BINARY_DIR}/fit_smoke)
 set_tests_properties(capfit_fit_resume PROPERTIES FIXTURES_REQUIRED fit_smoke
                      PASS_REGULAR_EXPRESSION "already done")
+# A 10 ms wall-time limit per law ends the fit in its first (cold) evaluation: the summary says
+# how many evaluations failed and why.
+add_test(NAME capfit_fit_time_limit
+         COMMAND capfit fit ${PROJECT_SOURCE_DIR}/data/examples/mr_psi0_a083 --laws sk
+                 --preset fast --max-seconds 0.01 --quiet
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/fit_time_limit)
+set_tests_properties(capfit_fit_time_limit PROPERTIES
+                     PASS_REGULAR_EXPRESSION "sk: 1 of 1 evaluations failed \\(1 time_limit\\)")
 add_test(NAME capfit_fit_no_capsule COMMAND capfit fit ${CMAKE_CURRENT_SOURCE_DIR}/forward)
 set_tests_properties(capfit_fit_no_capsule PROPERTIES WILL_FAIL TRUE)
 
