@@ -296,8 +296,10 @@ struct CapsuleSolver::Impl {
     }
     const MembraneBoundary m(X, sp);
     Extent(m, &ev->x_min, &ev->x_max);
-    if (!(ev->x_max - ev->x_min <= options.max_length)) {  // NaN too: the tube needs a length
-      ev->error = "capsule length beyond max_length";
+    const double length = ev->x_max - ev->x_min;
+    if (!(length <= options.max_length)) {  // NaN too: the tube needs a length
+      ev->error = std::isfinite(length) ? "capsule length beyond max_length"
+                                        : "capsule length not finite";
       return false;
     }
     for (int j = 0; j <= n; ++j)
