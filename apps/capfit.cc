@@ -265,11 +265,12 @@ int Sweep(const SweepArgs& a) {
   }
   std::snprintf(buf, sizeof buf, " | %.17g %.17g", a.base.bending, a.base.end_gap);
   key += buf;
-  options.stop = Interrupted;  // a branch cut short is not kept
+  options.stop = Interrupted;
   std::vector<capfit::CapsuleSolution> rows;
   const std::string created_by = "capfit sweep (" + a.base.preset + " preset)";
   int reused = 0;
-  for (std::size_t k = 0; k < grid.size() && !Interrupted(); ++k) {
+  // After an interrupt only the stored branches are still collected (cheap, and finished).
+  for (std::size_t k = 0; k < grid.size(); ++k) {
     const capfit::CapsuleParameters& p0 = grid[k];
     const std::string state = branches + "/" + std::to_string(k) + ".json";
     const std::string fingerprint = key + " | branch " + std::to_string(k);
@@ -282,6 +283,7 @@ int Sweep(const SweepArgs& a) {
         std::fprintf(stderr, "%s alpha %g a/R %g: reused %s\n", capfit::LawLabel(p0.law).c_str(),
                      p0.alpha, p0.size, state.c_str());
     } else {
+      if (Interrupted()) continue;
       branch.clear();
       capfit::CapsuleSolver solver(options);  // one per branch: it keeps what it learnt
       capfit::CapsuleSolution previous;
@@ -297,7 +299,7 @@ int Sweep(const SweepArgs& a) {
         if (s.status == capfit::SolveStatus::kSteady) previous = s;
         branch.push_back(std::move(s));
       }
-      if (Interrupted()) break;
+      if (Interrupted()) continue;  // a branch cut short is neither kept nor written
       if (!capfit::WriteSweepBranch(state, branch, fingerprint, &error)) return Fail(error, kIoError);
     }
     rows.insert(rows.end(), std::make_move_iterator(branch.begin()),

@@ -297,13 +297,13 @@ int RunFit(const FitArgs& a) {
   if (done.empty()) write_outputs();
   PrintTable(done);
   std::printf("(alpha in %%, +- one standard error; results in %s)\n", a.out.c_str());
+  for (const std::string& b : bad) std::fprintf(stderr, "capfit fit: skipped %s\n", b.c_str());
+  if (io_failed) return kIoError;
   if (Interrupted()) {
     std::fprintf(stderr, "capfit fit: interrupted; %zu of %zu capsules finished and written to %s\n",
                  done.size(), folders.size(), a.out.c_str());
     return kInterrupted;
   }
-  for (const std::string& b : bad) std::fprintf(stderr, "capfit fit: skipped %s\n", b.c_str());
-  if (io_failed) return kIoError;
   if (!bad.empty()) return kInvalidData;
   return all_converged ? kOk : kNotConverged;
 }
