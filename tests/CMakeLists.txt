@@ -117,11 +117,11 @@ set_tests_properties(capfit_fit_no_capsule PROPERTIES WILL_FAIL TRUE)
 
 # Interrupted work (docs/reliability.md): capfit fit and capfit sweep killed with SIGKILL part-way
 # and rerun (finished items reused, no temporary file left, outputs equal to an uninterrupted
-# run's), and stopped by SIGINT (exit 130, finished items written). Small inputs at the fast
-# preset.
+# run's), and stopped by SIGINT or SIGTERM (exit 130, finished items written). Small inputs at the
+# fast preset.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
-  foreach(mode fit-kill sweep-kill fit-sigint sweep-sigint)
+  foreach(mode fit-kill sweep-kill fit-sigint sweep-sigint sweep-sigterm)
     add_test(NAME capfit_interrupt_${mode}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_test.py
                      $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_${mode} ${mode})

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Interrupted work (docs/reliability.md): capfit fit and capfit sweep killed part-way, then rerun.
 
-  interrupt_test.py CAPFIT WORKDIR fit-kill|sweep-kill|fit-sigint|sweep-sigint
+  interrupt_test.py CAPFIT WORKDIR fit-kill|sweep-kill|fit-sigint|sweep-sigint|sweep-sigterm
 
 *-kill: an uninterrupted reference run, then a run killed with SIGKILL as soon as its first
 finished item (OUT/capsules/<id>.json, OUT/branches/<k>.json) exists, then a rerun. The items
@@ -10,8 +10,8 @@ mtime, the rerun's log says so), no temporary file may be left, and the final ou
 the reference's: results.csv, sweep.csv and sweep.h5 byte for byte; results.json and the state
 files after removing the `wall_seconds` fields (durations, which differ from run to run; they
 are also why results.h5 is not compared).
-*-sigint: SIGINT once the first item exists: exit code 130, and what was finished is written and
-valid (the output lists exactly the items whose state files exist).
+*-sigint, *-sigterm: SIGINT (SIGTERM) once the first item exists: exit code 130, and what was
+finished is written and valid (the output lists exactly the items whose state files exist).
 Standard library only.
 """
 import json
@@ -160,11 +160,11 @@ def kill_test(kind):
           "uninterrupted run's" % (kind, len(before), total))
 
 
-def sigint_test(kind):
+def signal_test(kind, sig):
     out = os.path.join(WORK, "interrupted")
-    p, _ = start_and_signal(kind, out, signal.SIGINT)
+    p, _ = start_and_signal(kind, out, sig)
     if p.returncode != 130:
-        fail("exit code %d after SIGINT, expected 130\n%s" % (p.returncode, p.stderr_text))
+        fail("exit code %d after %s, expected 130\n%s" % (p.returncode, sig.name, p.stderr_text))
     if "interrupted" not in p.stderr_text:
         fail("no 'interrupted' message:\n" + p.stderr_text)
     finished = states(kind, out)
@@ -183,12 +183,14 @@ def sigint_test(kind):
                 if r and not r.startswith("#")]
         if len(rows) != 1 + 3 * len(finished):
             fail("sweep.csv has %d rows for %d finished branches" % (len(rows) - 1, len(finished)))
-    print("ok: %s stopped by SIGINT with exit 130 after %d finished items, all written"
-          % (kind, len(finished)))
+    print("ok: %s stopped by %s with exit 130 after %d finished items, all written"
+          % (kind, sig.name, len(finished)))
 
 
 shutil.rmtree(WORK, ignore_errors=True)
 os.makedirs(WORK)
-kind, what = MODE.split("-")
+kind, what = MODE.split("-", 1)
 capsules_root = capsules() if kind == "fit" else None
-(kill_test if what == "kill" else sigint_test)(kind)
+tests = {"kill": kill_test, "sigint": lambda k: signal_test(k, signal.SIGINT),
+         "sigterm": lambda k: signal_test(k, signal.SIGTERM)}
+tests[what](kind)
