@@ -300,7 +300,8 @@ int Sweep(const SweepArgs& a) {
         branch.push_back(std::move(s));
       }
       if (Interrupted()) continue;  // a branch cut short is neither kept nor written
-      if (!capfit::WriteSweepBranch(state, branch, fingerprint, &error)) return Fail(error, kIoError);
+      if (!capfit::WriteSweepBranch(state, branch, fingerprint, &error))
+        return Fail(error, kIoError);
     }
     rows.insert(rows.end(), std::make_move_iterator(branch.begin()),
                 std::make_move_iterator(branch.end()));

@@ -300,7 +300,8 @@ int RunFit(const FitArgs& a) {
   for (const std::string& b : bad) std::fprintf(stderr, "capfit fit: skipped %s\n", b.c_str());
   if (io_failed) return kIoError;
   if (Interrupted()) {
-    std::fprintf(stderr, "capfit fit: interrupted; %zu of %zu capsules finished and written to %s\n",
+    std::fprintf(stderr,
+                 "capfit fit: interrupted; %zu of %zu capsules finished and written to %s\n",
                  done.size(), folders.size(), a.out.c_str());
     return kInterrupted;
   }

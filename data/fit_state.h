@@ -20,7 +20,8 @@
 
 namespace capfit {
 
-inline constexpr int kFitStateVersion = 3;  // 2: the critical-capillary route; 3: failures by reason
+// 2: the critical-capillary route; 3: failed evaluations by reason.
+inline constexpr int kFitStateVersion = 3;
 
 nlohmann::json FitStateJson(const FittedCapsule& capsule, const std::string& input_fingerprint);
 // Returns false with *error set (out untouched) for another version or a missing or ill-typed

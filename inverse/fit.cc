@@ -620,7 +620,8 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     if (!(std::isfinite(spec.initial) && std::isfinite(spec.lower) && std::isfinite(spec.upper))) {
       out.status = FitStatus::kInvalidInput;
       out.message = L.names[i] + ": start or bounds not finite" +
-                    (static_cast<int>(i) == L.modulus_index ? " (guessed from the profiles' mu V)" : "");
+                    (static_cast<int>(i) == L.modulus_index ? " (guessed from the profiles' mu V)"
+                                                            : "");
       return out;
     }
   }
@@ -675,7 +676,8 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     worst = SolveStatus::kNotConverged;
     fits.clear();  // solves cut short: nothing to report per profile
     char limit[96];
-    std::snprintf(limit, sizeof limit, "wall-time limit (%g s per law) reached", options.max_wall_seconds);
+    std::snprintf(limit, sizeof limit, "wall-time limit (%g s per law) reached",
+                  options.max_wall_seconds);
     message = (h == Halt::kStopped ? std::string("stopped by request") : std::string(limit)) +
               (message.empty() ? "" : "; " + message);
   }
@@ -759,9 +761,8 @@ CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options)
       for (const ProfileFit& p : best.profiles) eps.push_back(p.eps);
       CriticalRouteOptions route;
       route.stop = options.stop;
-      out.critical = EstimateAlphaFromTransition(
-          capsule, eps, MakeLaw(best.law, std::isfinite(best.law_parameter) ? best.law_parameter : 1.0),
-          route);
+      const double parameter = std::isfinite(best.law_parameter) ? best.law_parameter : 1.0;
+      out.critical = EstimateAlphaFromTransition(capsule, eps, MakeLaw(best.law, parameter), route);
     }
   } else {
     out.status = out.laws.empty() ? FitStatus::kInvalidInput : out.laws.front().status;

@@ -104,7 +104,8 @@ TEST(SweepIo, BranchStateRoundTripsAndRejectsTruncation) {
   EXPECT_EQ(fingerprint, "key 1");
   ASSERT_EQ(back.size(), rows.size());
   std::string csv_a, csv_b;
-  ASSERT_TRUE(WriteSweepCsv(dir + "/a.csv", rows, &error) && WriteSweepCsv(dir + "/b.csv", back, &error))
+  ASSERT_TRUE(WriteSweepCsv(dir + "/a.csv", rows, &error) &&
+              WriteSweepCsv(dir + "/b.csv", back, &error))
       << error;
   for (auto [name, text] : {std::pair{"/a.csv", &csv_a}, std::pair{"/b.csv", &csv_b}}) {
     std::ifstream in(dir + name);
