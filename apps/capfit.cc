@@ -29,8 +29,8 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -317,9 +317,10 @@ int Sweep(const SweepArgs& a) {
                  g_command.c_str(), rows.size() / epss.size(), grid.size(), a.out.c_str());
     return kInterrupted;
   }
-  std::printf("%d of %zu points steady (%d of %zu branches reused); wrote %s/sweep.csv and "
-              "%s/sweep.h5\n", steady, rows.size(), reused, grid.size(), a.out.c_str(),
-              a.out.c_str());
+  std::printf(
+      "%d of %zu points steady (%d of %zu branches reused); wrote %s/sweep.csv and "
+      "%s/sweep.h5\n",
+      steady, rows.size(), reused, grid.size(), a.out.c_str(), a.out.c_str());
   return kOk;
 }
 

@@ -30,4 +30,3 @@ void InstallInterruptHandlers() {
 }
 
 bool Interrupted() { return g_signal.load(std::memory_order_relaxed) != 0; }
-

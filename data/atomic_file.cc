@@ -61,8 +61,8 @@ int RemoveStaleTemporaries(const std::string& directory) {
     const std::string name = e.path().filename().string();
     const std::size_t dot = name.rfind(".tmp");
     const bool hdf5 = dot != std::string::npos && dot > 0 && dot + 4 == name.size();
-    const bool mkstemp = dot != std::string::npos && dot > 0 && dot + 11 == name.size() &&
-                         name[dot + 4] == '.';
+    const bool mkstemp =
+        dot != std::string::npos && dot > 0 && dot + 11 == name.size() && name[dot + 4] == '.';
     if ((hdf5 || mkstemp) && fs::remove(e.path(), ec)) ++removed;
   }
   return removed;

@@ -285,8 +285,10 @@ std::string FitReportHtml(const std::vector<FittedCapsule>& capsules, const FitO
     << "; preset " << Escape(options.preset) << "; eps "
     << (options.free_eps ? "fitted per profile" : "as the manifest gives it")
     << "; wall-time limit per law ";
-  if (options.max_wall_seconds > 0.0) s << options.max_wall_seconds << " s";
-  else s << "none";
+  if (options.max_wall_seconds > 0.0)
+    s << options.max_wall_seconds << " s";
+  else
+    s << "none";
   s << ".</p>\n";
   for (const FittedCapsule& c : capsules) CapsuleSection(s, c);
   s << "</body>\n</html>\n";

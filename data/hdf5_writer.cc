@@ -53,9 +53,9 @@ void StringDataset(H5::Group& g, const std::string& name, const std::vector<std:
 
 H5::DataSet MatrixDataset(H5::Group& g, const std::string& name, const double* data,
                           const std::vector<hsize_t>& dims, const std::string& columns) {
-  H5::DataSet d = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE,
-                                  H5::DataSpace(static_cast<int>(dims.size()), dims.data()),
-                                  Untimed());
+  H5::DataSet d =
+      g.createDataSet(name, H5::PredType::NATIVE_DOUBLE,
+                      H5::DataSpace(static_cast<int>(dims.size()), dims.data()), Untimed());
   hsize_t size = 1;
   for (hsize_t n : dims) size *= n;
   if (size > 0) d.write(data, H5::PredType::NATIVE_DOUBLE);

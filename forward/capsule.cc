@@ -298,8 +298,8 @@ struct CapsuleSolver::Impl {
     Extent(m, &ev->x_min, &ev->x_max);
     const double length = ev->x_max - ev->x_min;
     if (!(length <= options.max_length)) {  // NaN too: the tube needs a length
-      ev->error = std::isfinite(length) ? "capsule length beyond max_length"
-                                        : "capsule length not finite";
+      ev->error =
+          std::isfinite(length) ? "capsule length beyond max_length" : "capsule length not finite";
       return false;
     }
     for (int j = 0; j <= n; ++j)
@@ -566,12 +566,11 @@ bool SameLaw(const MembraneLaw& a, const MembraneLaw& b) {
 // Every number a steady solution reports is finite: a NaN that passed the residual check (in a
 // descriptor's maximisation, say) must not become a result.
 bool FiniteSolution(const CapsuleSolution& s) {
-  const double v[] = {s.U,  s.dp,  s.dp_reciprocal, s.Lx,    s.Ly,          s.Lfr,
-                      s.Lm, s.Cf,  s.Cr,            s.T1f,   s.T1r,         s.T1max,
-                      s.lambda1_max, s.volume_error, s.residual};
-  return s.nodes.allFinite() && std::all_of(std::begin(v), std::end(v), [](double x) {
-           return std::isfinite(x);
-         });
+  const double v[] = {
+      s.U,  s.dp,  s.dp_reciprocal, s.Lx,    s.Ly,          s.Lfr,          s.Lm,      s.Cf,
+      s.Cr, s.T1f, s.T1r,           s.T1max, s.lambda1_max, s.volume_error, s.residual};
+  return s.nodes.allFinite() &&
+         std::all_of(std::begin(v), std::end(v), [](double x) { return std::isfinite(x); });
 }
 
 // Largest value of f(theta) on [0, pi]: dense samples, then Brent around the best one.

@@ -4,18 +4,18 @@
 #include <ceres/covariance.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <functional>
 #include <map>
-#include <numeric>
 #include <memory>
 #include <nlopt.hpp>
+#include <numeric>
 #include <sstream>
 #include <thread>
-#include <atomic>
 
 #include "forward/presets.h"
 
@@ -151,9 +151,12 @@ struct HaltCheck {
 class FitResidual {
  public:
   FitResidual(const MeasuredCapsule& capsule, FitLaw law, const ParameterLayout& layout,
-              CapsuleSolverOptions solver_options, double sigma, int threads,
-              const HaltCheck* halt)
-      : capsule_(capsule), law_(law), layout_(layout), sigma_(sigma), threads_(threads),
+              CapsuleSolverOptions solver_options, double sigma, int threads, const HaltCheck* halt)
+      : capsule_(capsule),
+        law_(law),
+        layout_(layout),
+        sigma_(sigma),
+        threads_(threads),
         halt_(halt) {
     solver_options.stop = [halt] { return (*halt)() != Halt::kNone; };
     for (size_t i = 0; i < capsule.profiles.size(); ++i) {
@@ -587,7 +590,7 @@ bool FitOptions::IsValid(std::string* error) const {
   if (what.empty() && laws.empty()) what = "no law to fit";
   // max_wall_seconds up to 1e9 (30 years): a deadline the clock can represent.
   if (what.empty() && !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds >= 0.0 &&
-                       max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && threads >= 1))
+                        max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && threads >= 1))
     what = "iteration, solve-time and thread limits must be positive, max_wall_seconds in [0, 1e9]";
   std::string preset_error;
   CapsuleSolverOptions probe;
@@ -619,9 +622,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     const FitParameter& spec = L.specs[i];
     if (!(std::isfinite(spec.initial) && std::isfinite(spec.lower) && std::isfinite(spec.upper))) {
       out.status = FitStatus::kInvalidInput;
-      out.message = L.names[i] + ": start or bounds not finite" +
-                    (static_cast<int>(i) == L.modulus_index ? " (guessed from the profiles' mu V)"
-                                                            : "");
+      out.message =
+          L.names[i] + ": start or bounds not finite" +
+          (static_cast<int>(i) == L.modulus_index ? " (guessed from the profiles' mu V)" : "");
       return out;
     }
   }
@@ -713,8 +716,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
         out.covariance *= 2.0 * out.cost / (n - k);
       const Eigen::VectorXd sd = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
       // A parameter with zero variance has no correlation (NaN, not 0/0 or x/0).
-      out.correlation = out.covariance.cwiseQuotient(sd * sd.transpose()).unaryExpr(
-          [](double c) { return std::isfinite(c) ? c : kNaN; });
+      out.correlation = out.covariance.cwiseQuotient(sd * sd.transpose()).unaryExpr([](double c) {
+        return std::isfinite(c) ? c : kNaN;
+      });
       for (int j = 0; j < k; ++j) {
         const int idx = L.free[j];
         if (idx == 0) out.alpha_error = sd[j];

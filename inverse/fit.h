@@ -54,8 +54,14 @@ const char* ToString(FitStatus status);               // "converged", "no_steady
 // its message (under-resolved, unstable equilibrium, wall-time limit, non-finite number);
 // kTimeLimit covers FitOptions::max_solve_seconds and max_wall_seconds.
 enum class EvaluationFailure {
-  kNoSteadyState, kNotConverged, kUnderResolved, kUnstable, kTimeLimit, kNonFinite,
-  kProfileDistance, kStopped
+  kNoSteadyState,
+  kNotConverged,
+  kUnderResolved,
+  kUnstable,
+  kTimeLimit,
+  kNonFinite,
+  kProfileDistance,
+  kStopped
 };
 inline constexpr int kEvaluationFailureKinds = 8;
 // "no_steady_state", "not_converged", "under_resolved", "unstable", "time_limit", "non_finite",
@@ -135,7 +141,7 @@ struct LawFit {
   // failed_evaluations by reason (index: EvaluationFailure), each failed evaluation once, under
   // its first failing profile's reason; they sum to failed_evaluations.
   std::array<int, kEvaluationFailureKinds> failures{};
-  std::string failure_summary; // the failure messages (numbers stripped), with counts
+  std::string failure_summary;  // the failure messages (numbers stripped), with counts
   double wall_seconds = 0.0;
 };
 
