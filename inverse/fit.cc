@@ -687,13 +687,14 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   out.profiles = std::move(fits);
   out.points = residual.points();
   out.free_parameters = static_cast<int>(L.free.size());
-  const std::vector<double> all = L.Full(x.data());
-  out.alpha = all[0];
-  if (L.law_index >= 0) out.law_parameter = all[L.law_index];
-  if (L.modulus_index >= 0) out.shear_modulus = all[L.modulus_index];
-  out.Ks_over_Gs = AreaModulusRatio(MakeLaw(law, L.law_index >= 0 ? all[L.law_index] : 1.0));
   for (int k : L.free) out.parameter_names.push_back(L.names[k]);
   if (ok) {
+    // Parameters only from a converged fit: an unconverged one's last iterate is no result.
+    const std::vector<double> all = L.Full(x.data());
+    out.alpha = all[0];
+    if (L.law_index >= 0) out.law_parameter = all[L.law_index];
+    if (L.modulus_index >= 0) out.shear_modulus = all[L.modulus_index];
+    out.Ks_over_Gs = AreaModulusRatio(MakeLaw(law, L.law_index >= 0 ? all[L.law_index] : 1.0));
     const Eigen::Map<const Eigen::VectorXd> rv(r.data(), r.size());
     const int n = out.points, k = out.free_parameters;
     out.cost = 0.5 * rv.squaredNorm();

@@ -44,9 +44,10 @@ int Sum(const LawFit& f) { return std::accumulate(f.failures.begin(), f.failures
 int Count(const LawFit& f, EvaluationFailure why) { return f.failures[static_cast<int>(why)]; }
 
 // A Skalak C of 1e308 overflows the tensions: the initial point is infeasible, the law
-// not_converged (no numbers as results: no cost, no AIC), and the failed evaluation is counted
-// as non_finite. The profiles are listed largest eps first, so that the first solves (in order
-// of eps) fail at the second profile and skip the first: the reason is counted all the same.
+// not_converged (no numbers as results: no parameters, cost or AIC), and the failed evaluation
+// is counted as non_finite. The profiles are listed largest eps first, so that the first solves
+// (in order of eps) fail at the second profile and skip the first: the reason is counted all the
+// same.
 TEST(FitFailure, OverflowingLawParameterIsCountedNonFinite) {
   FitOptions o = Options(FitBackend::kCeres);
   o.skalak_C = {1e308, 1e307, 1e308};
@@ -56,7 +57,8 @@ TEST(FitFailure, OverflowingLawParameterIsCountedNonFinite) {
   EXPECT_EQ(f.status, FitStatus::kNotConverged) << f.message;
   EXPECT_NE(f.message.find("no steady shape at the initial parameters"), std::string::npos)
       << f.message;
-  EXPECT_TRUE(std::isnan(f.cost) && std::isnan(f.aic));
+  EXPECT_TRUE(std::isnan(f.cost) && std::isnan(f.aic) && std::isnan(f.alpha) &&
+              std::isnan(f.law_parameter) && std::isnan(f.Ks_over_Gs));
   EXPECT_EQ(f.failed_evaluations, 1);
   EXPECT_EQ(Count(f, EvaluationFailure::kNonFinite), 1) << f.failure_summary;
   EXPECT_EQ(Sum(f), f.failed_evaluations);
