@@ -182,7 +182,9 @@ void ComparisonTable(std::ostringstream& s, const CapsuleFit& fit) {
     s << "<tr class=\"" << row << "\"><td>" << k + 1 << "</td><td>" << ToString(l.law)
       << "</td><td>" << StatusCell(l) << "</td><td>" << Cell(l.rms) << "</td><td>" << Cell(l.aic)
       << "</td><td>" << Cell(DeltaAic(fit, l)) << "</td><td>" << Cell(l.bic) << "</td><td>"
-      << l.evaluations << "</td><td>" << l.failed_evaluations << "</td></tr>\n";
+      << l.evaluations << "</td><td>" << l.failed_evaluations;
+    if (l.failed_evaluations > 0) s << " (" << Escape(FailureCountsText(l.failures)) << ")";
+    s << "</td></tr>\n";
   }
   s << "</table>\n";
 }
@@ -281,7 +283,13 @@ std::string FitReportHtml(const std::vector<FittedCapsule>& capsules, const FitO
   for (FitLaw l : options.laws) s << " " << ToString(l);
   s << "; backend " << ToString(options.backend) << "; metric " << ToString(options.metric)
     << "; preset " << Escape(options.preset) << "; eps "
-    << (options.free_eps ? "fitted per profile" : "as the manifest gives it") << ".</p>\n";
+    << (options.free_eps ? "fitted per profile" : "as the manifest gives it")
+    << "; wall-time limit per law ";
+  if (options.max_wall_seconds > 0.0)
+    s << options.max_wall_seconds << " s";
+  else
+    s << "none";
+  s << ".</p>\n";
   for (const FittedCapsule& c : capsules) CapsuleSection(s, c);
   s << "</body>\n</html>\n";
   return s.str();

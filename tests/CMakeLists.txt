@@ -16,13 +16,14 @@ target_compile_definitions(forward_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 capfit_add_test(capsule_tests SOURCES forward/capsule_test.cc forward/critical_test.cc
+                forward/solver_failure_test.cc
                 LIBS capfit::forward)
 target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 capfit_add_test(data_tests
   SOURCES data/result_io_test.cc data/sweep_io_test.cc data/profile_reader_test.cc
           data/manifest_test.cc data/fit_io_test.cc data/measured_capsule_io_test.cc
-          data/synth_test.cc data/fit_state_test.cc
+          data/synth_test.cc data/fit_state_test.cc data/atomic_file_test.cc
   LIBS capfit::data)
 target_compile_definitions(data_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -96,7 +97,8 @@ capfit_add_test(inverse_tests
   LIBS capfit::inverse)
 target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
-capfit_add_test(fit_tests SOURCES inverse/fit_test.cc LIBS capfit::inverse)
+capfit_add_test(fit_tests SOURCES inverse/fit_test.cc inverse/fit_failure_test.cc
+                LIBS capfit::inverse)
 target_include_directories(fit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # capfit fit on a bundled example capsule (one law, fast preset), its rerun resumes (nothing is
@@ -111,5 +113,26 @@ add_test(NAME capfit_fit_resume
                  --preset fast --out ${CMAKE_CURRENT_BINARY_DIR}/fit_smoke)
 set_tests_properties(capfit_fit_resume PROPERTIES FIXTURES_REQUIRED fit_smoke
                      PASS_REGULAR_EXPRESSION "already done")
+# A 10 ms wall-time limit per law ends the fit in its first (cold) evaluation: the summary says
+# how many evaluations failed and why.
+add_test(NAME capfit_fit_time_limit
+         COMMAND capfit fit ${PROJECT_SOURCE_DIR}/data/examples/mr_psi0_a083 --laws sk
+                 --preset fast --max-seconds 0.01 --quiet
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/fit_time_limit)
+set_tests_properties(capfit_fit_time_limit PROPERTIES
+                     PASS_REGULAR_EXPRESSION "sk: 1 of 1 evaluations failed \\(1 time_limit\\)")
 add_test(NAME capfit_fit_no_capsule COMMAND capfit fit ${CMAKE_CURRENT_SOURCE_DIR}/forward)
 set_tests_properties(capfit_fit_no_capsule PROPERTIES WILL_FAIL TRUE)
+
+# Interrupted work (docs/reliability.md): capfit fit and capfit sweep killed with SIGKILL part-way
+# and rerun (finished items reused, no temporary file left, outputs equal to an uninterrupted
+# run's), and stopped by SIGINT or SIGTERM (exit 130, finished items written). Small inputs at the
+# fast preset.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  foreach(mode fit-kill sweep-kill fit-sigint sweep-sigint sweep-sigterm)
+    add_test(NAME capfit_interrupt_${mode}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_test.py
+                     $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_${mode} ${mode})
+  endforeach()
+endif()
