@@ -1,10 +1,31 @@
 find_package(nlohmann_json 3.10 REQUIRED)
+
+# The profile readers and the capsule manifest on their own (Eigen, nlohmann_json and toml++
+# only), so that the fuzz build compiles just these two files and what they include.
+add_library(capfit_readers manifest.cc profile_reader.cc)
+add_library(capfit::readers ALIAS capfit_readers)
+target_include_directories(capfit_readers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(capfit_readers PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_compile_features(capfit_readers PUBLIC cxx_std_17)
+if(CAPFIT_FUZZ)
+  # toml++ compiled in from its headers, so that its parser is instrumented and fuzzed too
+  # (Debian's libtomlplusplus is a prebuilt shared library).
+  target_include_directories(capfit_readers PRIVATE ${TOMLPLUSPLUS_INCLUDE_DIRS})
+  target_compile_definitions(capfit_readers PRIVATE TOML_HEADER_ONLY=1)
+  # toml++ 3.3.0 (bookworm) reaches __builtin_unreachable in is_non_ascii_horizontal_whitespace
+  # on some non-ASCII characters outside strings (upstream issues #190 and #295, fixed after
+  # 3.3.0); the fuzzer found it at once. It is not ours to patch, so that one check is off where
+  # toml++ is compiled in; docs/reliability.md says what the shipped build does instead.
+  set_source_files_properties(manifest.cc PROPERTIES COMPILE_OPTIONS -fno-sanitize=unreachable)
+else()
+  target_link_libraries(capfit_readers PRIVATE PkgConfig::TOMLPLUSPLUS)
+endif()
+
 add_library(capfit_data atomic_file.cc fit_io.cc fit_report.cc fit_state.cc hdf5_writer.cc
-            manifest.cc measured_capsule_io.cc profile_reader.cc result_io.cc sweep_io.cc synth.cc
-            version.cc)
+            measured_capsule_io.cc result_io.cc sweep_io.cc synth.cc version.cc)
 add_library(capfit::data ALIAS capfit_data)
 target_include_directories(capfit_data PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(capfit_data PUBLIC capfit::forward capfit::inverse
+target_link_libraries(capfit_data PUBLIC capfit::readers capfit::forward capfit::inverse
                       nlohmann_json::nlohmann_json)
 target_include_directories(capfit_data PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(capfit_data PRIVATE ${HDF5_LIBRARIES} PkgConfig::TOMLPLUSPLUS)
