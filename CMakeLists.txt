@@ -12,8 +12,27 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BUILD_TESTING "Build the unit tests" ON)
 option(BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CAPFIT_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CAPFIT_FUZZ "Build the libFuzzer targets of the readers (tests/fuzz; needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Sanitizer reports abort the program (no recovery), so that a test or a fuzzer fails on them.
+set(CAPFIT_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                           -fno-omit-frame-pointer)
+if(CAPFIT_SANITIZE)
+  add_compile_options(${CAPFIT_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CAPFIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CAPFIT_FUZZ needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
+  endif()
+  # Everything compiled here carries the fuzzer's coverage instrumentation; only the fuzz
+  # targets link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  add_compile_options(${CAPFIT_SANITIZER_FLAGS} -fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)
@@ -37,6 +56,9 @@ if(BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(CAPFIT_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian bookworm packages capfit builds and tests with, and only those missing.
 # Does nothing (no apt-get call at all) when everything is present. Needs root or sudo to install.
+# `install-deps.sh fuzz` adds what scripts/fuzz.sh needs: clang, libFuzzer with the clang
+# sanitizer runtimes (libclang-rt-14-dev, only recommended by clang-14) and llvm-symbolizer
+# (llvm-14) for readable reports. The gcc sanitizer runtimes come with build-essential.
 set -euo pipefail
 
 packages=(
@@ -8,6 +11,12 @@ packages=(
   libeigen3-dev libgsl-dev libnlopt-cxx-dev libceres-dev libhdf5-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
+for extra in "$@"; do
+  case $extra in
+    fuzz) packages+=(clang-14 libclang-rt-14-dev llvm-14) ;;
+    *) echo "install-deps.sh: unknown package set '$extra' (expected: fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
