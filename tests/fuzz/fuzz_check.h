@@ -15,13 +15,12 @@
 
 #include "data/profile_reader.h"
 
-#define CAPFIT_FUZZ_REQUIRE(condition)                                          \
-  do {                                                                          \
-    if (!(condition)) {                                                         \
-      std::fprintf(stderr, "%s:%d: broken promise: %s\n", __FILE__, __LINE__, \
-                   #condition);                                                 \
-      std::abort();                                                             \
-    }                                                                           \
+#define CAPFIT_FUZZ_REQUIRE(condition)                                                     \
+  do {                                                                                     \
+    if (!(condition)) {                                                                    \
+      std::fprintf(stderr, "%s:%d: broken promise: %s\n", __FILE__, __LINE__, #condition); \
+      std::abort();                                                                        \
+    }                                                                                      \
   } while (false)
 
 namespace capfit::fuzz {

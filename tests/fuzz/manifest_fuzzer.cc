@@ -3,7 +3,6 @@
 // the sanitizers: every error names the manifest and a line inside it, and a manifest accepted
 // without errors passes the cross-field rules on its own (CapsuleManifest::IsValid).
 #include "data/manifest.h"
-
 #include "tests/fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
