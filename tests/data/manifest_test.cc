@@ -85,6 +85,20 @@ TEST(Manifest, UnknownUnits) {
   ExpectVariant("bad_units.toml", 2, "units: expected one of 'px', 'um', 'mm', 'R', found 'cm'");
 }
 TEST(Manifest, TomlSyntaxError) { ExpectVariant("bad_syntax.toml", 12, "invalid TOML"); }
+// Inputs on which the fuzzer found toml++ 3.3.0 misbehave where it is compiled with assertions or
+// UBSan (docs/reliability.md): a table header with three brackets, and a non-ASCII character
+// where toml++ looks for whitespace (an unquoted micro sign; U+FEFB where '=' belongs). The
+// library capfit links reports each as a TOML error on its line.
+TEST(Manifest, TomlFuzzerFindingsAreSyntaxErrors) {
+  const std::string file = kManifests + "inline.toml";
+  const std::string micro_sign = "\xC2\xB5", u_fefb = "\xEF\xBB\xBB";
+  ExpectOneError(Parse(kHead + "[[[profile]]\nfile = \"outline.csv\"\n").errors, file, 7,
+                 "invalid TOML");
+  ExpectOneError(Parse("pixel_size = { value = 0.5, unit = " + micro_sign + "m }\n" + kHead).errors,
+                 file, 1, "invalid TOML");
+  ExpectOneError(Parse(kHead + "value" + u_fefb + "2,2\n").errors, file, 7, "invalid TOML");
+}
+
 TEST(Manifest, CaNeedsKsOverGs) {
   ExpectVariant("ca_without_ks.toml", 12, "profile[1].Ca: expected the capsule-level Ks_over_Gs");
 }
