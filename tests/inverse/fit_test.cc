@@ -57,6 +57,10 @@ FitOptions Options(FitBackend backend) {
   o.preset = "fast";
   o.alpha.initial = 0.06;
   o.skalak_C.initial = 2.0;
+  // The verdicts must not depend on the machine's speed: under load, or in the sanitizer build
+  // (docs/reliability.md), the neo-Hookean solve of RanksTheGeneratingLawFirst passed the default
+  // 30 s and came back not converged instead of without a steady state.
+  o.max_solve_seconds = 600.0;
   return o;
 }
 
@@ -110,9 +114,6 @@ TEST(Fit, RanksTheGeneratingLawFirst) {
   MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.83, {0.06, 0.24}, sigma, 0.0);
   FitOptions o = Options(FitBackend::kCeres);
   o.laws = {FitLaw::kEvansSkalak, FitLaw::kNeoHookean, FitLaw::kSkalak};
-  // The neo-Hookean solve at eps = 0.24 took 29 s to establish that no steady state exists on a
-  // loaded 2-core machine: the default 30 s limit could turn that verdict into not_converged.
-  o.max_solve_seconds = 300.0;
   const CapsuleFit f = FitCapsule(c, o);
   for (const LawFit& l : f.laws)
     std::printf("%s: %s, alpha %.4f, parameter %.3f, rms %.2e, AIC %.1f, %d evaluations (%d failed), %.1f s; %s\n",
