@@ -52,9 +52,22 @@ def generate(kind, folder):
         raise ValueError(f"unknown generator '{kind}'")
 
 
+# AddressSanitizer reserves terabytes of shadow address space, so under it (scripts/sanitize.sh
+# sets ASAN_OPTIONS) the memory bound is its own resident-size limit instead of RLIMIT_AS.
+SANITIZED = "ASAN_OPTIONS" in os.environ
+
+
 def limit_resources():
-    resource.setrlimit(resource.RLIMIT_AS, (ADDRESS_SPACE, ADDRESS_SPACE))
+    if not SANITIZED:
+        resource.setrlimit(resource.RLIMIT_AS, (ADDRESS_SPACE, ADDRESS_SPACE))
     resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+
+
+def case_environment():
+    env = dict(os.environ)
+    if SANITIZED:
+        env["ASAN_OPTIONS"] = env["ASAN_OPTIONS"].rstrip(":") + f":hard_rss_limit_mb={ADDRESS_SPACE >> 20}"
+    return env
 
 
 def run_case(case, capfit, work):
@@ -63,7 +76,8 @@ def run_case(case, capfit, work):
     args = [a.format(**subs) for a in case["args"]]
     try:
         p = subprocess.run([capfit] + args, capture_output=True, text=True, errors="replace",
-                           timeout=TIMEOUT_SECONDS, preexec_fn=limit_resources)
+                           timeout=TIMEOUT_SECONDS, preexec_fn=limit_resources,
+                           env=case_environment())
     except subprocess.TimeoutExpired:
         return f"no answer within {TIMEOUT_SECONDS} s (a hang?)"
     problems = []
