@@ -35,11 +35,14 @@ inline int LineCount(std::string_view text) {
                                             [](char c) { return c == '\n' || c == '\r'; }));
 }
 
-inline void CheckError(const ReadError& error, const std::string& file, std::string_view text) {
+// A parse of bytes in memory has no I/O error, except where the text names a file that does not
+// exist (a manifest's profile file: an I/O error by design, docs/formats.md).
+inline void CheckError(const ReadError& error, const std::string& file, std::string_view text,
+                       bool may_name_missing_files = false) {
   CAPFIT_FUZZ_REQUIRE(error.file == file);
   CAPFIT_FUZZ_REQUIRE(!error.what.empty());
   CAPFIT_FUZZ_REQUIRE(error.line >= 0 && error.line <= LineCount(text));
-  CAPFIT_FUZZ_REQUIRE(!error.io);
+  CAPFIT_FUZZ_REQUIRE(!error.io || may_name_missing_files);
 }
 
 // Parses the bytes as a profile file in `format` and checks the result.

@@ -9,7 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text = capfit::fuzz::AsText(data, size);
   const std::string file = std::string(CAPFIT_FUZZ_FOLDER) + "/" + capfit::kManifestName;
   const capfit::ManifestResult r = capfit::ParseManifest(text, file);
-  for (const capfit::ReadError& e : r.errors) capfit::fuzz::CheckError(e, file, text);
+  for (const capfit::ReadError& e : r.errors) capfit::fuzz::CheckError(e, file, text, true);
   if (r.ok) {
     std::string why;
     CAPFIT_FUZZ_REQUIRE(r.manifest.IsValid(&why));
