@@ -534,6 +534,17 @@ struct CapsuleSolver::Impl {
   CapsuleSolution Sphere(const Problem& pr);
   CapsuleSolution Explicit(const Problem& pr, Eigen::VectorXd Z);
   CapsuleSolution ViaParachute(const CapsuleParameters& p);
+
+  // The start of a continuation from eps = 0 on uniform nodes: the inflated sphere, or for a
+  // capsule nearly as wide as the tube (whose sphere would touch the wall) the squeezed spheroid
+  // of its volume (CapsuleSolverOptions::max_start_radius). Forgets what earlier solves measured.
+  Eigen::VectorXd ColdStart(double size) {
+    SetMap(MaterialMap{});
+    geometric_iteration = -1000;
+    rejected_score = 0.0;
+    const double b = std::min(size, options.max_start_radius);
+    return Pack(SpheroidNodes(size, b, sp), 2.0 * (1.0 - 0.5 * b * b), 0.0);
+  }
 };
 
 namespace {
@@ -795,12 +806,7 @@ CapsuleSolution CapsuleSolver::Impl::ViaParachute(const CapsuleParameters& p) {
   CapsuleParameters q = p;
   q.alpha = options.route_alpha;
   q.eps = std::max(p.eps, options.route_eps);
-  SetMap(MaterialMap{});
-  geometric_iteration = -1000;
-  rejected_score = 0.0;
-  const double b = std::min(p.size, options.max_start_radius);
-  CapsuleSolution s =
-      Continue(MakeProblem(q), Pack(SpheroidNodes(p.size, b, sp), 2.0 * (1.0 - 0.5 * b * b), 0.0), 0.0);
+  CapsuleSolution s = Continue(MakeProblem(q), ColdStart(p.size), 0.0);
   // The pre-inflation removed in equal steps at the parachute's eps, each from the previous shape.
   constexpr int kAlphaSteps = 5;
   for (int k = 1; k <= kAlphaSteps && s.status == SolveStatus::kSteady; ++k) {
@@ -931,15 +937,8 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     // A start with other parameters is only an initial shape: when it leads nowhere, the
     // continuation from the sphere decides.
     if (!warm || (!same && options_.cold_fallback && out.status != SolveStatus::kSteady)) {
-      impl_->SetMap(MaterialMap{});
-      impl_->geometric_iteration = -1000;
-      impl_->rejected_score = 0.0;
-      // A capsule nearly as wide as the tube starts squeezed: its inflated sphere would touch
-      // the wall.
-      const double b = std::min(p.size, options_.max_start_radius);
-      const Eigen::VectorXd Z =
-          impl_->Pack(SpheroidNodes(p.size, b, impl_->sp), 2.0 * (1.0 - 0.5 * b * b), 0.0);
       auto from_sphere = [&] {
+        const Eigen::VectorXd Z = impl_->ColdStart(p.size);
         return options_.method == SteadyMethod::kExplicit ? impl_->Explicit(pr, Z)
                                                           : impl_->Continue(pr, Z, 0.0);
       };

@@ -31,7 +31,7 @@ struct SlugBranch {
   CapsuleParameters p;
   CapsuleSolution lo, hi;     // last steady solutions with Cr > 0 and Cr < 0
   double lo_eps = 0.0, hi_eps = 0.0;  // last eps with and without a stable slug
-  bool have_lo = false, have_hi = false;
+  bool have_hi = false;
   SlugLoss transition = SlugLoss::kRearInversion;
   int solves = 0;
   std::string failure;
@@ -60,7 +60,6 @@ struct SlugBranch {
       *value = std::isnan(s.max_growth_rate) ? (*slug ? 1.0 : -1.0) : -s.max_growth_rate;
     if (*slug) {
       lo_eps = eps;
-      have_lo = true;
       lo = std::move(s);
     } else {
       hi_eps = eps;
