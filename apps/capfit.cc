@@ -29,17 +29,23 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "apps/exit_codes.h"
 #include "apps/fit_command.h"
 #include "apps/interrupt.h"
+#include "apps/parallel.h"
+#include "apps/shard_option.h"
 #include "data/atomic_file.h"
 #include "data/manifest.h"
 #include "data/measured_capsule_io.h"
@@ -223,7 +229,9 @@ bool ParseList(const std::string& text, std::vector<double>* out) {
 
 struct SweepArgs {
   SolveArgs base;
-  std::string law_params = "", alphas = "0", sizes = "", eps = "", out;
+  std::string law_params = "", alphas = "0", sizes = "", eps = "", out, shard;
+  bool shard_given = false;  // --shard on the command line (else the SLURM variables decide)
+  int jobs = 1;
   bool quiet = false;
 };
 
@@ -234,8 +242,10 @@ int Sweep(const SweepArgs& a) {
       !ParseList(a.alphas, &alphas) || !ParseList(a.sizes, &sizes) || !ParseList(a.eps, &epss))
     return Fail("lists are 'a,b,c' or 'start:stop:step'", kUsage);
   std::sort(epss.begin(), epss.end());
-  capfit::CapsuleSolverOptions options;
+  std::optional<capfit::Shard> shard;
   std::string error;
+  if (!ResolveShard(a.shard_given, a.shard, &shard, &error)) return Fail(error, kUsage);
+  capfit::CapsuleSolverOptions options;
   std::vector<capfit::CapsuleParameters> grid;
   for (double lp : law_params)
     for (double alpha : alphas)
@@ -251,11 +261,19 @@ int Sweep(const SweepArgs& a) {
           return Fail(error, kUsage);
         grid.push_back(p);
       }
-  const std::string branches = a.out + "/branches";
+  // The tasks are the branches, in grid order; a shard solves its share into its own folder.
+  std::vector<std::size_t> tasks(grid.size());
+  for (std::size_t k = 0; k < grid.size(); ++k) tasks[k] = k;
+  std::string out = a.out;
+  if (shard) {
+    tasks = capfit::ShardTasks(*shard, grid.size());
+    out += "/" + capfit::ShardName(*shard);
+  }
+  const std::string branches = out + "/branches";
   std::error_code ec;
   std::filesystem::create_directories(branches, ec);
-  if (ec) return Fail(a.out + ": cannot create the output folder: " + ec.message(), kIoError);
-  capfit::RemoveStaleTemporaries(a.out);
+  if (ec) return Fail(out + ": cannot create the output folder: " + ec.message(), kIoError);
+  capfit::RemoveStaleTemporaries(out);
   capfit::RemoveStaleTemporaries(branches);
   // What decides the rows: a stored branch with another key is stale and solved again.
   std::string key = a.base.law + " " + a.base.preset + " " + a.base.method;
@@ -270,24 +288,52 @@ int Sweep(const SweepArgs& a) {
   std::snprintf(buf, sizeof buf, " | %.17g %.17g", a.base.bending, a.base.end_gap);
   key += buf;
   options.stop = Interrupted;
-  std::vector<capfit::CapsuleSolution> rows;
   const std::string created_by = "capfit sweep (" + a.base.preset + " preset)";
+  std::vector<std::vector<capfit::CapsuleSolution>> solved(tasks.size());
+  std::vector<bool> finished(tasks.size(), false);
   int reused = 0;
+  std::atomic<bool> io_failed{false};  // then no further branch is started
+  bool written = false;
+  std::mutex mutex;  // guards the above and the output files (HDF5 is not thread safe)
+  // The finished branches in task order, whichever thread finished them.
+  const auto write_outputs = [&]() {
+    std::vector<capfit::CapsuleSolution> rows;
+    std::vector<int> branch_of_row;
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      if (finished[i]) {
+        rows.insert(rows.end(), solved[i].begin(), solved[i].end());
+        branch_of_row.insert(branch_of_row.end(), solved[i].size(), static_cast<int>(tasks[i]));
+      }
+    capfit::SweepTable table = capfit::MakeSweepTable(rows, branch_of_row);
+    table.created_by = created_by;
+    table.fingerprint = key;
+    table.branches = static_cast<int>(grid.size());
+    table.shard = shard.value_or(capfit::Shard{});
+    std::string e;
+    if (!capfit::WriteSweepCsv(out + "/sweep.csv", table, &e) ||
+        !capfit::WriteSweepHdf5(out + "/sweep.h5", table, &e)) {
+      std::fprintf(stderr, "%s: %s\n", g_command.c_str(), e.c_str());
+      io_failed = true;
+    }
+    written = true;
+  };
   // After an interrupt only the stored branches are still collected (cheap, and finished).
-  for (std::size_t k = 0; k < grid.size(); ++k) {
+  ParallelFor(tasks.size(), a.jobs, [&](std::size_t i) {
+    if (io_failed) return;
+    const std::size_t k = tasks[i];
     const capfit::CapsuleParameters& p0 = grid[k];
     const std::string state = branches + "/" + std::to_string(k) + ".json";
     const std::string fingerprint = key + " | branch " + std::to_string(k);
     std::vector<capfit::CapsuleSolution> branch;
-    std::string stored;
-    if (capfit::ReadSweepBranch(state, &branch, &stored, nullptr) && stored == fingerprint &&
-        branch.size() == epss.size()) {
-      ++reused;
+    std::string stored, e;
+    const bool resumed = capfit::ReadSweepBranch(state, &branch, &stored, nullptr) &&
+                         stored == fingerprint && branch.size() == epss.size();
+    if (resumed) {
       if (!a.quiet)
         std::fprintf(stderr, "%s alpha %g a/R %g: reused %s\n", capfit::LawLabel(p0.law).c_str(),
                      p0.alpha, p0.size, state.c_str());
     } else {
-      if (Interrupted()) continue;
+      if (Interrupted()) return;
       branch.clear();
       capfit::CapsuleSolver solver(options);  // one per branch: it keeps what it learnt
       capfit::CapsuleSolution previous;
@@ -303,28 +349,88 @@ int Sweep(const SweepArgs& a) {
         if (s.status == capfit::SolveStatus::kSteady) previous = s;
         branch.push_back(std::move(s));
       }
-      if (Interrupted()) continue;  // a branch cut short is neither kept nor written
-      if (!capfit::WriteSweepBranch(state, branch, fingerprint, &error))
-        return Fail(error, kIoError);
+      if (Interrupted()) return;  // a branch cut short is neither kept nor written
+      if (!capfit::WriteSweepBranch(state, branch, fingerprint, &e)) {
+        std::lock_guard<std::mutex> lock(mutex);
+        std::fprintf(stderr, "%s: %s\n", g_command.c_str(), e.c_str());
+        io_failed = true;
+        return;
+      }
     }
-    rows.insert(rows.end(), std::make_move_iterator(branch.begin()),
-                std::make_move_iterator(branch.end()));
+    std::lock_guard<std::mutex> lock(mutex);
+    reused += resumed;
+    solved[i] = std::move(branch);
+    finished[i] = true;
     // Rewritten after every branch: an interrupted sweep keeps the branches already finished.
-    if (!capfit::WriteSweepCsv(a.out + "/sweep.csv", rows, &error) ||
-        !capfit::WriteSweepHdf5(a.out + "/sweep.h5", rows, created_by, &error))
-      return Fail(error, kIoError);
-  }
+    write_outputs();
+  });
+  // A shard that owns no branch (more shards than branches) still writes its (empty) files.
+  if (!written && !Interrupted() && !io_failed) write_outputs();
+  if (io_failed) return kIoError;
+  std::size_t points = 0, done = 0;
   int steady = 0;
-  for (const capfit::CapsuleSolution& s : rows) steady += s.status == capfit::SolveStatus::kSteady;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    if (!finished[i]) continue;
+    ++done;
+    points += solved[i].size();
+    for (const capfit::CapsuleSolution& s : solved[i])
+      steady += s.status == capfit::SolveStatus::kSteady;
+  }
   if (Interrupted()) {
     std::fprintf(stderr, "%s: interrupted; %zu of %zu branches finished and written to %s\n",
-                 g_command.c_str(), rows.size() / epss.size(), grid.size(), a.out.c_str());
+                 g_command.c_str(), done, tasks.size(), out.c_str());
     return kInterrupted;
   }
   std::printf(
       "%d of %zu points steady (%d of %zu branches reused); wrote %s/sweep.csv and "
       "%s/sweep.h5\n",
-      steady, rows.size(), reused, grid.size(), a.out.c_str(), a.out.c_str());
+      steady, points, reused, tasks.size(), out.c_str(), out.c_str());
+  return kOk;
+}
+
+// capfit merge OUT [INPUT...]: a sharded sweep's files (each INPUT a shard's sweep.h5, or a folder
+// standing for its shard-K-of-N/sweep.h5; default OUT) checked and combined into OUT/sweep.h5 and
+// OUT/sweep.csv, equal to the files of the sweep run whole.
+int Merge(const std::string& out, std::vector<std::string> inputs) {
+  namespace fs = std::filesystem;
+  if (inputs.empty()) inputs.push_back(out);
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const std::string& input : inputs) {
+    if (!fs::is_directory(input, ec)) {
+      files.push_back(input);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const fs::directory_entry& e : fs::directory_iterator(input, ec)) {
+      const std::string name = e.path().filename().string();
+      if (e.is_directory() && name.rfind("shard-", 0) == 0 && name.find("-of-") != std::string::npos &&
+          fs::exists(e.path() / "sweep.h5"))
+        found.push_back((e.path() / "sweep.h5").string());
+    }
+    if (found.empty())
+      return Fail(input + ": no shard folder with a sweep.h5 (shard-K-of-N/sweep.h5) in it", kIoError);
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  std::vector<capfit::SweepTable> shards(files.size());
+  std::string error;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (!std::ifstream(files[i])) return Fail(files[i] + ": cannot open", kIoError);
+    if (!capfit::ReadSweepHdf5(files[i], &shards[i], &error)) return Fail(error, kInvalidData);
+  }
+  capfit::SweepTable merged;
+  if (!capfit::MergeSweepShards(shards, files, &merged, &error))
+    return Fail(error + "; nothing written", kInvalidData);
+  fs::create_directories(out, ec);
+  if (ec) return Fail(out + ": cannot create the output folder: " + ec.message(), kIoError);
+  capfit::RemoveStaleTemporaries(out);
+  if (!capfit::WriteSweepCsv(out + "/sweep.csv", merged, &error) ||
+      !capfit::WriteSweepHdf5(out + "/sweep.h5", merged, &error))
+    return Fail(error, kIoError);
+  std::printf("merged %zu shard%s: %d branches, %zu points; wrote %s/sweep.csv and %s/sweep.h5\n",
+              files.size(), files.size() == 1 ? "" : "s", merged.branches, merged.rows(),
+              out.c_str(), out.c_str());
   return kOk;
 }
 
@@ -497,7 +603,19 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--preset", sweep.base.preset, "Resolution preset: fast, standard, fine")
       ->check(CLI::IsMember(capfit::PresetNames()));
   sweep_cmd->add_option("--out", sweep.out, "Output folder")->required();
+  sweep_cmd->add_option("--jobs", sweep.jobs, "Branches solved in parallel (threads)")
+      ->check(CLI::Range(1, 64));
+  CLI::Option* shard_opt = AddShardOption(sweep_cmd, &sweep.shard, "branches");
   sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress lines");
+
+  std::string merge_out;
+  std::vector<std::string> merge_inputs;
+  CLI::App* merge_cmd = app.add_subcommand(
+      "merge", "Combine a sharded sweep's files (capfit sweep --shard) into OUT/sweep.h5 and sweep.csv");
+  merge_cmd->add_option("out", merge_out, "Output folder")->required();
+  merge_cmd->add_option("inputs", merge_inputs,
+                        "Shard files (a shard's sweep.h5), or folders standing for their "
+                        "shard-K-of-N/sweep.h5; default: OUT");
 
   std::string import_folder;
   CLI::App* import_cmd =
@@ -543,11 +661,13 @@ int main(int argc, char** argv) {
     return code == 0 ? kOk : kUsage;
   }
   for (CLI::App* sub : app.get_subcommands()) g_command = "capfit " + sub->get_name();
+  sweep.shard_given = shard_opt->count() > 0;
   if (fit_cmd->parsed() || sweep_cmd->parsed()) InstallInterruptHandlers();
   if (fit_cmd->parsed()) return RunFit(fit);
   if (cmd->parsed()) return solve.law == "rigid" ? SolveRigid(solve) : SolveCapsule(solve);
   if (crit->parsed()) return Critical(critical);
   if (sweep_cmd->parsed()) return Sweep(sweep);
+  if (merge_cmd->parsed()) return Merge(merge_out, merge_inputs);
   if (import_cmd->parsed()) return RunImport(import_folder);
   if (synth_cmd->parsed()) return RunSynth(synth);
   return kUsage;

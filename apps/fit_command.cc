@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,10 +11,10 @@
 #include <functional>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "apps/exit_codes.h"
 #include "apps/interrupt.h"
+#include "apps/parallel.h"
 #include "data/atomic_file.h"
 #include "data/fit_io.h"
 #include "data/fit_report.h"
@@ -239,53 +238,45 @@ int RunFit(const FitArgs& a) {
     }
   };
 
-  std::atomic<size_t> next{0};
-  const auto worker = [&]() {
-    // After an interrupt only the stored results are still collected (cheap, and finished).
-    for (size_t i = next++; i < folders.size(); i = next++) {
-      capfit::FittedCapsule c;
-      std::vector<capfit::ReadError> errors;
-      if (!capfit::LoadMeasuredCapsule(folders[i], &c.measured, &errors)) {
-        std::lock_guard<std::mutex> lock(mutex);
-        std::string why;
-        for (const capfit::ReadError& r : errors) why += "\n  " + r.ToString();
-        bad.push_back(folders[i] + ":" + why);
-        progress.Done(folders[i] + " skipped (invalid input)");
-        continue;
-      }
-      const std::string state = (fs::path(a.out) / "capsules" / (SafeName(c.measured.id) + ".json")).string();
-      const std::string fingerprint = Fingerprint(folders[i], a);
-      capfit::FittedCapsule stored;
-      std::string stored_fingerprint, e;
-      const bool resumed = capfit::ReadFitState(state, &stored, &stored_fingerprint, &e) &&
-                           stored_fingerprint == fingerprint;
-      if (resumed) {
-        c = std::move(stored);
-      } else {
-        if (Interrupted()) continue;
-        c.fit = capfit::FitCapsule(c.measured, options);
-        if (Interrupted()) continue;  // a fit cut short is neither kept nor written
-        if (!capfit::WriteFitState(state, c, fingerprint, &e)) {
-          std::lock_guard<std::mutex> lock(mutex);
-          std::fprintf(stderr, "capfit fit: %s\n", e.c_str());
-          io_failed = true;
-        }
-      }
+  // After an interrupt only the stored results are still collected (cheap, and finished).
+  ParallelFor(folders.size(), a.jobs, [&](size_t i) {
+    capfit::FittedCapsule c;
+    std::vector<capfit::ReadError> errors;
+    if (!capfit::LoadMeasuredCapsule(folders[i], &c.measured, &errors)) {
       std::lock_guard<std::mutex> lock(mutex);
-      results[i] = std::move(c);
-      finished[i] = true;
-      write_outputs();
-      const capfit::LawFit* best = capfit::BestLaw(results[i].fit);
-      progress.Done(results[i].fit.id + (resumed ? " (already done)" : "") + ": " +
-                    (best ? std::string("best ") + capfit::ToString(best->law)
-                          : std::string(capfit::ToString(results[i].fit.status))));
+      std::string why;
+      for (const capfit::ReadError& r : errors) why += "\n  " + r.ToString();
+      bad.push_back(folders[i] + ":" + why);
+      progress.Done(folders[i] + " skipped (invalid input)");
+      return;
     }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < std::min<int>(a.jobs, static_cast<int>(folders.size())); ++t)
-    threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
+    const std::string state = (fs::path(a.out) / "capsules" / (SafeName(c.measured.id) + ".json")).string();
+    const std::string fingerprint = Fingerprint(folders[i], a);
+    capfit::FittedCapsule stored;
+    std::string stored_fingerprint, e;
+    const bool resumed = capfit::ReadFitState(state, &stored, &stored_fingerprint, &e) &&
+                         stored_fingerprint == fingerprint;
+    if (resumed) {
+      c = std::move(stored);
+    } else {
+      if (Interrupted()) return;
+      c.fit = capfit::FitCapsule(c.measured, options);
+      if (Interrupted()) return;  // a fit cut short is neither kept nor written
+      if (!capfit::WriteFitState(state, c, fingerprint, &e)) {
+        std::lock_guard<std::mutex> lock(mutex);
+        std::fprintf(stderr, "capfit fit: %s\n", e.c_str());
+        io_failed = true;
+      }
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    results[i] = std::move(c);
+    finished[i] = true;
+    write_outputs();
+    const capfit::LawFit* best = capfit::BestLaw(results[i].fit);
+    progress.Done(results[i].fit.id + (resumed ? " (already done)" : "") + ": " +
+                  (best ? std::string("best ") + capfit::ToString(best->law)
+                        : std::string(capfit::ToString(results[i].fit.status))));
+  });
 
   std::vector<capfit::FittedCapsule> done;
   bool all_converged = true;

@@ -51,6 +51,13 @@ void StringDataset(H5::Group& g, const std::string& name, const std::vector<std:
   if (!v.empty()) d.write(ptrs.data(), t);
 }
 
+void IntDataset(H5::Group& g, const std::string& name, const std::vector<int>& v) {
+  const hsize_t dims[1] = {v.size()};
+  H5::DataSet d =
+      g.createDataSet(name, H5::PredType::NATIVE_INT, H5::DataSpace(1, dims), Untimed());
+  if (!v.empty()) d.write(v.data(), H5::PredType::NATIVE_INT);
+}
+
 H5::DataSet MatrixDataset(H5::Group& g, const std::string& name, const double* data,
                           const std::vector<hsize_t>& dims, const std::string& columns) {
   H5::DataSet d =

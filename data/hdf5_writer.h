@@ -1,8 +1,8 @@
 // Building blocks of capfit's HDF5 files (sweep_io, fit_io): UTF-8 variable-length strings (h5py
-// reads them as str), scalar attributes, row-major double datasets, and the atomic write (the file
-// is built under a temporary name in the destination's directory, flushed and renamed, so a
-// reader never sees a partial file). Internal to capfit_data: it exposes the HDF5 C++ API, whose
-// include path the library keeps private.
+// reads them as str), scalar attributes, int and row-major double datasets, and the atomic write
+// (the file is built under a temporary name in the destination's directory, flushed and renamed,
+// so a reader never sees a partial file). Internal to capfit_data: it exposes the HDF5 C++ API,
+// whose include path the library keeps private.
 #ifndef CAPFIT_DATA_HDF5_WRITER_H_
 #define CAPFIT_DATA_HDF5_WRITER_H_
 
@@ -20,6 +20,8 @@ void DoubleAttribute(H5::H5Object& obj, const std::string& name, double value);
 void IntAttribute(H5::H5Object& obj, const std::string& name, int value);
 // A 1-d dataset of UTF-8 strings.
 void StringDataset(H5::Group& g, const std::string& name, const std::vector<std::string>& v);
+// A 1-d dataset of ints.
+void IntDataset(H5::Group& g, const std::string& name, const std::vector<int>& v);
 // prod(dims) doubles in row-major order; `columns` (comma-separated), when not empty, becomes the
 // dataset's attribute of that name.
 H5::DataSet MatrixDataset(H5::Group& g, const std::string& name, const double* data,

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "data/atomic_file.h"
@@ -46,21 +47,40 @@ const std::vector<std::string>& DescriptorNames() {
   return names;
 }
 
-bool WriteSweepCsv(const std::string& path, const std::vector<CapsuleSolution>& rows,
-                   std::string* error) {
+SweepTable MakeSweepTable(const std::vector<CapsuleSolution>& rows, const std::vector<int>& branch) {
+  SweepTable t;
+  t.branch = branch;
+  for (const CapsuleSolution& s : rows) t.nodes = std::max<std::size_t>(t.nodes, s.nodes.cols());
+  for (const CapsuleSolution& s : rows) {
+    for (double v : Parameters(s.parameters)) t.parameters.push_back(v);
+    for (double v : Descriptors(s)) t.descriptors.push_back(v);
+    t.law.push_back(LawLabel(s.parameters.law));
+    t.status.push_back(ToString(s.status));
+    const bool steady =
+        s.status == SolveStatus::kSteady && s.nodes.cols() == static_cast<long>(t.nodes);
+    for (std::size_t j = 0; j < t.nodes; ++j)
+      for (int c = 0; c < 2; ++c)
+        t.profiles.push_back(steady ? s.nodes(c, j) : std::numeric_limits<double>::quiet_NaN());
+  }
+  return t;
+}
+
+bool WriteSweepCsv(const std::string& path, const SweepTable& t, std::string* error) {
   std::ostringstream out;
   out << "# capfit sweep: one steady solve per row (empty descriptors when not steady)\n"
       << "# units: " << kUnitsNote << "\n"
       << "law," << Join(kParameterNames) << ",status," << Join(DescriptorNames()) << "\n";
   char buf[64];
-  for (const CapsuleSolution& s : rows) {
-    out << LawLabel(s.parameters.law);
-    for (double v : Parameters(s.parameters)) {
-      std::snprintf(buf, sizeof buf, ",%.10g", v);
+  const std::size_t np = kParameterNames.size(), nd = DescriptorNames().size();
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    out << t.law[i];
+    for (std::size_t j = 0; j < np; ++j) {
+      std::snprintf(buf, sizeof buf, ",%.10g", t.parameters[i * np + j]);
       out << buf;
     }
-    out << "," << ToString(s.status);
-    for (double v : Descriptors(s)) {
+    out << "," << t.status[i];
+    for (std::size_t j = 0; j < nd; ++j) {
+      const double v = t.descriptors[i * nd + j];
       if (std::isnan(v)) {
         out << ",";
       } else {
@@ -73,34 +93,209 @@ bool WriteSweepCsv(const std::string& path, const std::vector<CapsuleSolution>& 
   return WriteFileAtomically(path, out.str(), error);
 }
 
-bool WriteSweepHdf5(const std::string& path, const std::vector<CapsuleSolution>& rows,
-                    const std::string& created_by, std::string* error) {
+bool WriteSweepHdf5(const std::string& path, const SweepTable& t, std::string* error) {
   return WriteHdf5Atomically(path, [&](H5::H5File& f) {
     StringAttribute(f, "units", kUnitsNote);
-    StringAttribute(f, "created_by", created_by);
-    const hsize_t n = rows.size();
-    std::vector<double> params, desc, profiles;
-    std::vector<std::string> laws, status;
-    hsize_t nodes = 0;
-    for (const CapsuleSolution& s : rows) nodes = std::max<hsize_t>(nodes, s.nodes.cols());
-    for (const CapsuleSolution& s : rows) {
-      for (double v : Parameters(s.parameters)) params.push_back(v);
-      for (double v : Descriptors(s)) desc.push_back(v);
-      laws.push_back(LawLabel(s.parameters.law));
-      status.push_back(ToString(s.status));
-      const bool steady = s.status == SolveStatus::kSteady && s.nodes.cols() == static_cast<long>(nodes);
-      for (hsize_t j = 0; j < nodes; ++j)
-        for (int c = 0; c < 2; ++c)
-          profiles.push_back(steady ? s.nodes(c, j) : std::numeric_limits<double>::quiet_NaN());
-    }
-    MatrixDataset(f, "parameters", params.data(), {n, kParameterNames.size()},
+    StringAttribute(f, "created_by", t.created_by);
+    StringAttribute(f, "fingerprint", t.fingerprint);
+    IntAttribute(f, "branches", t.branches);
+    IntAttribute(f, "shard_index", t.shard.index);
+    IntAttribute(f, "shard_count", t.shard.count);
+    const hsize_t n = t.rows();
+    MatrixDataset(f, "parameters", t.parameters.data(), {n, kParameterNames.size()},
                   Join(kParameterNames));
-    MatrixDataset(f, "descriptors", desc.data(), {n, DescriptorNames().size()},
+    MatrixDataset(f, "descriptors", t.descriptors.data(), {n, DescriptorNames().size()},
                   Join(DescriptorNames()));
-    MatrixDataset(f, "profiles", profiles.data(), {n, nodes, 2}, "x,r");
-    StringDataset(f, "law", laws);
-    StringDataset(f, "status", status);
+    MatrixDataset(f, "profiles", t.profiles.data(), {n, t.nodes, 2}, "x,r");
+    StringDataset(f, "law", t.law);
+    StringDataset(f, "status", t.status);
+    IntDataset(f, "branch", t.branch);
   }, error);
+}
+
+namespace {
+
+std::string ReadStringAttribute(const H5::H5File& f, const std::string& name) {
+  const H5::Attribute a = f.openAttribute(name);
+  std::string v;
+  a.read(a.getStrType(), v);
+  return v;
+}
+
+int ReadIntAttribute(const H5::H5File& f, const std::string& name) {
+  const H5::Attribute a = f.openAttribute(name);
+  int v = 0;
+  a.read(H5::PredType::NATIVE_INT, &v);
+  return v;
+}
+
+std::vector<hsize_t> Dims(const H5::DataSet& d) {
+  const H5::DataSpace space = d.getSpace();
+  std::vector<hsize_t> dims(space.getSimpleExtentNdims());
+  space.getSimpleExtentDims(dims.data());
+  return dims;
+}
+
+// A dataset of the expected shape (dims[0] rows; the other dimensions as given, 0: any), read
+// as `type` into *out; false with *why otherwise.
+template <typename T>
+bool ReadNumbers(const H5::H5File& f, const std::string& name, const H5::PredType& type,
+                 std::vector<hsize_t> expected, std::vector<T>* out, std::vector<hsize_t>* dims,
+                 std::string* why) {
+  const H5::DataSet d = f.openDataSet(name);
+  *dims = Dims(d);
+  bool ok = dims->size() == expected.size();
+  for (std::size_t i = 0; ok && i < expected.size(); ++i)
+    ok = expected[i] == 0 || (*dims)[i] == expected[i];
+  if (!ok) {
+    *why = "dataset '" + name + "' has an unexpected shape";
+    return false;
+  }
+  hsize_t size = 1;
+  for (hsize_t n : *dims) size *= n;
+  out->assign(size, T{});
+  if (size > 0) d.read(out->data(), type);
+  return true;
+}
+
+std::vector<std::string> ReadStrings(const H5::H5File& f, const std::string& name) {
+  const H5::DataSet d = f.openDataSet(name);
+  const std::vector<hsize_t> dims = Dims(d);
+  std::vector<std::string> v;
+  if (dims.size() != 1 || dims[0] == 0) return v;
+  std::vector<char*> raw(dims[0]);
+  const H5::StrType type = Utf8String();
+  d.read(raw.data(), type);
+  for (char* c : raw) v.emplace_back(c ? c : "");
+  H5::DataSet::vlenReclaim(raw.data(), type, d.getSpace());
+  return v;
+}
+
+}  // namespace
+
+bool ReadSweepHdf5(const std::string& path, SweepTable* table, std::string* error) {
+  SweepTable t;
+  std::string why;
+  try {
+    H5::Exception::dontPrint();
+    const H5::H5File f(path, H5F_ACC_RDONLY);
+    t.created_by = ReadStringAttribute(f, "created_by");
+    t.fingerprint = ReadStringAttribute(f, "fingerprint");
+    t.branches = ReadIntAttribute(f, "branches");
+    t.shard.index = ReadIntAttribute(f, "shard_index");
+    t.shard.count = ReadIntAttribute(f, "shard_count");
+    t.law = ReadStrings(f, "law");
+    t.status = ReadStrings(f, "status");
+    const hsize_t n = t.law.size();
+    std::vector<hsize_t> dims;
+    if (ReadNumbers(f, "branch", H5::PredType::NATIVE_INT, {n}, &t.branch, &dims, &why) &&
+        ReadNumbers(f, "parameters", H5::PredType::NATIVE_DOUBLE, {n, kParameterNames.size()},
+                    &t.parameters, &dims, &why) &&
+        ReadNumbers(f, "descriptors", H5::PredType::NATIVE_DOUBLE,
+                    {n, DescriptorNames().size()}, &t.descriptors, &dims, &why) &&
+        ReadNumbers(f, "profiles", H5::PredType::NATIVE_DOUBLE, {n, 0, 2}, &t.profiles, &dims,
+                    &why)) {
+      t.nodes = dims[1];
+      if (t.status.size() != n) why = "datasets 'law' and 'status' differ in length";
+    }
+  } catch (const H5::Exception& e) {
+    why = "not a sweep.h5 of capfit sweep, or one from a capfit before shards (HDF5: " +
+          e.getDetailMsg() + ")";
+  }
+  if (!why.empty()) {
+    if (error) *error = path + ": " + why;
+    return false;
+  }
+  *table = std::move(t);
+  return true;
+}
+
+bool MergeSweepShards(const std::vector<SweepTable>& shards, const std::vector<std::string>& names,
+                      SweepTable* merged, std::string* error) {
+  const auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  const auto of = [](const Shard& s) { return "shard " + std::to_string(s.index) + " of " +
+                                              std::to_string(s.count); };
+  if (shards.empty()) return fail("no shard file to merge");
+  const SweepTable& first = shards[0];
+  std::map<int, std::size_t> file_of_shard;
+  std::size_t per_branch = 0;  // rows per branch, the same in every file
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    const SweepTable& s = shards[i];
+    std::string why;
+    if (!s.shard.IsValid(&why)) return fail(names[i] + ": " + why);
+    if (s.branches < 0) return fail(names[i] + ": a negative branch count");
+    if (s.fingerprint != first.fingerprint || s.created_by != first.created_by ||
+        s.branches != first.branches)
+      return fail(names[i] + ": from another sweep than " + names[0] +
+                  " (its options or grid differ: attribute 'fingerprint')");
+    if (s.shard.count != first.shard.count)
+      return fail(names[i] + " is " + of(s.shard) + " but " + names[0] + " is " + of(first.shard) +
+                  ": the files must come from one --shard K/N split");
+    const auto [it, fresh] = file_of_shard.emplace(s.shard.index, i);
+    if (!fresh)
+      return fail(names[it->second] + " and " + names[i] + " are both " + of(s.shard) +
+                  " (a duplicated shard)");
+    // Its rows: each of its branches once, in order, with equally many rows.
+    const std::vector<std::size_t> mine = ShardTasks(s.shard, static_cast<std::size_t>(s.branches));
+    std::size_t row = 0;
+    for (std::size_t b : mine) {
+      std::size_t count = 0;
+      while (row + count < s.rows() && s.branch[row + count] == static_cast<int>(b)) ++count;
+      if (count == 0)
+        return fail(names[i] + ": " + of(s.shard) + " is incomplete: branch " +
+                    std::to_string(b) + " is missing (an interrupted run? rerun that shard)");
+      if (per_branch == 0) per_branch = count;
+      if (count != per_branch)
+        return fail(names[i] + ": branch " + std::to_string(b) + " has " + std::to_string(count) +
+                    " rows, the other branches " + std::to_string(per_branch));
+      row += count;
+    }
+    if (row != s.rows())
+      return fail(names[i] + ": row " + std::to_string(row) + " is of branch " +
+                  std::to_string(s.branch[row]) + ", not one of " + of(s.shard) +
+                  "'s in order");
+  }
+  if (file_of_shard.size() != static_cast<std::size_t>(first.shard.count)) {
+    std::string missing;
+    int listed = 0;
+    for (int k = 0; k < first.shard.count && listed < 5; ++k)
+      if (!file_of_shard.count(k)) missing += (listed++ ? ", " : "") + std::to_string(k);
+    return fail("shard " + missing + (listed == 5 ? ", ..." : "") + " of " +
+                std::to_string(first.shard.count) + " missing: " +
+                std::to_string(file_of_shard.size()) + " of the " +
+                std::to_string(first.shard.count) + " shards given");
+  }
+  SweepTable t;
+  t.created_by = first.created_by;
+  t.fingerprint = first.fingerprint;
+  t.branches = first.branches;
+  for (const SweepTable& s : shards) t.nodes = std::max(t.nodes, s.nodes);
+  const std::size_t np = kParameterNames.size(), nd = DescriptorNames().size();
+  const std::size_t n_shards = static_cast<std::size_t>(first.shard.count);
+  for (std::size_t b = 0; b < static_cast<std::size_t>(first.branches); ++b) {
+    const SweepTable& s = shards[file_of_shard.at(static_cast<int>(b % n_shards))];
+    const std::size_t start = b / n_shards * per_branch;  // its branches are K, K + N, ...
+    for (std::size_t r = start; r < start + per_branch; ++r) {
+      t.branch.push_back(s.branch[r]);
+      t.law.push_back(s.law[r]);
+      t.status.push_back(s.status[r]);
+      t.parameters.insert(t.parameters.end(), s.parameters.begin() + r * np,
+                          s.parameters.begin() + (r + 1) * np);
+      t.descriptors.insert(t.descriptors.end(), s.descriptors.begin() + r * nd,
+                           s.descriptors.begin() + (r + 1) * nd);
+      // A whole run keeps a profile only with the most nodes of all rows (MakeSweepTable).
+      if (s.nodes == t.nodes)
+        t.profiles.insert(t.profiles.end(), s.profiles.begin() + r * 2 * s.nodes,
+                          s.profiles.begin() + (r + 1) * 2 * s.nodes);
+      else
+        t.profiles.insert(t.profiles.end(), 2 * t.nodes, std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  *merged = std::move(t);
+  return true;
 }
 
 bool WriteSweepBranch(const std::string& path, const std::vector<CapsuleSolution>& rows,

@@ -1,17 +1,25 @@
 // Output of parameter sweeps (capfit sweep): one row per solved point with its parameters,
-// status and descriptors, as CSV and as HDF5 (with the steady profiles), written atomically.
+// status and descriptors, as CSV and as HDF5 (with the steady profiles), written atomically;
+// and the merge of a sharded sweep's files (capfit merge, data/shard.h).
 //
 // HDF5 layout (readable with h5py): root attributes `units` and `created_by` (UTF-8
-// variable-length strings); datasets `parameters` (rows x [Ks_over_Gs, alpha, size, eps, bending],
-// attribute `columns`), `law` (UTF-8 strings), `status` (UTF-8 strings), `descriptors`
-// (rows x [Lx, Ly, Lfr, Lm, Cf, Cr, T1f, T1r, T1max, lambda1_max, dp, U, volume_error], NaN
-// when not steady, attribute `columns`), `profiles` (rows x nodes x 2 (x, r), NaN when not steady).
+// variable-length strings), `fingerprint` (the sweep's options and grid, as the resume key of
+// capfit sweep), `branches` (the whole sweep's branch count), `shard_index` and `shard_count`
+// (ints: the file holds shard K of N, 0 of 1 for a whole sweep); datasets `branch` (rows, int:
+// each row's branch, the task index of data/shard.h), `parameters` (rows x [Ks_over_Gs, alpha,
+// size, eps, bending], attribute `columns`), `law` (UTF-8 strings), `status` (UTF-8 strings),
+// `descriptors` (rows x [Lx, Ly, Lfr, Lm, Cf, Cr, T1f, T1r, T1max, lambda1_max, dp, U,
+// volume_error], NaN when not steady, attribute `columns`), `profiles` (rows x nodes x 2 (x, r),
+// nodes the most any row has, NaN when not steady or with fewer nodes). The CSV holds `law`,
+// `parameters`, `status` and `descriptors` (empty when NaN); no branch column, as before shards.
 #ifndef CAPFIT_DATA_SWEEP_IO_H_
 #define CAPFIT_DATA_SWEEP_IO_H_
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
+#include "data/shard.h"
 #include "forward/capsule.h"
 
 namespace capfit {
@@ -19,10 +27,37 @@ namespace capfit {
 // Descriptor names in the order of the CSV columns and of the HDF5 `descriptors` dataset.
 const std::vector<std::string>& DescriptorNames();
 
-bool WriteSweepCsv(const std::string& path, const std::vector<CapsuleSolution>& rows,
-                   std::string* error);
-bool WriteSweepHdf5(const std::string& path, const std::vector<CapsuleSolution>& rows,
-                    const std::string& created_by, std::string* error);
+// A sweep file's content, as its datasets hold it (row-major), so that a file read back and
+// written again gives the same bytes.
+struct SweepTable {
+  std::string created_by;
+  std::string fingerprint;
+  int branches = 0;  // of the whole sweep
+  Shard shard;       // the branches this table is for
+  std::vector<int> branch;
+  std::vector<std::string> law, status;
+  std::vector<double> parameters, descriptors;  // rows x 5, rows x DescriptorNames().size()
+  std::size_t nodes = 0;
+  std::vector<double> profiles;  // rows x nodes x 2
+
+  std::size_t rows() const { return law.size(); }
+};
+
+// The table of solved rows, branch[i] the branch of rows[i]; the caller sets the header fields.
+SweepTable MakeSweepTable(const std::vector<CapsuleSolution>& rows, const std::vector<int>& branch);
+
+bool WriteSweepCsv(const std::string& path, const SweepTable& table, std::string* error);
+bool WriteSweepHdf5(const std::string& path, const SweepTable& table, std::string* error);
+// Reads a file WriteSweepHdf5 wrote; false with *error naming the path when it is not one.
+bool ReadSweepHdf5(const std::string& path, SweepTable* table, std::string* error);
+
+// The whole sweep from its shards' tables (names[i] is shards[i]'s file, for the messages): the
+// rows in branch order, shard 0 of 1, equal to the table of the same sweep run whole. False, with
+// *error saying which file and why, unless the shards are of one sweep (same fingerprint,
+// created_by, branch count and N), each of 0..N-1 exactly once, each with every branch it owns
+// and the same number of rows per branch.
+bool MergeSweepShards(const std::vector<SweepTable>& shards, const std::vector<std::string>& names,
+                      SweepTable* merged, std::string* error);
 
 // One finished branch of a sweep (its rows, every eps), kept so that an interrupted sweep resumes
 // without solving it again: a JSON document with a format version, the caller's fingerprint (the

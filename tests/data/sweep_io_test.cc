@@ -38,12 +38,45 @@ std::string TempDir() {
   return mkdtemp(dir);
 }
 
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A sweep of `branches` branches with two eps each, as its shard K of N would write it: the rows
+// of the branches it owns, in order. Branch b's profiles have 3 nodes, 4 for branch 2 (so a
+// shard without branch 2 has narrower profiles than the whole sweep).
+SweepTable ShardOf(int branches, Shard shard) {
+  std::vector<CapsuleSolution> rows;
+  std::vector<int> branch;
+  for (std::size_t b : ShardTasks(shard, branches))
+    for (double eps : {0.01, 0.02}) {
+      CapsuleSolution s = Rows()[0];
+      s.parameters.alpha = 0.01 * b;
+      s.parameters.eps = eps;
+      s.Lx = 1.0 + b + eps;
+      if (b == 2) s.nodes = Eigen::Matrix2Xd::Constant(2, 4, 0.5);
+      rows.push_back(s);
+      branch.push_back(static_cast<int>(b));
+    }
+  SweepTable t = MakeSweepTable(rows, branch);
+  t.created_by = "test";
+  t.fingerprint = "key";
+  t.branches = branches;
+  t.shard = shard;
+  return t;
+}
+
 // The HDF5 file reads back with the documented layout: units attribute, parameter and descriptor
 // tables, UTF-8 law and status strings, profiles with NaN where not steady.
 TEST(SweepIo, Hdf5RoundTrip) {
   const std::string path = TempDir() + "/sweep.h5";
   std::string error;
-  ASSERT_TRUE(WriteSweepHdf5(path, Rows(), "test", &error)) << error;
+  SweepTable table = MakeSweepTable(Rows(), {0, 0});
+  table.created_by = "test";
+  ASSERT_TRUE(WriteSweepHdf5(path, table, &error)) << error;
   H5::H5File f(path, H5F_ACC_RDONLY);
   std::string units;
   H5::Attribute ua = f.openAttribute("units");
@@ -77,7 +110,7 @@ TEST(SweepIo, Hdf5RoundTrip) {
 TEST(SweepIo, CsvHasUnitsAndEmptyDescriptorsWhenNotSteady) {
   const std::string path = TempDir() + "/sweep.csv";
   std::string error;
-  ASSERT_TRUE(WriteSweepCsv(path, Rows(), &error)) << error;
+  ASSERT_TRUE(WriteSweepCsv(path, MakeSweepTable(Rows(), {0, 0}), &error)) << error;
   std::ifstream in(path);
   std::string line, all;
   std::vector<std::string> lines;
@@ -104,8 +137,8 @@ TEST(SweepIo, BranchStateRoundTripsAndRejectsTruncation) {
   EXPECT_EQ(fingerprint, "key 1");
   ASSERT_EQ(back.size(), rows.size());
   std::string csv_a, csv_b;
-  ASSERT_TRUE(WriteSweepCsv(dir + "/a.csv", rows, &error) &&
-              WriteSweepCsv(dir + "/b.csv", back, &error))
+  ASSERT_TRUE(WriteSweepCsv(dir + "/a.csv", MakeSweepTable(rows, {0, 0}), &error) &&
+              WriteSweepCsv(dir + "/b.csv", MakeSweepTable(back, {0, 0}), &error))
       << error;
   for (auto [name, text] : {std::pair{"/a.csv", &csv_a}, std::pair{"/b.csv", &csv_b}}) {
     std::ifstream in(dir + name);
@@ -132,6 +165,75 @@ TEST(SweepIo, BranchStateRoundTripsAndRejectsTruncation) {
   EXPECT_NE(error.find(path), std::string::npos) << error;
   std::ofstream(path, std::ios::trunc) << "{\"format\": \"capfit fit state\"}";
   EXPECT_FALSE(ReadSweepBranch(path, &back, &fingerprint, &error));
+}
+
+// A file read back and written again has the same bytes (what capfit merge relies on), with its
+// shard metadata.
+TEST(SweepIo, Hdf5ReadsBackToTheSameBytes) {
+  const std::string dir = TempDir();
+  const SweepTable t = ShardOf(5, {1, 2});
+  std::string error;
+  ASSERT_TRUE(WriteSweepHdf5(dir + "/a.h5", t, &error)) << error;
+  SweepTable back;
+  ASSERT_TRUE(ReadSweepHdf5(dir + "/a.h5", &back, &error)) << error;
+  EXPECT_EQ(back.fingerprint, "key");
+  EXPECT_EQ(back.branches, 5);
+  EXPECT_EQ(back.shard.index, 1);
+  EXPECT_EQ(back.shard.count, 2);
+  EXPECT_EQ(back.branch, (std::vector<int>{1, 1, 3, 3}));
+  ASSERT_TRUE(WriteSweepHdf5(dir + "/b.h5", back, &error)) << error;
+  EXPECT_EQ(Slurp(dir + "/a.h5"), Slurp(dir + "/b.h5"));
+  std::ofstream(dir + "/c.h5") << "not hdf5";
+  EXPECT_FALSE(ReadSweepHdf5(dir + "/c.h5", &back, &error));
+  EXPECT_NE(error.find(dir + "/c.h5"), std::string::npos) << error;
+}
+
+// Shards 0..2 of 3 merge into exactly the whole sweep's table (compared through the CSV and HDF5
+// bytes, which hold every field), including the profiles of shards narrower than the whole: a
+// whole run keeps only the profiles with the most nodes of any row.
+TEST(SweepIo, MergedShardsEqualTheWholeSweep) {
+  const std::string dir = TempDir();
+  SweepTable whole = ShardOf(5, {0, 1}), merged;
+  std::vector<SweepTable> shards{ShardOf(5, {2, 3}), ShardOf(5, {0, 3}), ShardOf(5, {1, 3})};
+  std::string error;
+  ASSERT_TRUE(MergeSweepShards(shards, {"s2", "s0", "s1"}, &merged, &error)) << error;
+  ASSERT_EQ(whole.nodes, 4u);
+  ASSERT_EQ(shards[0].nodes, 4u);  // shard 2 holds branch 2
+  ASSERT_EQ(shards[1].nodes, 3u);
+  for (const auto& [name, t] : {std::pair{"whole", &whole}, std::pair{"merged", &merged}})
+    ASSERT_TRUE(WriteSweepHdf5(dir + "/" + name + ".h5", *t, &error) &&
+                WriteSweepCsv(dir + "/" + name + ".csv", *t, &error))
+        << error;
+  EXPECT_EQ(Slurp(dir + "/whole.h5"), Slurp(dir + "/merged.h5"));
+  EXPECT_EQ(Slurp(dir + "/whole.csv"), Slurp(dir + "/merged.csv"));
+}
+
+// Every way a set of shard files can fail to be one whole sweep is refused, naming the file.
+TEST(SweepIo, MergeRefusesMissingDuplicatedForeignAndIncompleteShards) {
+  const std::vector<SweepTable> good{ShardOf(5, {0, 2}), ShardOf(5, {1, 2})};
+  SweepTable merged;
+  std::string error;
+  ASSERT_TRUE(MergeSweepShards(good, {"a", "b"}, &merged, &error)) << error;
+  EXPECT_FALSE(MergeSweepShards({good[0]}, {"a"}, &merged, &error));
+  EXPECT_NE(error.find("shard 1 of 2 missing"), std::string::npos) << error;
+  EXPECT_FALSE(MergeSweepShards({good[0], good[1], good[0]}, {"a", "b", "c"}, &merged, &error));
+  EXPECT_NE(error.find("a and c are both shard 0 of 2"), std::string::npos) << error;
+  SweepTable foreign = good[1];
+  foreign.fingerprint = "other key";
+  EXPECT_FALSE(MergeSweepShards({good[0], foreign}, {"a", "b"}, &merged, &error));
+  EXPECT_NE(error.find("b: from another sweep"), std::string::npos) << error;
+  EXPECT_FALSE(MergeSweepShards({good[0], good[1], ShardOf(5, {2, 3})}, {"a", "b", "c"}, &merged,
+                                &error));
+  EXPECT_NE(error.find("c is shard 2 of 3 but a is shard 0 of 2"), std::string::npos) << error;
+  // An interrupted shard: its last branch (3) missing.
+  SweepTable cut = MakeSweepTable({Rows()[0], Rows()[0]}, {1, 1});
+  cut.created_by = "test";
+  cut.fingerprint = "key";
+  cut.branches = 5;
+  cut.shard = {1, 2};
+  EXPECT_FALSE(MergeSweepShards({good[0], cut}, {"a", "b"}, &merged, &error));
+  EXPECT_NE(error.find("b: shard 1 of 2 is incomplete: branch 3 is missing"), std::string::npos)
+      << error;
 }
 
 }  // namespace
