@@ -6,6 +6,8 @@
 //   capfit solve --law rigid --size 0.8 --json
 //   capfit critical --law sk --C 1 --alpha 0.025 --size 0.8 --json
 //   capfit sweep --law sk --alpha 0,0.025 --size 0.8 --eps 0.01:0.05:0.01 --out sweep1
+//   capfit sweep --law sk --alpha 0,0.025 --size 0.8 --eps 0.01:0.05:0.01 --shard 0/2 --out s2
+//   capfit merge s2
 //   capfit fit data/examples --jobs 2 --out fit1
 //   capfit import tests/data/capsules/good
 //   capfit synth --law sk --alpha 0.03 --size 0.83 --eps 0.06,0.24 --sigma 0.005 --out caps1
@@ -17,6 +19,10 @@
 //   critical  the critical capillary number eps_c where the rear curvature changes sign.
 //   sweep     a grid over law parameter, alpha, a/R and eps, solved with continuation in eps;
 //             writes sweep.csv and sweep.h5 (descriptors, status, profiles, units) into --out.
+//             --jobs N: branches on N threads; --shard K/N (default from a Slurm job array):
+//             only shard K's branches, into OUT/shard-K-of-N/ (docs/scaling.md).
+//   merge     combines the shards' sweep.h5 files into OUT/sweep.h5 and OUT/sweep.csv, equal to
+//             the sweep run whole; refuses (exit 6) a missing, duplicated or foreign shard.
 //   import    checks a capsule folder (capsule.toml and its profiles, docs/formats.md) and prints
 //             what it understood, in file units, and the capsule's a/R from its profiles.
 //   synth     solves a capsule at several eps and writes its profiles as a digitised capsule
@@ -24,8 +30,9 @@
 //
 // Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
 // converge, 4 an output file could not be written (or an input file read), 5 no steady state
-// exists (the capsule keeps elongating), 6 invalid input data (a manifest or profile file),
-// 130 fit or sweep stopped by SIGINT or SIGTERM (what was finished is written; apps/interrupt.h).
+// exists (the capsule keeps elongating), 6 invalid input data (a manifest or profile file, or
+// shard files that do not make one whole sweep), 130 fit or sweep stopped by SIGINT or SIGTERM
+// (what was finished is written; apps/interrupt.h).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -404,12 +411,13 @@ int Merge(const std::string& out, std::vector<std::string> inputs) {
     std::vector<std::string> found;
     for (const fs::directory_entry& e : fs::directory_iterator(input, ec)) {
       const std::string name = e.path().filename().string();
-      if (e.is_directory() && name.rfind("shard-", 0) == 0 && name.find("-of-") != std::string::npos &&
-          fs::exists(e.path() / "sweep.h5"))
+      if (e.is_directory() && name.rfind("shard-", 0) == 0 &&
+          name.find("-of-") != std::string::npos && fs::exists(e.path() / "sweep.h5"))
         found.push_back((e.path() / "sweep.h5").string());
     }
     if (found.empty())
-      return Fail(input + ": no shard folder with a sweep.h5 (shard-K-of-N/sweep.h5) in it", kIoError);
+      return Fail(input + ": no shard folder with a sweep.h5 (shard-K-of-N/sweep.h5) in it",
+                  kIoError);
     std::sort(found.begin(), found.end());
     files.insert(files.end(), found.begin(), found.end());
   }

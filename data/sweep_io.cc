@@ -47,7 +47,8 @@ const std::vector<std::string>& DescriptorNames() {
   return names;
 }
 
-SweepTable MakeSweepTable(const std::vector<CapsuleSolution>& rows, const std::vector<int>& branch) {
+SweepTable MakeSweepTable(const std::vector<CapsuleSolution>& rows,
+                          const std::vector<int>& branch) {
   SweepTable t;
   t.branch = branch;
   for (const CapsuleSolution& s : rows) t.nodes = std::max<std::size_t>(t.nodes, s.nodes.cols());

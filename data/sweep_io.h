@@ -44,7 +44,8 @@ struct SweepTable {
 };
 
 // The table of solved rows, branch[i] the branch of rows[i]; the caller sets the header fields.
-SweepTable MakeSweepTable(const std::vector<CapsuleSolution>& rows, const std::vector<int>& branch);
+SweepTable MakeSweepTable(const std::vector<CapsuleSolution>& rows,
+                          const std::vector<int>& branch);
 
 bool WriteSweepCsv(const std::string& path, const SweepTable& table, std::string* error);
 bool WriteSweepHdf5(const std::string& path, const SweepTable& table, std::string* error);

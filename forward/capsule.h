@@ -46,8 +46,12 @@
 // or descriptor that is not finite is kNotConverged with the reason, never a steady result.
 //
 // Thread safety: a CapsuleSolver caches its tube factorisation and is not safe to share between
-// threads; use one solver per thread. Distinct solvers are independent (GSL's error handler is
-// switched off once, process-wide, on first use).
+// threads; use one solver per thread. Distinct solvers are independent and may run in parallel
+// (capfit fit --jobs and capfit sweep --jobs do): they share only constant tables built once on
+// first use (thread-safe static initialisation), GSL's error handler is switched off once,
+// process-wide, the same way (gsl_errors.h), and the GSL solvers they use are allocated per call.
+// Results do not depend on what other solvers run meanwhile, unless a solve reaches
+// max_wall_seconds (a loaded machine reaches it sooner).
 #ifndef CAPFIT_FORWARD_CAPSULE_H_
 #define CAPFIT_FORWARD_CAPSULE_H_
 

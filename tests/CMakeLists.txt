@@ -135,4 +135,9 @@ if(Python3_Interpreter_FOUND)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_test.py
                      $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_${mode} ${mode})
   endforeach()
+  # Sharded sweeps (docs/scaling.md): 4 shards merged, and --jobs 2, equal the whole sweep; bad
+  # shard sets are refused.
+  add_test(NAME capfit_sweep_shards
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_test.py
+                   $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/sweep_shards)
 endif()
