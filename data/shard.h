@@ -1,10 +1,10 @@
 // Sharding a batch over independent processes (a Slurm job array, or any N runs): the batch is a
 // deterministic task list 0..T-1, and shard K of N (K 0-based, 0 <= K < N) owns the tasks k with
-// k mod N = K. Round robin rather than blocks, because neighbouring tasks of a grid tend to cost
-// alike (a sweep's branches at the largest a/R are the slowest), so every shard gets its share of
-// the expensive ones. Each shard writes its own files (under ShardName()); a merge checks that
-// the shards found are exactly 0..N-1 of one batch, each complete. Used by capfit sweep and
-// capfit merge; the command-line side (--shard, the SLURM variables) is apps/shard_option.h.
+// k mod N = K. Round robin rather than blocks: neighbouring tasks of a grid tend to cost alike,
+// and round robin gives every shard its share of a costly region. Each shard writes its own
+// files (under ShardName()); a merge checks that the shards found are exactly 0..N-1 of one
+// batch, each complete. Used by capfit sweep and capfit merge; the command-line side (--shard,
+// the SLURM variables) is apps/shard_option.h.
 #ifndef CAPFIT_DATA_SHARD_H_
 #define CAPFIT_DATA_SHARD_H_
 
