@@ -130,7 +130,8 @@ set_tests_properties(capfit_fit_no_capsule PROPERTIES WILL_FAIL TRUE)
 # fast preset.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
-  foreach(mode fit-kill sweep-kill fit-sigint sweep-sigint sweep-sigterm)
+  foreach(mode fit-kill sweep-kill fit-sigint sweep-sigint sweep-sigterm sweep-kill-jobs2
+               sweep-sigint-jobs2)
     add_test(NAME capfit_interrupt_${mode}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_test.py
                      $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_${mode} ${mode})

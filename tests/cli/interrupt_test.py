@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Interrupted work (docs/reliability.md): capfit fit and capfit sweep killed part-way, then rerun.
 
-  interrupt_test.py CAPFIT WORKDIR fit-kill|sweep-kill|fit-sigint|sweep-sigint|sweep-sigterm
+  interrupt_test.py CAPFIT WORKDIR fit-kill|sweep-kill|fit-sigint|sweep-sigint|sweep-sigterm[-jobs2]
 
 *-kill: an uninterrupted reference run, then a run killed with SIGKILL as soon as its first
 finished item (OUT/capsules/<id>.json, OUT/branches/<k>.json) exists, then a rerun. The items
@@ -12,6 +12,7 @@ files after removing the `wall_seconds` fields (durations, which differ from run
 are also why results.h5 is not compared).
 *-sigint, *-sigterm: SIGINT (SIGTERM) once the first item exists: exit code 130, and what was
 finished is written and valid (the output lists exactly the items whose state files exist).
+*-jobs2: the same with --jobs 2 (two items in progress at once, which may finish out of order).
 Standard library only.
 """
 import json
@@ -52,8 +53,8 @@ def capsules():
 
 def command(kind, out):
     if kind == "fit":
-        return ["fit", capsules_root] + FIT_ARGS + ["--out", out]
-    return SWEEP_ARGS + ["--out", out]
+        return ["fit", capsules_root] + FIT_ARGS + JOBS + ["--out", out]
+    return SWEEP_ARGS + JOBS + ["--out", out]
 
 
 def state_dir(kind, out):
@@ -138,9 +139,11 @@ def kill_test(kind):
     ref, out = os.path.join(WORK, "reference"), os.path.join(WORK, "killed")
     run(command(kind, ref))
     total = len(states(kind, ref))
-    p, before = start_and_signal(kind, out, signal.SIGKILL)
+    p, _ = start_and_signal(kind, out, signal.SIGKILL)
     if p.returncode != -signal.SIGKILL:
         fail("the run was not killed part-way (exit %d)" % p.returncode)
+    # What was finished when it died (another item may have finished while the signal was sent).
+    before = states(kind, out)
     if len(before) >= total:
         fail("every item was finished before the kill; nothing to resume")
     rerun = run(command(kind, out))
@@ -189,7 +192,8 @@ def signal_test(kind, sig):
 
 shutil.rmtree(WORK, ignore_errors=True)
 os.makedirs(WORK)
-kind, what = MODE.split("-", 1)
+kind, what, *jobs = MODE.split("-")
+JOBS = ["--jobs", jobs[0][len("jobs"):]] if jobs else []
 capsules_root = capsules() if kind == "fit" else None
 tests = {"kill": kill_test, "sigint": lambda k: signal_test(k, signal.SIGINT),
          "sigterm": lambda k: signal_test(k, signal.SIGTERM)}
