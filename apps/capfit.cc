@@ -619,7 +619,9 @@ int main(int argc, char** argv) {
   std::string merge_out;
   std::vector<std::string> merge_inputs;
   CLI::App* merge_cmd = app.add_subcommand(
-      "merge", "Combine a sharded sweep's files (capfit sweep --shard) into OUT/sweep.h5 and sweep.csv");
+      "merge",
+      "Combine a sharded sweep's files (capfit sweep --shard) into OUT/sweep.h5 and sweep.csv; "
+      "exit 6 (nothing written) if a shard is missing, duplicated, incomplete or of another sweep");
   merge_cmd->add_option("out", merge_out, "Output folder")->required();
   merge_cmd->add_option("inputs", merge_inputs,
                         "Shard files (a shard's sweep.h5), or folders standing for their "
