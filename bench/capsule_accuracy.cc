@@ -3,9 +3,14 @@
 // solve from the inflated sphere and from a neighbouring eps (eps - 0.005), and whether the
 // preset resolves the shape at all.
 //
+// With --methods, instead: the cost of Newton against the explicit reference (the paper's time
+// integration to its steady criteria) on the same case, Newton converged both to the velocity
+// residual the explicit run ends with (the same steady tolerance) and to its own default.
+//
 // Sample runs:
 //   build/bench/capsule_accuracy            # full table (several minutes)
 //   build/bench/capsule_accuracy --quick    # one case, fast preset: the CTest smoke run
+//   build/bench/capsule_accuracy --methods  # Newton against explicit (a few minutes)
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -36,9 +41,44 @@ CapsuleParameters Make(capfit::MembraneLaw law, double alpha, double size, doubl
   return p;
 }
 
+void PrintRow(const char* preset, const char* method, double tolerance, const CapsuleSolution& s,
+              const CapsuleSolution& explicit_run) {
+  std::printf("| %s | %s | %.1e | %s | %.1e | %d | %d | %.2f | %.6f | %.1e | %.0f |\n", preset,
+              method, tolerance, capfit::ToString(s.status), s.residual, s.iterations,
+              s.operator_evaluations, s.wall_seconds, s.Lx, std::abs(s.dp / explicit_run.dp - 1.0),
+              static_cast<double>(explicit_run.operator_evaluations) / s.operator_evaluations);
+}
+
+int NewtonAgainstExplicit() {
+  const CapsuleParameters p = Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.03);
+  std::printf("Sk C=1, alpha 2.5%%, a/R 0.8, eps 0.03, from the inflated sphere\n\n"
+              "| preset | method | velocity tolerance | status | final residual | iterations | "
+              "operator evaluations | s | Lx | dp vs explicit | explicit/newton evaluations |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const char* preset : {"fast", "standard"}) {
+    CapsuleSolverOptions o;
+    capfit::ApplyPreset(preset, &o, nullptr);
+    o.method = capfit::SteadyMethod::kExplicit;
+    const CapsuleSolution e = CapsuleSolver(o).Solve(p);
+    if (e.status != capfit::SolveStatus::kSteady) {
+      std::printf("| %s | explicit | | %s | | | | | | | |\n", preset, e.message.c_str());
+      continue;
+    }
+    PrintRow(preset, "explicit", e.residual, e, e);
+    o.method = capfit::SteadyMethod::kNewton;
+    for (double tolerance : {e.residual, o.velocity_tolerance}) {
+      CapsuleSolverOptions on = o;
+      on.velocity_tolerance = tolerance;
+      PrintRow(preset, "newton", tolerance, CapsuleSolver(on).Solve(p), e);
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "--methods") == 0) return NewtonAgainstExplicit();
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   std::vector<Case> cases = {
       {"Sk C=1, alpha 2.5%, a/R 0.8, eps 0.03 (slug)", Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.03)},
