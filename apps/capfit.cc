@@ -175,8 +175,7 @@ int Critical(const SolveArgs& args) {
   std::string error;
   if (!CapsuleSetup(args, capfit::CriticalOptions{}.eps_start, &options, &p, &error))
     return Fail(error, kUsage);
-  capfit::CapsuleSolver solver(options);
-  const capfit::CriticalResult r = capfit::FindCriticalCapillary(solver, p);
+  const capfit::CriticalResult r = capfit::FindCriticalCapillary(options, p);
   const bool found = r.status == capfit::SolveStatus::kSteady;
   if (args.json) {
     nlohmann::json j;

@@ -15,12 +15,11 @@ int main() {
     for (double alpha : {0.0, 0.025, 0.05, 0.10}) {
       capfit::CapsuleSolverOptions o;
       capfit::ApplyPreset("standard", &o, nullptr);
-      capfit::CapsuleSolver solver(o);
       capfit::CapsuleParameters p;
       p.law = capfit::SkalakLaw{1.0};
       p.alpha = alpha;
       p.size = size;
-      const capfit::CriticalResult r = capfit::FindCriticalCapillary(solver, p);
+      const capfit::CriticalResult r = capfit::FindCriticalCapillary(o, p);
       if (r.status == capfit::SolveStatus::kSteady) {
         std::printf("| %.1f | %.1f%% | %.4f | [%.5f, %.5f] | %d | %.1f | |\n", size, 100 * alpha,
                     r.eps_c, r.eps_lo, r.eps_hi, r.solves, r.wall_seconds);

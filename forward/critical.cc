@@ -73,13 +73,13 @@ struct SlugBranch {
 
 }  // namespace
 
-CriticalResult FindCriticalCapillary(CapsuleSolver& solver, CapsuleParameters p,
-                                     const CriticalOptions& o) {
+CriticalResult FindCriticalCapillary(const CapsuleSolverOptions& solver_options,
+                                     CapsuleParameters p, const CriticalOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   CriticalResult r;
   p.eps = o.eps_start;
   if (!o.IsValid(&r.message) || !p.IsValid(&r.message)) return r;
-  CapsuleSolverOptions branch_options = solver.options();
+  CapsuleSolverOptions branch_options = solver_options;
   branch_options.parachute_route = false;
   CapsuleSolver branch(branch_options);
   SlugBranch f;

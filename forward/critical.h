@@ -51,10 +51,10 @@ struct CriticalResult {
   double wall_seconds = 0.0;
 };
 
-// p.eps is ignored. The solver's options (resolution) apply to every solve, except that the
-// search stays on the branch from the sphere (no parachute route).
-CriticalResult FindCriticalCapillary(CapsuleSolver& solver, CapsuleParameters p,
-                                     const CriticalOptions& options = {});
+// p.eps is ignored. solver_options (resolution, limits, stop) apply to every solve, except that
+// the search stays on the branch from the sphere (no parachute route). Its solvers are its own.
+CriticalResult FindCriticalCapillary(const CapsuleSolverOptions& solver_options,
+                                     CapsuleParameters p, const CriticalOptions& options = {});
 
 }  // namespace capfit
 

@@ -91,14 +91,13 @@ CriticalRouteResult EstimateAlphaFromTransition(const MeasuredCapsule& capsule,
   CapsuleSolverOptions so;
   ApplyPreset(options.preset, &so, nullptr);
   so.stop = options.stop;
-  CapsuleSolver solver(so);
   std::vector<double> alphas, eps_c;
   for (double alpha : options.alphas) {
     CapsuleParameters p;
     p.law = law;
     p.alpha = alpha;
     p.size = capsule.size;
-    const CriticalResult c = FindCriticalCapillary(solver, p);
+    const CriticalResult c = FindCriticalCapillary(so, p);
     if (c.status != SolveStatus::kSteady) continue;  // e.g. no sign change below eps_max
     if (!eps_c.empty() && c.eps_c <= eps_c.back()) continue;  // keep the table monotone
     alphas.push_back(alpha);

@@ -11,12 +11,11 @@ namespace {
 CriticalResult Find(double alpha, double size, int n) {
   CapsuleSolverOptions o;
   o.membrane_intervals = n;
-  CapsuleSolver solver(o);
   CapsuleParameters p;
   p.law = SkalakLaw{1.0};
   p.alpha = alpha;
   p.size = size;
-  CriticalResult r = FindCriticalCapillary(solver, p);
+  CriticalResult r = FindCriticalCapillary(o, p);
   EXPECT_EQ(r.status, SolveStatus::kSteady) << r.message;
   return r;
 }
