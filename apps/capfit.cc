@@ -60,6 +60,7 @@
 #include "data/sweep_io.h"
 #include "data/synth.h"
 #include "data/units.h"
+#include "data/version.h"
 #include "forward/capsule.h"
 #include "forward/critical.h"
 #include "forward/presets.h"
@@ -240,6 +241,9 @@ struct SweepArgs {
   bool shard_given = false;  // --shard on the command line (else the SLURM variables decide)
   int jobs = 1;
   bool quiet = false;
+  // capfit atlas build: the sweep's files with an atlas's part (data/sweep_io.h).
+  int curve_points = 0;  // > 0: an atlas, with this many points per curve
+  std::string command;   // the command line, recorded in the atlas
 };
 
 int Sweep(const SweepArgs& a) {
@@ -294,8 +298,12 @@ int Sweep(const SweepArgs& a) {
   }
   std::snprintf(buf, sizeof buf, " | %.17g %.17g", a.base.bending, a.base.end_gap);
   key += buf;
+  const bool atlas = a.curve_points > 0;
+  if (atlas) key += " | atlas " + std::to_string(a.curve_points) + " points";
   options.stop = Interrupted;
-  const std::string created_by = "capfit sweep (" + a.base.preset + " preset)";
+  const std::string created_by =
+      std::string(atlas ? "capfit atlas build" : "capfit sweep") + " (" + a.base.preset +
+      " preset)";
   std::vector<std::vector<capfit::CapsuleSolution>> solved(tasks.size());
   std::vector<bool> finished(tasks.size(), false);
   int reused = 0;
@@ -311,7 +319,17 @@ int Sweep(const SweepArgs& a) {
         rows.insert(rows.end(), solved[i].begin(), solved[i].end());
         branch_of_row.insert(branch_of_row.end(), solved[i].size(), static_cast<int>(tasks[i]));
       }
-    capfit::SweepTable table = capfit::MakeSweepTable(rows, branch_of_row);
+    capfit::SweepTable table = capfit::MakeSweepTable(rows, branch_of_row, a.curve_points);
+    if (atlas) {
+      capfit::SweepTable::AtlasPart& part = table.atlas;
+      part.tool_version = capfit::ToolVersion();
+      part.law = a.base.law;
+      part.preset = a.base.preset;
+      part.command = a.command;
+      int axis = 0;
+      for (const std::vector<double>* list : {&law_params, &alphas, &sizes, &epss})
+        part.grid[axis++] = *list;
+    }
     table.created_by = created_by;
     table.fingerprint = key;
     table.branches = static_cast<int>(grid.size());
@@ -561,6 +579,25 @@ int RunSynth(SynthArgs& a) {
   return kUsage;
 }
 
+// The grid and run flags of capfit sweep and capfit atlas build; returns --shard.
+CLI::Option* AddSweepOptions(CLI::App* cmd, SweepArgs& sweep, const std::string& law_param) {
+  cmd->add_option("--law", sweep.base.law, "Membrane law: sk, mr, nh, es")
+      ->check(CLI::IsMember({"sk", "mr", "nh", "es"}));
+  cmd->add_option(law_param, sweep.law_params, "C (sk), A (es) or Psi (mr): list or start:stop:step");
+  cmd->add_option("--alpha", sweep.alphas, "Pre-inflations: list or start:stop:step");
+  cmd->add_option("--size", sweep.sizes, "a/R values")->required();
+  cmd->add_option("--eps", sweep.eps, "Capillary numbers (solved in increasing order)")->required();
+  cmd->add_option("--bending", sweep.base.bending, "Bending modulus B");
+  cmd->add_option("--preset", sweep.base.preset, "Resolution preset: fast, standard, fine")
+      ->check(CLI::IsMember(capfit::PresetNames()));
+  cmd->add_option("--out", sweep.out, "Output folder")->required();
+  cmd->add_option("--jobs", sweep.jobs, "Branches solved in parallel (threads)")
+      ->check(CLI::Range(1, 64));
+  CLI::Option* shard = AddShardOption(cmd, &sweep.shard, "branches");
+  cmd->add_flag("--quiet", sweep.quiet, "No progress lines");
+  return shard;
+}
+
 void AddCapsuleOptions(CLI::App* cmd, SolveArgs& a, const std::vector<std::string>& laws) {
   cmd->add_option("--law", a.law, "Membrane law: sk (Skalak), mr (Mooney-Rivlin), nh, es, rigid")
       ->check(CLI::IsMember(laws));
@@ -601,20 +638,20 @@ int main(int argc, char** argv) {
 
   SweepArgs sweep;
   CLI::App* sweep_cmd = app.add_subcommand("sweep", "A grid of steady solves, continued in eps");
-  sweep_cmd->add_option("--law", sweep.base.law, "Membrane law: sk, mr, nh, es")
-      ->check(CLI::IsMember({"sk", "mr", "nh", "es"}));
-  sweep_cmd->add_option("--law-param", sweep.law_params, "C (sk), A (es) or Psi (mr): list or start:stop:step");
-  sweep_cmd->add_option("--alpha", sweep.alphas, "Pre-inflations: list or start:stop:step");
-  sweep_cmd->add_option("--size", sweep.sizes, "a/R values")->required();
-  sweep_cmd->add_option("--eps", sweep.eps, "Capillary numbers (solved in increasing order)")->required();
-  sweep_cmd->add_option("--bending", sweep.base.bending, "Bending modulus B");
-  sweep_cmd->add_option("--preset", sweep.base.preset, "Resolution preset: fast, standard, fine")
-      ->check(CLI::IsMember(capfit::PresetNames()));
-  sweep_cmd->add_option("--out", sweep.out, "Output folder")->required();
-  sweep_cmd->add_option("--jobs", sweep.jobs, "Branches solved in parallel (threads)")
-      ->check(CLI::Range(1, 64));
-  CLI::Option* shard_opt = AddShardOption(sweep_cmd, &sweep.shard, "branches");
-  sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress lines");
+  CLI::Option* shard_opt = AddSweepOptions(sweep_cmd, sweep, "--law-param");
+
+  SweepArgs atlas;
+  atlas.curve_points = 200;
+  CLI::App* atlas_cmd = app.add_subcommand("atlas", "Shape atlases for capfit fit --atlas");
+  atlas_cmd->require_subcommand(1);
+  CLI::App* atlas_build = atlas_cmd->add_subcommand(
+      "build",
+      "A grid of steady shapes for one law (capfit sweep's grid, continued in eps) as an atlas: "
+      "OUT/sweep.h5 with curves resampled by arc length and the atlas's metadata");
+  CLI::Option* atlas_shard_opt =
+      AddSweepOptions(atlas_build, atlas, "--law-param,--C,--A,--psi");
+  atlas_build->add_option("--points", atlas.curve_points, "Points per stored curve")
+      ->check(CLI::Range(8, 10000));
 
   std::string merge_out;
   std::vector<std::string> merge_inputs;
@@ -672,11 +709,18 @@ int main(int argc, char** argv) {
   }
   for (CLI::App* sub : app.get_subcommands()) g_command = "capfit " + sub->get_name();
   sweep.shard_given = shard_opt->count() > 0;
-  if (fit_cmd->parsed() || sweep_cmd->parsed()) InstallInterruptHandlers();
+  atlas.shard_given = atlas_shard_opt->count() > 0;
+  if (atlas_build->parsed()) {
+    g_command = "capfit atlas build";
+    for (int i = 0; i < argc; ++i) atlas.command += (i ? " " : "") + std::string(argv[i]);
+  }
+  if (fit_cmd->parsed() || sweep_cmd->parsed() || atlas_build->parsed())
+    InstallInterruptHandlers();
   if (fit_cmd->parsed()) return RunFit(fit);
   if (cmd->parsed()) return solve.law == "rigid" ? SolveRigid(solve) : SolveCapsule(solve);
   if (crit->parsed()) return Critical(critical);
   if (sweep_cmd->parsed()) return Sweep(sweep);
+  if (atlas_build->parsed()) return Sweep(atlas);
   if (merge_cmd->parsed()) return Merge(merge_out, merge_inputs);
   if (import_cmd->parsed()) return RunImport(import_folder);
   if (synth_cmd->parsed()) return RunSynth(synth);

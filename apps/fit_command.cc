@@ -9,12 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
 #include "apps/exit_codes.h"
 #include "apps/interrupt.h"
 #include "apps/parallel.h"
+#include "data/atlas_io.h"
 #include "data/atomic_file.h"
 #include "data/fit_io.h"
 #include "data/fit_report.h"
@@ -61,6 +63,7 @@ std::string Fingerprint(const std::string& folder, const FitArgs& a) {
   std::ostringstream key;
   key << std::hex << std::hash<std::string>{}(all.str()) << "-" << a.laws << "-" << a.backend << "-"
       << a.metric << "-" << a.preset << "-" << a.free_eps << "-" << std::hexfloat << a.max_seconds;
+  for (const std::string& atlas : a.atlases) key << "-atlas:" << atlas;
   return key.str();
 }
 
@@ -119,6 +122,32 @@ bool ParseOptions(const FitArgs& a, capfit::FitOptions* o, std::string* error) {
   return o->IsValid(error);
 }
 
+// The --atlas files, one per law; exit code 0, else kIoError (unreadable) or kInvalidData (not an
+// atlas) with *error naming the file.
+int LoadAtlases(const FitArgs& a, capfit::FitOptions* o, std::string* error) {
+  for (const std::string& path : a.atlases) {
+    auto atlas = std::make_shared<capfit::Atlas>();
+    std::error_code ec;
+    const bool folder = fs::is_directory(path, ec);
+    if (!fs::exists(folder ? path + "/sweep.h5" : path, ec)) {
+      *error = "--atlas " + path + ": no such file" + (folder ? " (sweep.h5 in the folder)" : "");
+      return kIoError;
+    }
+    if (!capfit::ReadAtlas(path, atlas.get(), error)) {
+      *error = "--atlas: " + *error;
+      return kInvalidData;
+    }
+    for (const auto& other : o->atlases)
+      if (other->law == atlas->law) {
+        *error = "--atlas: " + other->source + " and " + atlas->source + " are both of law " +
+                 atlas->law + " (one atlas per law)";
+        return kUsage;
+      }
+    o->atlases.push_back(std::move(atlas));
+  }
+  return kOk;
+}
+
 std::string Value(double v, double err, double scale, const char* format) {
   if (!std::isfinite(v)) return "-";
   char buf[64];
@@ -163,6 +192,12 @@ void PrintTable(const std::vector<capfit::FittedCapsule>& done) {
                 best->rms, std::isfinite(second) ? Value(second, NAN, 1.0, "%.1f").c_str() : "-",
                 capfit::ToString(best->status), others.empty() ? "" : "; ", others.c_str());
   }
+  // Where each law's local stage started, with --atlas (inverse/fit.h, LawFit::global_stage).
+  for (const capfit::FittedCapsule& c : done)
+    for (const capfit::LawFit& l : c.fit.laws)
+      if (!l.global_stage.empty())
+        std::printf("  %s %s: %s\n", c.fit.id.c_str(), capfit::ToString(l.law),
+                    l.global_stage.c_str());
   // Failed evaluations by reason (inverse/fit.h, EvaluationFailure).
   for (const capfit::FittedCapsule& c : done)
     for (const capfit::LawFit& l : c.fit.laws)
@@ -192,6 +227,10 @@ void AddFitOptions(CLI::App* cmd, FitArgs& a) {
                   "reaches it is not_converged, 'wall-time limit'")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--free-eps", a.free_eps, "Fit each profile's eps even when the manifest gives it");
+  cmd->add_option("--atlas", a.atlases,
+                  "Shape atlas (capfit atlas build: its sweep.h5 or folder; repeatable, one per "
+                  "law) searched by the global stage instead of the forward solver; outside its "
+                  "range the fit says so and solves exactly");
   cmd->add_flag("--quiet", a.quiet, "No progress display");
 }
 
@@ -201,6 +240,10 @@ int RunFit(const FitArgs& a) {
   if (!ParseOptions(a, &options, &error)) {
     std::fprintf(stderr, "capfit fit: %s\n", error.c_str());
     return kUsage;
+  }
+  if (const int code = LoadAtlases(a, &options, &error); code != kOk) {
+    std::fprintf(stderr, "capfit fit: %s\n", error.c_str());
+    return code;
   }
   const std::vector<std::string> folders = CapsuleFolders(a.path, &error);
   if (folders.empty()) {

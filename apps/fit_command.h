@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "inverse/fit.h"
 
@@ -21,6 +22,7 @@ struct FitArgs {
   double max_seconds = capfit::FitOptions{}.max_wall_seconds;  // per capsule and law; 0: none
   bool free_eps = false;
   bool quiet = false;
+  std::vector<std::string> atlases;  // --atlas files (capfit atlas build), one per law
 };
 
 // Registers the subcommand's flags on cmd.

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace capfit {
@@ -28,6 +29,13 @@ void DoubleAttribute(H5::H5Object& obj, const std::string& name, double value) {
 void IntAttribute(H5::H5Object& obj, const std::string& name, int value) {
   H5::Attribute a = obj.createAttribute(name, H5::PredType::NATIVE_INT, H5::DataSpace(H5S_SCALAR));
   a.write(H5::PredType::NATIVE_INT, &value);
+}
+
+void DoubleArrayAttribute(H5::H5Object& obj, const std::string& name,
+                          const std::vector<double>& values) {
+  const hsize_t dims[1] = {values.size()};
+  H5::Attribute a = obj.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims));
+  if (!values.empty()) a.write(H5::PredType::NATIVE_DOUBLE, values.data());
 }
 
 namespace {
@@ -59,12 +67,20 @@ void IntDataset(H5::Group& g, const std::string& name, const std::vector<int>& v
 }
 
 H5::DataSet MatrixDataset(H5::Group& g, const std::string& name, const double* data,
-                          const std::vector<hsize_t>& dims, const std::string& columns) {
-  H5::DataSet d =
-      g.createDataSet(name, H5::PredType::NATIVE_DOUBLE,
-                      H5::DataSpace(static_cast<int>(dims.size()), dims.data()), Untimed());
+                          const std::vector<hsize_t>& dims, const std::string& columns,
+                          bool compress) {
   hsize_t size = 1;
   for (hsize_t n : dims) size *= n;
+  H5::DSetCreatPropList p = Untimed();
+  if (compress && size > 0) {
+    std::vector<hsize_t> chunk = dims;
+    chunk[0] = std::min(dims[0], std::max<hsize_t>(1, 8192 / (size / dims[0])));
+    p.setChunk(static_cast<int>(chunk.size()), chunk.data());
+    p.setShuffle();
+    p.setDeflate(6);
+  }
+  H5::DataSet d = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE,
+                                  H5::DataSpace(static_cast<int>(dims.size()), dims.data()), p);
   if (size > 0) d.write(data, H5::PredType::NATIVE_DOUBLE);
   if (!columns.empty()) StringAttribute(d, "columns", columns);
   return d;

@@ -18,14 +18,20 @@ H5::StrType Utf8String();
 void StringAttribute(H5::H5Object& obj, const std::string& name, const std::string& value);
 void DoubleAttribute(H5::H5Object& obj, const std::string& name, double value);
 void IntAttribute(H5::H5Object& obj, const std::string& name, int value);
+// A 1-d array attribute of doubles.
+void DoubleArrayAttribute(H5::H5Object& obj, const std::string& name,
+                          const std::vector<double>& values);
 // A 1-d dataset of UTF-8 strings.
 void StringDataset(H5::Group& g, const std::string& name, const std::vector<std::string>& v);
 // A 1-d dataset of ints.
 void IntDataset(H5::Group& g, const std::string& name, const std::vector<int>& v);
 // prod(dims) doubles in row-major order; `columns` (comma-separated), when not empty, becomes the
-// dataset's attribute of that name.
+// dataset's attribute of that name. `compress`: chunked by whole rows of the first dimension,
+// about 64 KiB (8192 doubles) a chunk, and deflated (level 6, after byte shuffling); an empty
+// dataset stays contiguous (HDF5 has no chunks of extent 0).
 H5::DataSet MatrixDataset(H5::Group& g, const std::string& name, const double* data,
-                          const std::vector<hsize_t>& dims, const std::string& columns);
+                          const std::vector<hsize_t>& dims, const std::string& columns,
+                          bool compress = false);
 
 // Creates path's temporary twin, lets fill() write into it, then flushes and renames it over
 // path. H5::Exception from fill() or HDF5 is caught: returns false with *error naming path, and

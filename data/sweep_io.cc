@@ -11,6 +11,7 @@
 #include "data/atomic_file.h"
 #include "data/fit_state.h"
 #include "data/hdf5_writer.h"
+#include "data/synth.h"
 #include "data/units.h"
 
 namespace capfit {
@@ -30,6 +31,9 @@ std::vector<double> Parameters(const CapsuleParameters& p) {
 constexpr const char* kBranchFormat = "capfit sweep branch";
 constexpr int kBranchVersion = 1;
 
+constexpr int kAtlasVersion = 1;
+const char* const kGridNames[4] = {"grid_law_parameter", "grid_alpha", "grid_size", "grid_eps"};
+
 const std::vector<std::string> kParameterNames{"Ks_over_Gs", "alpha", "size", "eps", "bending"};
 
 std::string Join(const std::vector<std::string>& v) {
@@ -48,9 +52,21 @@ const std::vector<std::string>& DescriptorNames() {
 }
 
 SweepTable MakeSweepTable(const std::vector<CapsuleSolution>& rows,
-                          const std::vector<int>& branch) {
+                          const std::vector<int>& branch, int curve_points) {
   SweepTable t;
   t.branch = branch;
+  t.atlas.curve_points = std::max(curve_points, 0);
+  for (const CapsuleSolution& s : rows) {
+    if (t.atlas.curve_points == 0) break;
+    const Eigen::Matrix2Xd c = s.status == SolveStatus::kSteady
+                                   ? SampleModelProfile(s, t.atlas.curve_points)
+                                   : Eigen::Matrix2Xd();
+    for (int j = 0; j < t.atlas.curve_points; ++j)
+      for (int k = 0; k < 2; ++k)
+        t.curves.push_back(c.cols() == t.atlas.curve_points
+                               ? c(k, j)
+                               : std::numeric_limits<double>::quiet_NaN());
+  }
   for (const CapsuleSolution& s : rows) t.nodes = std::max<std::size_t>(t.nodes, s.nodes.cols());
   for (const CapsuleSolution& s : rows) {
     for (double v : Parameters(s.parameters)) t.parameters.push_back(v);
@@ -103,11 +119,23 @@ bool WriteSweepHdf5(const std::string& path, const SweepTable& t, std::string* e
     IntAttribute(f, "shard_index", t.shard.index);
     IntAttribute(f, "shard_count", t.shard.count);
     const hsize_t n = t.rows();
+    const SweepTable::AtlasPart& a = t.atlas;
+    const bool atlas = a.curve_points > 0;  // then chunked and compressed
     MatrixDataset(f, "parameters", t.parameters.data(), {n, kParameterNames.size()},
-                  Join(kParameterNames));
+                  Join(kParameterNames), atlas);
     MatrixDataset(f, "descriptors", t.descriptors.data(), {n, DescriptorNames().size()},
-                  Join(DescriptorNames()));
-    MatrixDataset(f, "profiles", t.profiles.data(), {n, t.nodes, 2}, "x,r");
+                  Join(DescriptorNames()), atlas);
+    MatrixDataset(f, "profiles", t.profiles.data(), {n, t.nodes, 2}, "x,r", atlas);
+    if (atlas) {
+      IntAttribute(f, "atlas_version", kAtlasVersion);
+      StringAttribute(f, "tool_version", a.tool_version);
+      StringAttribute(f, "law", a.law);
+      StringAttribute(f, "preset", a.preset);
+      StringAttribute(f, "command", a.command);
+      for (int k = 0; k < 4; ++k) DoubleArrayAttribute(f, kGridNames[k], a.grid[k]);
+      MatrixDataset(f, "curves", t.curves.data(),
+                    {n, static_cast<hsize_t>(a.curve_points), 2}, "x,r", true);
+    }
     StringDataset(f, "law", t.law);
     StringDataset(f, "status", t.status);
     IntDataset(f, "branch", t.branch);
@@ -120,6 +148,13 @@ std::string ReadStringAttribute(const H5::H5File& f, const std::string& name) {
   const H5::Attribute a = f.openAttribute(name);
   std::string v;
   a.read(a.getStrType(), v);
+  return v;
+}
+
+std::vector<double> ReadDoubleArrayAttribute(const H5::H5File& f, const std::string& name) {
+  const H5::Attribute a = f.openAttribute(name);
+  std::vector<double> v(a.getSpace().getSimpleExtentNpoints());
+  if (!v.empty()) a.read(H5::PredType::NATIVE_DOUBLE, v.data());
   return v;
 }
 
@@ -199,6 +234,22 @@ bool ReadSweepHdf5(const std::string& path, SweepTable* table, std::string* erro
       t.nodes = dims[1];
       if (t.status.size() != n) why = "datasets 'law' and 'status' differ in length";
     }
+    if (why.empty() && f.attrExists("atlas_version")) {
+      SweepTable::AtlasPart& a = t.atlas;
+      if (ReadIntAttribute(f, "atlas_version") != kAtlasVersion) {
+        why = "an atlas of another format version than " + std::to_string(kAtlasVersion);
+      } else {
+        a.tool_version = ReadStringAttribute(f, "tool_version");
+        a.law = ReadStringAttribute(f, "law");
+        a.preset = ReadStringAttribute(f, "preset");
+        a.command = ReadStringAttribute(f, "command");
+        for (int k = 0; k < 4; ++k) a.grid[k] = ReadDoubleArrayAttribute(f, kGridNames[k]);
+        if (ReadNumbers(f, "curves", H5::PredType::NATIVE_DOUBLE, {n, 0, 2}, &t.curves, &dims,
+                        &why))
+          a.curve_points = static_cast<int>(dims[1]);
+        if (why.empty() && a.curve_points < 2) why = "an atlas with fewer than 2 curve points";
+      }
+    }
   } catch (const H5::Exception& e) {
     why = "not a sweep.h5 of capfit sweep, or one from a capfit before shards (HDF5: " +
           e.getDetailMsg() + ")";
@@ -232,6 +283,11 @@ bool MergeSweepShards(const std::vector<SweepTable>& shards, const std::vector<s
         s.branches != first.branches)
       return fail(names[i] + ": from another sweep than " + names[0] +
                   " (its options or grid differ: attribute 'fingerprint')");
+    if (s.atlas.curve_points != first.atlas.curve_points || s.atlas.law != first.atlas.law ||
+        s.atlas.preset != first.atlas.preset || s.atlas.tool_version != first.atlas.tool_version)
+      return fail(names[i] + ": not the same kind of file as " + names[0] +
+                  " (an atlas and a sweep, or atlases of another law, preset, curve points or "
+                  "capfit version)");
     if (s.shard.count != first.shard.count)
       return fail(names[i] + " is " + of(s.shard) + " but " + names[0] + " is " + of(first.shard) +
                   ": the files must come from one --shard K/N split");
@@ -273,6 +329,9 @@ bool MergeSweepShards(const std::vector<SweepTable>& shards, const std::vector<s
   t.created_by = first.created_by;
   t.fingerprint = first.fingerprint;
   t.branches = first.branches;
+  t.atlas = first.atlas;
+  if (first.shard.index != 0) t.atlas.command = shards[file_of_shard.at(0)].atlas.command;
+  const std::size_t nc = 2 * static_cast<std::size_t>(t.atlas.curve_points);
   for (const SweepTable& s : shards) t.nodes = std::max(t.nodes, s.nodes);
   const std::size_t np = kParameterNames.size(), nd = DescriptorNames().size();
   const std::size_t n_shards = static_cast<std::size_t>(first.shard.count);
@@ -287,6 +346,7 @@ bool MergeSweepShards(const std::vector<SweepTable>& shards, const std::vector<s
                           s.parameters.begin() + (r + 1) * np);
       t.descriptors.insert(t.descriptors.end(), s.descriptors.begin() + r * nd,
                            s.descriptors.begin() + (r + 1) * nd);
+      t.curves.insert(t.curves.end(), s.curves.begin() + r * nc, s.curves.begin() + (r + 1) * nc);
       // A whole run keeps a profile only with the most nodes of all rows (MakeSweepTable).
       if (s.nodes == t.nodes)
         t.profiles.insert(t.profiles.end(), s.profiles.begin() + r * 2 * s.nodes,

@@ -12,6 +12,13 @@
 // volume_error], NaN when not steady, attribute `columns`), `profiles` (rows x nodes x 2 (x, r),
 // nodes the most any row has, NaN when not steady or with fewer nodes). The CSV holds `law`,
 // `parameters`, `status` and `descriptors` (empty when NaN); no branch column, as before shards.
+// An atlas (capfit atlas build, SweepTable::curve_points > 0) is such a file and more: its
+// numeric datasets chunked (one row per chunk) and deflate-compressed; a dataset `curves` (rows x
+// curve_points x 2 (x, r): each steady profile resampled by arc length, inverse/atlas.h says
+// why; NaN when not steady); root attributes `atlas_version` (int, 1), `tool_version`, `law`
+// (sk, mr, nh, es), `preset`, `command` (the creating command line, of shard 0 once merged),
+// `grid_law_parameter`, `grid_alpha`, `grid_size`, `grid_eps` (1-d double arrays: the grid, its
+// rows in the order law parameter, alpha, a/R, eps fastest, as `branch` and the row order say).
 #ifndef CAPFIT_DATA_SWEEP_IO_H_
 #define CAPFIT_DATA_SWEEP_IO_H_
 
@@ -39,13 +46,21 @@ struct SweepTable {
   std::vector<double> parameters, descriptors;  // rows x 5, rows x DescriptorNames().size()
   std::size_t nodes = 0;
   std::vector<double> profiles;  // rows x nodes x 2
+  // An atlas's part (curve_points > 0); a plain sweep has none.
+  struct AtlasPart {
+    int curve_points = 0;
+    std::string tool_version, law, preset, command;
+    std::vector<double> grid[4];  // law parameter, alpha, a/R, eps
+  } atlas;
+  std::vector<double> curves;  // rows x atlas.curve_points x 2
 
   std::size_t rows() const { return law.size(); }
 };
 
-// The table of solved rows, branch[i] the branch of rows[i]; the caller sets the header fields.
+// The table of solved rows, branch[i] the branch of rows[i]; the caller sets the header fields
+// (for an atlas, `atlas` but its curve_points). curve_points > 0: with the atlas's curves.
 SweepTable MakeSweepTable(const std::vector<CapsuleSolution>& rows,
-                          const std::vector<int>& branch);
+                          const std::vector<int>& branch, int curve_points = 0);
 
 bool WriteSweepCsv(const std::string& path, const SweepTable& table, std::string* error);
 bool WriteSweepHdf5(const std::string& path, const SweepTable& table, std::string* error);

@@ -1,5 +1,6 @@
 # Profile geometry and distances, and the NLopt and Ceres fits of the forward model to them.
 add_library(capfit_inverse
+  atlas.cc
   critical_route.cc
   fit.cc
   profile_geometry.cc

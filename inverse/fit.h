@@ -18,6 +18,13 @@
 // ceres::Covariance for standard errors) and NLopt (a global DIRECT-L stage on a coarse budget,
 // at the fast preset, then BOBYQA, on 1/2 |r|^2 or on the sum over profiles of the squared
 // ProfileMetric). Laws are compared
+// With FitOptions::atlases, the global stage searches a precomputed shape atlas instead
+// (inverse/atlas.h): the cost of every interpolated atlas shape over the atlas's grid (its nodes
+// and cell mid-points, within the parameters' bounds) is evaluated without a forward solve, and
+// the best point starts the local stage (Ceres: the initial guess; NLopt: BOBYQA, in place of
+// DIRECT-L). When the capsule's a/R, the law, a profile's eps or the flow mode (free eps) is
+// outside what the atlas holds, LawFit::global_stage says so and the fit falls back to the
+// exact stages; the atlas is never extrapolated. Laws are compared
 // by AIC = 2k + n ln(RSS/n) and BIC = k ln n + n ln(RSS/n) (n points, k free parameters, RSS the
 // sum of squared distances).
 //
@@ -30,10 +37,12 @@
 #include <array>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "forward/capsule.h"
+#include "inverse/atlas.h"
 #include "inverse/critical_route.h"
 #include "inverse/measured_capsule.h"
 #include "inverse/profile_metrics.h"
@@ -96,6 +105,9 @@ struct FitOptions {
   double max_solve_seconds = 30.0;
   int threads = 1;               // profiles solved in parallel within one residual evaluation
   bool critical_route = true;    // also bound alpha from the slug-to-parachute transition
+  // Shape atlases (one per law at most is used: the first of the fitted law) for the global
+  // stage; empty: none.
+  std::vector<std::shared_ptr<const Atlas>> atlases;
   // Polled between residual evaluations and inside the forward solves: when it returns true the
   // fit stops as not_converged, "stopped by request" (capfit fit: SIGINT). Empty: never.
   std::function<bool()> stop;
@@ -142,6 +154,10 @@ struct LawFit {
   // its first failing profile's reason; they sum to failed_evaluations.
   std::array<int, kEvaluationFailureKinds> failures{};
   std::string failure_summary;  // the failure messages (numbers stripped), with counts
+  // With FitOptions::atlases: where the local stage started ("atlas ...: start at ..."), or why
+  // the atlas was not used ("... outside the atlas's range ...; exact global stage"). Also the
+  // first part of `message`.
+  std::string global_stage;
   double wall_seconds = 0.0;
 };
 

@@ -21,7 +21,7 @@ capfit_add_test(capsule_tests SOURCES forward/capsule_test.cc forward/critical_t
 target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 capfit_add_test(data_tests
-  SOURCES data/result_io_test.cc data/sweep_io_test.cc data/profile_reader_test.cc
+  SOURCES data/atlas_test.cc data/result_io_test.cc data/sweep_io_test.cc data/profile_reader_test.cc
           data/manifest_test.cc data/fit_io_test.cc data/measured_capsule_io_test.cc
           data/synth_test.cc data/fit_state_test.cc data/atomic_file_test.cc
   LIBS capfit::data)
