@@ -138,6 +138,12 @@ if(Python3_Interpreter_FOUND)
   endforeach()
   # Sharded sweeps (docs/scaling.md): 4 shards merged, and --jobs 2, equal the whole sweep; bad
   # shard sets are refused.
+  # Shape atlases (docs/atlas.md): built in 2 shards and merged; capfit fit --atlas agrees with
+  # the exact fit, and outside the atlas says so and solves exactly.
+  add_test(NAME capfit_atlas
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/atlas_test.py
+                   $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/atlas)
+  set_tests_properties(capfit_atlas PROPERTIES TIMEOUT 600)
   add_test(NAME capfit_sweep_shards
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_test.py
                    $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/sweep_shards)
