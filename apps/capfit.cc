@@ -8,6 +8,8 @@
 //   capfit sweep --law sk --alpha 0,0.025 --size 0.8 --eps 0.01:0.05:0.01 --out sweep1
 //   capfit sweep --law sk --alpha 0,0.025 --size 0.8 --eps 0.01:0.05:0.01 --shard 0/2 --out s2
 //   capfit merge s2
+//   capfit atlas build --law sk --C 0.5,1,2 --alpha 0.01:0.05:0.01 --size 0.8,0.85 --eps 0.02:0.08:0.02 --out a1
+//   capfit fit caps1 --laws sk --atlas a1 --out fit2
 //   capfit fit data/examples --jobs 2 --out fit1
 //   capfit import tests/data/capsules/good
 //   capfit synth --law sk --alpha 0.03 --size 0.83 --eps 0.06,0.24 --sigma 0.005 --out caps1
@@ -21,8 +23,12 @@
 //             writes sweep.csv and sweep.h5 (descriptors, status, profiles, units) into --out.
 //             --jobs N: branches on N threads; --shard K/N (default from a Slurm job array):
 //             only shard K's branches, into OUT/shard-K-of-N/ (docs/scaling.md).
-//   merge     combines the shards' sweep.h5 files into OUT/sweep.h5 and OUT/sweep.csv, equal to
-//             the sweep run whole; refuses (exit 6) a missing, duplicated or foreign shard.
+//   atlas build  a sweep of one law written as a shape atlas (sweep.h5 with curves resampled by
+//             arc length, chunked and compressed, and its metadata; docs/atlas.md), for
+//             capfit fit --atlas; takes the sweep's flags, --shard and --jobs included.
+//   merge     combines the shards' sweep.h5 files (of a sweep or an atlas) into OUT/sweep.h5 and
+//             OUT/sweep.csv, equal to the sweep run whole; refuses (exit 6) a missing,
+//             duplicated or foreign shard.
 //   import    checks a capsule folder (capsule.toml and its profiles, docs/formats.md) and prints
 //             what it understood, in file units, and the capsule's a/R from its profiles.
 //   synth     solves a capsule at several eps and writes its profiles as a digitised capsule

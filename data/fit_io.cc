@@ -238,6 +238,8 @@ nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,
   o["preset"] = options.preset;
   o["free_eps"] = options.free_eps;
   o["max_wall_seconds"] = options.max_wall_seconds;
+  o["atlases"] = nlohmann::json::array();
+  for (const auto& atlas : options.atlases) o["atlases"].push_back(atlas->source);
   j["capsules"] = nlohmann::json::array();
   for (const FittedCapsule& c : capsules) {
     const CapsuleFit& fit = c.fit;
