@@ -27,6 +27,7 @@ bool ReadAtlas(const std::string& path, Atlas* atlas, std::string* error) {
   a.source = file;
   a.law = part.law;
   a.points = part.curve_points;
+  if (t.rows() > 0) a.bending = t.parameters[4];  // the grid's: capfit sweep has one --bending
   std::size_t nodes = 1;
   for (int k = 0; k < kAtlasAxes; ++k) {
     a.axes[k] = part.grid[k];

@@ -36,6 +36,7 @@ struct Atlas {
   std::string law;     // "sk", "mr", "nh", "es" (as capfit sweep --law)
   std::array<std::vector<double>, kAtlasAxes> axes;  // each strictly increasing, non-empty
   int points = 0;                                    // per curve
+  double bending = 1e-5;                             // B of every shape (CapsuleParameters)
   // One per grid node, row-major over the axes (eps fastest); empty where not steady.
   std::vector<Eigen::Matrix2Xd> curves;
 

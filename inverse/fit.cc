@@ -511,6 +511,12 @@ bool AtlasStart(const MeasuredCapsule& c, FitLaw law, const ParameterLayout& L,
   const std::string name = "atlas " + atlas->source;
   if (L.flow == FlowMode::kFreeEps)
     return refuse(name + ": free eps per profile are not searched in an atlas");
+  if (atlas->bending != CapsuleParameters{}.bending) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ": built with bending B %g, the fit's shapes have B %g",
+                  atlas->bending, CapsuleParameters{}.bending);
+    return refuse(name + buf);
+  }
   const std::vector<double>& sizes = atlas->axes[kAtlasSize];
   if (!(c.size >= sizes.front() - 1e-9 && c.size <= sizes.back() + 1e-9)) {
     char buf[160];
