@@ -8,6 +8,8 @@
 //   capfit sweep --law sk --alpha 0,0.025 --size 0.8 --eps 0.01:0.05:0.01 --out sweep1
 //   capfit sweep --law sk --alpha 0,0.025 --size 0.8 --eps 0.01:0.05:0.01 --shard 0/2 --out s2
 //   capfit merge s2
+//   capfit atlas build --law sk --C 0.5,1,2 --alpha 0.01:0.05:0.01 --size 0.8,0.85 --eps 0.02:0.08:0.02 --out a1
+//   capfit fit caps1 --laws sk --atlas a1 --out fit2
 //   capfit fit data/examples --jobs 2 --out fit1
 //   capfit import tests/data/capsules/good
 //   capfit synth --law sk --alpha 0.03 --size 0.83 --eps 0.06,0.24 --sigma 0.005 --out caps1
@@ -21,8 +23,12 @@
 //             writes sweep.csv and sweep.h5 (descriptors, status, profiles, units) into --out.
 //             --jobs N: branches on N threads; --shard K/N (default from a Slurm job array):
 //             only shard K's branches, into OUT/shard-K-of-N/ (docs/scaling.md).
-//   merge     combines the shards' sweep.h5 files into OUT/sweep.h5 and OUT/sweep.csv, equal to
-//             the sweep run whole; refuses (exit 6) a missing, duplicated or foreign shard.
+//   atlas build  a sweep of one law written as a shape atlas (sweep.h5 with curves resampled by
+//             arc length, chunked and compressed, and its metadata; docs/atlas.md), for
+//             capfit fit --atlas; takes the sweep's flags, --shard and --jobs included.
+//   merge     combines the shards' sweep.h5 files (of a sweep or an atlas) into OUT/sweep.h5 and
+//             OUT/sweep.csv, equal to the sweep run whole; refuses (exit 6) a missing,
+//             duplicated or foreign shard.
 //   import    checks a capsule folder (capsule.toml and its profiles, docs/formats.md) and prints
 //             what it understood, in file units, and the capsule's a/R from its profiles.
 //   synth     solves a capsule at several eps and writes its profiles as a digitised capsule
@@ -60,6 +66,7 @@
 #include "data/sweep_io.h"
 #include "data/synth.h"
 #include "data/units.h"
+#include "data/version.h"
 #include "forward/capsule.h"
 #include "forward/critical.h"
 #include "forward/presets.h"
@@ -239,6 +246,9 @@ struct SweepArgs {
   bool shard_given = false;  // --shard on the command line (else the SLURM variables decide)
   int jobs = 1;
   bool quiet = false;
+  // capfit atlas build: the sweep's files with an atlas's part (data/sweep_io.h).
+  int curve_points = 0;  // > 0: an atlas, with this many points per curve
+  std::string command;   // the command line, recorded in the atlas
 };
 
 int Sweep(const SweepArgs& a) {
@@ -293,8 +303,12 @@ int Sweep(const SweepArgs& a) {
   }
   std::snprintf(buf, sizeof buf, " | %.17g %.17g", a.base.bending, a.base.end_gap);
   key += buf;
+  const bool atlas = a.curve_points > 0;
+  if (atlas) key += " | atlas " + std::to_string(a.curve_points) + " points";
   options.stop = Interrupted;
-  const std::string created_by = "capfit sweep (" + a.base.preset + " preset)";
+  const std::string created_by =
+      std::string(atlas ? "capfit atlas build" : "capfit sweep") + " (" + a.base.preset +
+      " preset)";
   std::vector<std::vector<capfit::CapsuleSolution>> solved(tasks.size());
   std::vector<bool> finished(tasks.size(), false);
   int reused = 0;
@@ -310,7 +324,17 @@ int Sweep(const SweepArgs& a) {
         rows.insert(rows.end(), solved[i].begin(), solved[i].end());
         branch_of_row.insert(branch_of_row.end(), solved[i].size(), static_cast<int>(tasks[i]));
       }
-    capfit::SweepTable table = capfit::MakeSweepTable(rows, branch_of_row);
+    capfit::SweepTable table = capfit::MakeSweepTable(rows, branch_of_row, a.curve_points);
+    if (atlas) {
+      capfit::SweepTable::AtlasPart& part = table.atlas;
+      part.tool_version = capfit::ToolVersion();
+      part.law = a.base.law;
+      part.preset = a.base.preset;
+      part.command = a.command;
+      int axis = 0;
+      for (const std::vector<double>* list : {&law_params, &alphas, &sizes, &epss})
+        part.grid[axis++] = *list;
+    }
     table.created_by = created_by;
     table.fingerprint = key;
     table.branches = static_cast<int>(grid.size());
@@ -560,6 +584,25 @@ int RunSynth(SynthArgs& a) {
   return kUsage;
 }
 
+// The grid and run flags of capfit sweep and capfit atlas build; returns --shard.
+CLI::Option* AddSweepOptions(CLI::App* cmd, SweepArgs& sweep, const std::string& law_param) {
+  cmd->add_option("--law", sweep.base.law, "Membrane law: sk, mr, nh, es")
+      ->check(CLI::IsMember({"sk", "mr", "nh", "es"}));
+  cmd->add_option(law_param, sweep.law_params, "C (sk), A (es) or Psi (mr): list or start:stop:step");
+  cmd->add_option("--alpha", sweep.alphas, "Pre-inflations: list or start:stop:step");
+  cmd->add_option("--size", sweep.sizes, "a/R values")->required();
+  cmd->add_option("--eps", sweep.eps, "Capillary numbers (solved in increasing order)")->required();
+  cmd->add_option("--bending", sweep.base.bending, "Bending modulus B");
+  cmd->add_option("--preset", sweep.base.preset, "Resolution preset: fast, standard, fine")
+      ->check(CLI::IsMember(capfit::PresetNames()));
+  cmd->add_option("--out", sweep.out, "Output folder")->required();
+  cmd->add_option("--jobs", sweep.jobs, "Branches solved in parallel (threads)")
+      ->check(CLI::Range(1, 64));
+  CLI::Option* shard = AddShardOption(cmd, &sweep.shard, "branches");
+  cmd->add_flag("--quiet", sweep.quiet, "No progress lines");
+  return shard;
+}
+
 void AddCapsuleOptions(CLI::App* cmd, SolveArgs& a, const std::vector<std::string>& laws) {
   cmd->add_option("--law", a.law, "Membrane law: sk (Skalak), mr (Mooney-Rivlin), nh, es, rigid")
       ->check(CLI::IsMember(laws));
@@ -600,20 +643,20 @@ int main(int argc, char** argv) {
 
   SweepArgs sweep;
   CLI::App* sweep_cmd = app.add_subcommand("sweep", "A grid of steady solves, continued in eps");
-  sweep_cmd->add_option("--law", sweep.base.law, "Membrane law: sk, mr, nh, es")
-      ->check(CLI::IsMember({"sk", "mr", "nh", "es"}));
-  sweep_cmd->add_option("--law-param", sweep.law_params, "C (sk), A (es) or Psi (mr): list or start:stop:step");
-  sweep_cmd->add_option("--alpha", sweep.alphas, "Pre-inflations: list or start:stop:step");
-  sweep_cmd->add_option("--size", sweep.sizes, "a/R values")->required();
-  sweep_cmd->add_option("--eps", sweep.eps, "Capillary numbers (solved in increasing order)")->required();
-  sweep_cmd->add_option("--bending", sweep.base.bending, "Bending modulus B");
-  sweep_cmd->add_option("--preset", sweep.base.preset, "Resolution preset: fast, standard, fine")
-      ->check(CLI::IsMember(capfit::PresetNames()));
-  sweep_cmd->add_option("--out", sweep.out, "Output folder")->required();
-  sweep_cmd->add_option("--jobs", sweep.jobs, "Branches solved in parallel (threads)")
-      ->check(CLI::Range(1, 64));
-  CLI::Option* shard_opt = AddShardOption(sweep_cmd, &sweep.shard, "branches");
-  sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress lines");
+  CLI::Option* shard_opt = AddSweepOptions(sweep_cmd, sweep, "--law-param");
+
+  SweepArgs atlas;
+  atlas.curve_points = 200;
+  CLI::App* atlas_cmd = app.add_subcommand("atlas", "Shape atlases for capfit fit --atlas");
+  atlas_cmd->require_subcommand(1);
+  CLI::App* atlas_build = atlas_cmd->add_subcommand(
+      "build",
+      "A grid of steady shapes for one law (capfit sweep's grid, continued in eps) as an atlas: "
+      "OUT/sweep.h5 with curves resampled by arc length and the atlas's metadata");
+  CLI::Option* atlas_shard_opt =
+      AddSweepOptions(atlas_build, atlas, "--law-param,--C,--A,--psi");
+  atlas_build->add_option("--points", atlas.curve_points, "Points per stored curve")
+      ->check(CLI::Range(8, 10000));
 
   std::string merge_out;
   std::vector<std::string> merge_inputs;
@@ -671,11 +714,18 @@ int main(int argc, char** argv) {
   }
   for (CLI::App* sub : app.get_subcommands()) g_command = "capfit " + sub->get_name();
   sweep.shard_given = shard_opt->count() > 0;
-  if (fit_cmd->parsed() || sweep_cmd->parsed()) InstallInterruptHandlers();
+  atlas.shard_given = atlas_shard_opt->count() > 0;
+  if (atlas_build->parsed()) {
+    g_command = "capfit atlas build";
+    for (int i = 0; i < argc; ++i) atlas.command += (i ? " " : "") + std::string(argv[i]);
+  }
+  if (fit_cmd->parsed() || sweep_cmd->parsed() || atlas_build->parsed())
+    InstallInterruptHandlers();
   if (fit_cmd->parsed()) return RunFit(fit);
   if (cmd->parsed()) return solve.law == "rigid" ? SolveRigid(solve) : SolveCapsule(solve);
   if (crit->parsed()) return Critical(critical);
   if (sweep_cmd->parsed()) return Sweep(sweep);
+  if (atlas_build->parsed()) return Sweep(atlas);
   if (merge_cmd->parsed()) return Merge(merge_out, merge_inputs);
   if (import_cmd->parsed()) return RunImport(import_folder);
   if (synth_cmd->parsed()) return RunSynth(synth);

@@ -21,7 +21,7 @@ capfit_add_test(capsule_tests SOURCES forward/capsule_test.cc forward/critical_t
 target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 capfit_add_test(data_tests
-  SOURCES data/result_io_test.cc data/sweep_io_test.cc data/profile_reader_test.cc
+  SOURCES data/atlas_test.cc data/result_io_test.cc data/sweep_io_test.cc data/profile_reader_test.cc
           data/manifest_test.cc data/fit_io_test.cc data/measured_capsule_io_test.cc
           data/synth_test.cc data/fit_state_test.cc data/atomic_file_test.cc
   LIBS capfit::data)
@@ -138,6 +138,12 @@ if(Python3_Interpreter_FOUND)
   endforeach()
   # Sharded sweeps (docs/scaling.md): 4 shards merged, and --jobs 2, equal the whole sweep; bad
   # shard sets are refused.
+  # Shape atlases (docs/atlas.md): built in 2 shards and merged; capfit fit --atlas agrees with
+  # the exact fit, and outside the atlas says so and solves exactly.
+  add_test(NAME capfit_atlas
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/atlas_test.py
+                   $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/atlas)
+  set_tests_properties(capfit_atlas PROPERTIES TIMEOUT 600)
   add_test(NAME capfit_sweep_shards
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_test.py
                    $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/sweep_shards)
