@@ -143,7 +143,9 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME capfit_atlas
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/atlas_test.py
                    $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/atlas)
-  set_tests_properties(capfit_atlas PROPERTIES TIMEOUT 600)
+  # Under the sanitizers (CI) it runs about ten times slower than in Release (88 s); a high
+  # COST starts it first, so that on a clean build it does not run alone at the end.
+  set_tests_properties(capfit_atlas PROPERTIES TIMEOUT 1500 COST 1000)
   add_test(NAME capfit_sweep_shards
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_test.py
                    $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/sweep_shards)
