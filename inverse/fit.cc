@@ -79,7 +79,20 @@ struct ParameterLayout {
     for (size_t k = 0; k < free.size(); ++k) all[free[k]] = x[k];
     return all;
   }
+  // Profile i's eps at the full parameter vector `all`: from the shared G_s, or its own.
+  double Eps(const MeasuredCapsule& c, const std::vector<double>& all, size_t i) const {
+    if (modulus_index >= 0) return c.profiles[i].mu_V / all[modulus_index];
+    return all[first_eps + i];
+  }
 };
+
+// The median of the profiles' mu V (each profile's eps times G_s).
+double MedianMuV(const MeasuredCapsule& c) {
+  std::vector<double> muV;
+  for (const MeasuredProfile& p : c.profiles) muV.push_back(p.mu_V);
+  std::sort(muV.begin(), muV.end());
+  return muV[muV.size() / 2];
+}
 
 ParameterLayout MakeLayout(const MeasuredCapsule& c, FitLaw law, const FitOptions& o) {
   ParameterLayout L;
@@ -95,10 +108,7 @@ ParameterLayout MakeLayout(const MeasuredCapsule& c, FitLaw law, const FitOption
     FitParameter g = o.shear_modulus;
     if (!(g.initial > 0.0)) {
       // Guess: the median profile at eps = 0.05, a moderate parachute-onset flow strength.
-      std::vector<double> muV;
-      for (const MeasuredProfile& p : c.profiles) muV.push_back(p.mu_V);
-      std::sort(muV.begin(), muV.end());
-      g.initial = muV[muV.size() / 2] / 0.05;
+      g.initial = MedianMuV(c) / 0.05;
       g.lower = g.initial / 30.0;
       g.upper = g.initial * 30.0;
     }
@@ -173,8 +183,7 @@ class FitResidual {
   const std::array<int, kEvaluationFailureKinds>& reasons() const { return reasons_; }
 
   double EpsOf(const std::vector<double>& all, size_t i) const {
-    if (layout_.modulus_index >= 0) return capsule_.profiles[i].mu_V / all[layout_.modulus_index];
-    return all[layout_.first_eps + i];
+    return layout_.Eps(capsule_, all, i);
   }
 
   // Solves every profile at the free parameters x (on up to `threads` threads: the profiles'
@@ -544,11 +553,9 @@ bool AtlasStart(const MeasuredCapsule& c, FitLaw law, const ParameterLayout& L,
     } else if (idx == L.law_index) {
       values[k] = lattice(atlas->axes[kAtlasLawParameter], spec.lower, spec.upper);
     } else if (idx == L.modulus_index) {
-      std::vector<double> muV;
-      for (const MeasuredProfile& p : c.profiles) muV.push_back(p.mu_V);
-      std::sort(muV.begin(), muV.end());
+      const double muV = MedianMuV(c);
       for (double e : lattice(atlas->axes[kAtlasEps], 0.0, 1e300)) {
-        const double g = muV[muV.size() / 2] / e;
+        const double g = muV / e;
         if (g >= spec.lower && g <= spec.upper) values[k].push_back(g);
       }
     }
@@ -568,8 +575,7 @@ bool AtlasStart(const MeasuredCapsule& c, FitLaw law, const ParameterLayout& L,
     ++tried;
     double cost = 0.0;
     for (std::size_t i = 0; i < c.profiles.size() && std::isfinite(cost); ++i) {
-      const double eps = L.modulus_index >= 0 ? c.profiles[i].mu_V / all[L.modulus_index]
-                                              : all[L.first_eps + i];
+      const double eps = L.Eps(c, all, i);
       const double parameter =
           L.law_index >= 0 ? all[L.law_index] : atlas->axes[kAtlasLawParameter].front();
       const AtlasShape shape = Interpolate(*atlas, {parameter, all[0], c.size, eps});
