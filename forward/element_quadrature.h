@@ -21,13 +21,6 @@ struct StokesletPolicy {
   static Block Eval(const Eigen::Vector2d& field, const Eigen::Vector2d& src) {
     return RingStokeslet(field, src);
   }
-  // integral_0^delta -2 ln(speed s) ds * speed, times the identity: the ring kernel's log term.
-  // A field point on the axis sees no log singularity (the ring radius vanishes with the
-  // distance), so nothing is added there.
-  static Block LogPiece(const Eigen::Vector2d& field, double speed, double delta) {
-    if (field.y() == 0.0) return Block::Zero();
-    return (-2.0 * speed * delta * (std::log(speed * delta) - 1.0)) * Block::Identity();
-  }
 };
 
 struct DiscDoubleLayerPolicy {
@@ -36,8 +29,6 @@ struct DiscDoubleLayerPolicy {
   static Block Eval(const Eigen::Vector2d& field, const Eigen::Vector2d& src) {
     return DiscDoubleLayer(field, src);
   }
-  // On its own flat disc the double layer vanishes identically: nothing to add.
-  static Block LogPiece(const Eigen::Vector2d&, double, double) { return Block::Zero(); }
 };
 
 // Integrates over element `el` for the field point x0. t_self in [-1, 1] is the parameter of x0
@@ -88,20 +79,22 @@ class ElementQuadrature {
     Bisect(el, x0, tm, tb, depth + 1);
   }
 
-  // The side of the element from t0 towards its end in `direction`, graded towards t0; the last
-  // piece [t0, t0 + outer] is integrated in closed form from the log term.
+  // The side of the element from t0 towards its end in `direction`, as one piece mapped by
+  // t = t0 + direction * span * u^p (p = self_exponent): the log singularity at u = 0 becomes
+  // u^(p-1) ln u, smooth enough for self_points Gauss points in u.
   void SelfSide(const MeridianElement& el, const Eigen::Vector2d& x0, double t0,
                 double direction) {
     const double span = direction > 0 ? 1.0 - t0 : t0 + 1.0;
     if (span <= 0.0) return;
     const GaussRule& rule = GaussLegendre(o_.self_points);
-    double outer = span;
-    while (outer > o_.self_cutoff * span) {
-      const double inner = outer * o_.self_grading;
-      Piece(el, x0, t0 + direction * inner, t0 + direction * outer, rule);
-      outer = inner;
+    const int p = o_.self_exponent;
+    for (std::size_t q = 0; q < rule.nodes.size(); ++q) {
+      const double u = 0.5 * (1.0 + rule.nodes[q]);
+      const double t = t0 + direction * span * std::pow(u, p);
+      const CurvePoint pt = el.Eval(t);
+      const double weight = 0.5 * rule.weights[q] * span * p * std::pow(u, p - 1);
+      sink_(t, Block(Policy::Eval(x0, pt.x) * (pt.dx.norm() * weight)));
     }
-    sink_(t0, Policy::LogPiece(x0, el.Eval(t0).dx.norm(), outer));
   }
 
   const QuadratureOptions& o_;

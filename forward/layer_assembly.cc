@@ -16,8 +16,7 @@ bool QuadratureOptions::IsValid(std::string* error) const {
   if (near_points < 1 || near_points > kMaxGaussPoints) return fail("near_points out of [1, 64]");
   if (self_points < 1 || self_points > kMaxGaussPoints) return fail("self_points out of [1, 64]");
   if (!(far_ratio > 0.0) || !(near_ratio > 0.0)) return fail("far_ratio, near_ratio must be > 0");
-  if (!(self_grading > 0.0 && self_grading < 1.0)) return fail("self_grading must be in (0, 1)");
-  if (!(self_cutoff > 0.0 && self_cutoff < 1.0)) return fail("self_cutoff must be in (0, 1)");
+  if (self_exponent < 1 || self_exponent > 12) return fail("self_exponent out of [1, 12]");
   if (max_depth < 1) return fail("max_depth must be >= 1");
   return true;
 }

@@ -13,9 +13,10 @@
 //    rho >= 3.7, so 10 points give ~1e-11 whatever the gap (a film of 1e-3 R costs a few more
 //    levels of bisection, not accuracy).
 //  - self (the target lies on the element at t0, or at one of its ends): the element is split at
-//    t0 and each side graded geometrically towards t0 (ratio self_grading, an hp-graded mesh for
-//    the log singularity M ~ -2 ln|x - x0| I), down to a piece of relative size self_cutoff, whose
-//    integral is added in closed form from the log term.
+//    t0 and each side mapped by t - t0 ~ u^self_exponent, which turns the log singularity
+//    M ~ -2 ln|x - x0| I into u^(p-1) ln u, then self_points Gauss points in u. p = 5 with 16
+//    points meets the geometric grading it replaced (ratio 0.3 down to 1e-10, 10 points per
+//    piece, about 200 samples a side) at 2e-11 of the largest entry, with 16 samples a side.
 // The tests compare these rules with adaptive GSL quadrature to 1e-11.
 #ifndef CAPFIT_FORWARD_LAYER_ASSEMBLY_H_
 #define CAPFIT_FORWARD_LAYER_ASSEMBLY_H_
@@ -34,9 +35,8 @@ struct QuadratureOptions {
   int near_points = 10;
   double near_ratio = 0.5;
   int max_depth = 40;
-  int self_points = 10;
-  double self_grading = 0.3;
-  double self_cutoff = 1e-10;
+  int self_points = 16;
+  int self_exponent = 5;
 
   bool IsValid(std::string* error) const;
 };

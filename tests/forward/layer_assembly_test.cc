@@ -106,10 +106,10 @@ TEST(LayerAssembly, SingleLayerOfNormalVanishesOnSphere) {
 
 TEST(LayerAssembly, RejectsInvalidOptions) {
   QuadratureOptions o;
-  o.self_grading = 1.5;
+  o.self_exponent = 0;
   std::string error;
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("self_grading"), std::string::npos);
+  EXPECT_NE(error.find("self_exponent"), std::string::npos);
   const Boundary sphere = MakeSphere(0.5, 0.0, 4, 2);
   EXPECT_THROW(AssembleSingleLayer(NodeTargets(sphere), sphere, o), std::invalid_argument);
 }

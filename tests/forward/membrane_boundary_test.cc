@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "forward/membrane.h"
+#include "forward/ring_kernel.h"
 #include "forward/validation.h"
 #include "tests/forward/test_util.h"
 
@@ -90,6 +92,44 @@ TEST(MembraneBoundary, TranslatingSphereVelocity) {
       EXPECT_NEAR(u[2 * j + 1], 0.0, 1e-9) << "node " << j;
     }
   }
+}
+
+// The log-singular row of a node: entries of the membrane single layer at node 5 of the parachute
+// shape (N = 16) against adaptive GSL quadrature (QAGP, breakpoints at the element ends) of
+// (1/8 pi) int M(x_5, x(theta)) w_j(theta) |x'(theta)| dtheta, w_j the cardinal functions.
+// Measured: 2.7e-11 of the largest entry on the self node's entries with the substituted self
+// rule (layer_assembly.h), as with the geometric grading it replaced, and 4.3e-11 at worst, on a
+// far node (the far rule's 6 points against a cardinal function); asserted: 1e-10.
+TEST(MembraneBoundary, SelfRowMatchesAdaptiveQuadrature) {
+  const int n = 16, node = 5;
+  const MeridianSpectral sp(n);
+  const Eigen::Matrix2Xd X = Concave(sp);
+  const MembraneBoundary m(X, sp);
+  const Eigen::Vector2d x0 = X.col(node);
+  const Eigen::MatrixXd S = AssembleMembraneSingleLayer({x0}, {node}, m, QuadratureOptions{});
+  std::vector<double> breaks;
+  for (int e = 0; e <= n; ++e) breaks.push_back(M_PI * e / n);
+  // QAGP alone misses some of the singular entries by 1e-8: breakpoints graded towards the node.
+  for (double f = 0.1; f >= 1e-10; f *= 0.1) {
+    breaks.push_back(M_PI * (node + f) / n);
+    breaks.push_back(M_PI * (node - f) / n);
+  }
+  std::sort(breaks.begin(), breaks.end());
+  const double scale = S.cwiseAbs().maxCoeff();
+  for (int j : {0, 4, 5, 6, 12})
+    for (int row = 0; row < 2; ++row)
+      for (int col = 0; col < 2; ++col) {
+        auto integrand = [&](double theta) {
+          std::vector<double> even(n + 1), odd(n + 1);
+          m.Cardinal(theta, even.data(), odd.data());
+          const CurvePoint p = m.At(theta);
+          return RingStokeslet(x0, p.x)(row, col) * (col == 0 ? even[j] : odd[j]) * p.dx.norm() /
+                 (8.0 * M_PI);
+        };
+        const double ref = testing::AdaptiveIntegral(integrand, breaks, 1e-13);
+        EXPECT_NEAR(S(row, 2 * j + col), ref, 1e-10 * scale)
+            << "node " << j << " entry " << row << col;
+      }
 }
 
 // The single layer of the normal vanishes on and off a closed surface; on the parachute shape
