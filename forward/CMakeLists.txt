@@ -1,5 +1,6 @@
 add_library(capfit_forward
   boundary.cc
+  branch_fold.cc
   capsule.cc
   critical.cc
   convergence.cc

@@ -14,6 +14,7 @@
 #include <functional>
 #include <iterator>
 
+#include "forward/branch_fold.h"
 #include "forward/gsl_errors.h"
 #include "forward/membrane_boundary.h"
 #include "forward/rigid_sphere.h"
@@ -705,8 +706,9 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   double step = std::copysign(std::min(options.initial_eps_step, std::abs(target - eps_c)),
                               target - eps_c);
   Eigen::VectorXd Z_prev;
-  double eps_prev = -1.0, L_prev = 0.0, L_c = 0.0;
-  int converged_steps = 0, remaps = 0;
+  double eps_prev = -1.0;
+  std::vector<std::pair<double, double>> branch;  // (eps, Lx) of the converged points
+  int remaps = 0;
   Evaluation ev;
   std::string why = "no continuation step taken";
   bool have_solution = false;
@@ -727,13 +729,11 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
                &trial, &why)) {
       Z_prev = Z;
       eps_prev = eps_c;
-      L_prev = L_c;
       Z = Zt;
       eps_c = eps_t;
-      L_c = trial.x_max - trial.x_min;
+      branch.emplace_back(eps_c, trial.x_max - trial.x_min);
       ev = std::move(trial);
       have_solution = true;
-      ++converged_steps;
       AdaptNodes(pr, eps_c, eps_c == target ? options.velocity_tolerance : loose, &Z, &ev,
                  &Z_prev, &remaps);
       if (eps_c == target) break;
@@ -782,20 +782,32 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     out.max_growth_rate = rate;
     return out;
   }
-  // Classify the failure: a branch that lengthens ever faster, or stretches beyond the bounds,
-  // has no steady state beyond; anything else did not converge.
+  // Classify the failure: a branch that folds, lengthens ever faster or stretches beyond the
+  // bounds has no steady state beyond; anything else did not converge.
   if (steps >= options.max_continuation_steps) why = "continuation step limit reached";
   if (OutOfTime()) why = StopReason();
-  // The slope of the branch needs two converged points along it (the first one's predecessor
-  // is only the start).
-  const double slope = converged_steps >= 2 && eps_c != eps_prev
-                           ? (L_c - L_prev) / (eps_c - eps_prev) : 0.0;
+  const BranchFold fold = FindFold(branch);
+  // A branch steeper than this (0.2 R of length per 0.01 of eps) lengthens ever faster even where
+  // it does not look like a fold yet (on the neo-Hookean capsule at N = 64, docs/model.md).
+  constexpr double kRunawaySlope = 20.0;
+  const bool folds = fold.found && fold.eps < target;
+  const std::size_t k = branch.size();
+  const double slope = k >= 2 ? (branch[k - 1].second - branch[k - 2].second) /
+                                    (branch[k - 1].first - branch[k - 2].first)
+                              : 0.0;
   const bool runaway = why.find("max_lambda1") != std::string::npos ||
-                       why.find("max_length") != std::string::npos || slope > 20.0;
-  char buf[320];
-  std::snprintf(buf, sizeof buf, "%s: last steady eps = %.5g (dLx/deps = %.3g there): %s",
-                runaway ? "no steady shape beyond the last steady eps" : "continuation stopped",
-                eps_c, slope, why.c_str());
+                       why.find("max_length") != std::string::npos || folds ||
+                       slope > kRunawaySlope;
+  char buf[400];
+  if (folds)
+    std::snprintf(buf, sizeof buf,
+                  "no steady shape beyond the last steady eps: last steady eps = %.5g, where the "
+                  "branch folds (dLx/deps = %.3g, growing like (eps* - eps)^(-1/2) with eps* = "
+                  "%.5g): %s", eps_c, slope, fold.eps, why.c_str());
+  else
+    std::snprintf(buf, sizeof buf, "%s: last steady eps = %.5g (dLx/deps = %.3g there): %s",
+                  runaway ? "no steady shape beyond the last steady eps" : "continuation stopped",
+                  eps_c, slope, why.c_str());
   out.status = runaway ? SolveStatus::kNoSteadyState : SolveStatus::kNotConverged;
   out.message = buf;
   out.eps = eps_c;

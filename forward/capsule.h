@@ -92,7 +92,7 @@ struct CapsuleSolverOptions {
   int max_newton_iterations = 60;    // per continuation step
   double initial_eps_step = 0.01;
   double max_eps_step = 0.1;
-  double min_eps_step = 2e-4;
+  double min_eps_step = 5e-5;
   int max_continuation_steps = 200;
   double max_lambda1 = 6.0;          // a larger meridian stretch means no steady state
   double max_length = 10.0;          // likewise for Lx, in R

@@ -242,6 +242,7 @@ TEST(Capsule, NeoHookeanHasNoSteadyStateAtLargeFlow) {
   p.law = MooneyRivlinLaw{1.0};
   CapsuleSolver solver(Options());
   const CapsuleSolution s = solver.Solve(p);
+  std::printf("%s\n", s.message.c_str());
   EXPECT_EQ(s.status, SolveStatus::kNoSteadyState) << s.message;
   EXPECT_GT(s.eps, 0.1);  // the last steady eps reached on the way
   EXPECT_LT(s.eps, 0.24);
