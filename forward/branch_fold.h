@@ -23,7 +23,10 @@ struct BranchFold {
 
 inline constexpr int kFoldPoints = 5;
 inline constexpr double kFoldReach = 0.02;
-inline constexpr double kFoldSlope = 5.0;  // R per unit eps
+// R per unit eps. With 5, a Mooney-Rivlin capsule (Psi 0.5, alpha 3%, a/R 0.77, eps 0.375,
+// standard preset) that stalled at eps = 0.304 with secants rising to 5.8 was called a fold,
+// which nothing else supported; a physics verdict needs a clearly steep branch.
+inline constexpr double kFoldSlope = 10.0;
 
 // `branch`: (eps, Lx) in the order converged, eps increasing.
 BranchFold FindFold(const std::vector<std::pair<double, double>>& branch);

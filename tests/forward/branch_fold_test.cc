@@ -7,7 +7,7 @@
 namespace capfit {
 namespace {
 
-// The saddle-node normal form Lx = 2 - 0.3 sqrt(eps* - eps), eps* = 0.15, sampled as a halving
+// The saddle-node normal form Lx = 2 - 0.5 sqrt(eps* - eps), eps* = 0.15, sampled as a halving
 // continuation approaches it (distances 0.01 / 2^k). For geometric spacing the secant slopes
 // satisfy 1/s^2 = const * (eps* - midpoint) exactly, so eps* is recovered to rounding (1e-12).
 TEST(BranchFold, FindsTheFoldOfTheNormalForm) {
@@ -15,7 +15,7 @@ TEST(BranchFold, FindsTheFoldOfTheNormalForm) {
   std::vector<std::pair<double, double>> branch;
   for (int k = 0; k <= 6; ++k) {
     const double d = 0.01 / std::pow(2.0, k);
-    branch.emplace_back(eps_star - d, 2.0 - 0.3 * std::sqrt(d));
+    branch.emplace_back(eps_star - d, 2.0 - 0.5 * std::sqrt(d));
   }
   const BranchFold fold = FindFold(branch);
   EXPECT_TRUE(fold.found);
@@ -42,7 +42,7 @@ TEST(BranchFold, NeedsRisingSteepSlopesOnEnoughPoints) {
   std::vector<std::pair<double, double>> fold_branch;
   for (int k = 0; k < kFoldPoints - 1; ++k) {
     const double d = 0.01 / std::pow(2.0, k);
-    fold_branch.emplace_back(eps_star - d, 2.0 - 0.3 * std::sqrt(d));
+    fold_branch.emplace_back(eps_star - d, 2.0 - 0.5 * std::sqrt(d));
   }
   EXPECT_FALSE(FindFold(fold_branch).found);  // one point short
   std::vector<std::pair<double, double>> flat;
