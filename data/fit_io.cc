@@ -321,6 +321,9 @@ bool WriteFitResultsHdf5(const std::string& directory, const std::vector<FittedC
         StringAttribute(f, "metric", ToString(options.metric));
         StringAttribute(f, "preset", options.preset);
         DoubleAttribute(f, "max_wall_seconds", options.max_wall_seconds);
+        std::vector<std::string> atlases;
+        for (const auto& atlas : options.atlases) atlases.push_back(atlas->source);
+        StringAttribute(f, "atlases", Join(atlases));
         H5::Group g = f.createGroup("capsules");
         for (const FittedCapsule& c : capsules) CapsuleGroup(g, c);
       },

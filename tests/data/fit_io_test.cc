@@ -8,12 +8,14 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <regex>
 #include <sstream>
 
 #include "data/fit_report.h"
 #include "data/units.h"
 #include "data/version.h"
+#include "inverse/atlas.h"
 
 namespace capfit {
 namespace {
@@ -213,9 +215,16 @@ TEST(FitIo, Hdf5ReadsBack) {
   const std::string dir = TempDir();
   std::string error;
   const FittedCapsule c = Sample();
-  ASSERT_TRUE(WriteFitResultsHdf5(dir, {c}, FitOptions{}, &error)) << error;
+  FitOptions options;
+  for (const char* source : {"sk.h5", "es.h5"}) {
+    auto atlas = std::make_shared<Atlas>();
+    atlas->source = source;
+    options.atlases.push_back(atlas);
+  }
+  ASSERT_TRUE(WriteFitResultsHdf5(dir, {c}, options, &error)) << error;
   H5::H5File f(dir + "/results.h5", H5F_ACC_RDONLY);
   EXPECT_EQ(ReadString(f, "units"), kUnitsNote);
+  EXPECT_EQ(ReadString(f, "atlases"), "sk.h5,es.h5");
   EXPECT_EQ(ReadString(f, "tool_version"), std::string("capfit ") + ToolVersion());
   H5::Group g = f.openGroup("capsules/a<b&\"c\"");
   EXPECT_EQ(ReadString(g, "id"), "a<b&\"c\"");
