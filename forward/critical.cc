@@ -147,7 +147,13 @@ CriticalResult FindCriticalCapillary(const CapsuleSolverOptions& solver_options,
   if (status == GSL_EINVAL)
     return finish(SolveStatus::kNotConverged, "no sign change on the re-solved bracket");
   if (status != GSL_SUCCESS) return finish(SolveStatus::kNotConverged, "root finder did not converge");
-  // The final bracket must still straddle the transition.
+  // The final bracket must still straddle the transition when re-solved. Near eps_c the value
+  // is at the level of its discretisation error, which depends on the node map the warm starts
+  // carry, so Brent's last bracket (narrower than asked) need not reproduce: the check is made
+  // on the bracket of the requested tolerance around the root, and that is the one reported.
+  const double half = 0.5 * std::min(o.tolerance, o.relative_tolerance * r.eps_c);
+  r.eps_lo = std::min(r.eps_lo, r.eps_c - half);
+  r.eps_hi = std::max(r.eps_hi, r.eps_c + half);
   bool slug_lo = false, slug_hi = true;
   if (!f.Evaluate(r.eps_lo, &slug_lo, &value) || !f.Evaluate(r.eps_hi, &slug_hi, &value) ||
       !(slug_lo && !slug_hi))
