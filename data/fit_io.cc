@@ -101,6 +101,13 @@ std::string LinkName(const std::string& s) {
   return n;
 }
 
+// The --atlas files of a fit, as results.json and results.h5 record them.
+std::vector<std::string> AtlasSources(const FitOptions& options) {
+  std::vector<std::string> sources;
+  for (const auto& atlas : options.atlases) sources.push_back(atlas->source);
+  return sources;
+}
+
 std::string Join(const std::vector<std::string>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
@@ -238,8 +245,7 @@ nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,
   o["preset"] = options.preset;
   o["free_eps"] = options.free_eps;
   o["max_wall_seconds"] = options.max_wall_seconds;
-  o["atlases"] = nlohmann::json::array();
-  for (const auto& atlas : options.atlases) o["atlases"].push_back(atlas->source);
+  o["atlases"] = AtlasSources(options);
   j["capsules"] = nlohmann::json::array();
   for (const FittedCapsule& c : capsules) {
     const CapsuleFit& fit = c.fit;
@@ -321,9 +327,7 @@ bool WriteFitResultsHdf5(const std::string& directory, const std::vector<FittedC
         StringAttribute(f, "metric", ToString(options.metric));
         StringAttribute(f, "preset", options.preset);
         DoubleAttribute(f, "max_wall_seconds", options.max_wall_seconds);
-        std::vector<std::string> atlases;
-        for (const auto& atlas : options.atlases) atlases.push_back(atlas->source);
-        StringAttribute(f, "atlases", Join(atlases));
+        StringAttribute(f, "atlases", Join(AtlasSources(options)));
         H5::Group g = f.createGroup("capsules");
         for (const FittedCapsule& c : capsules) CapsuleGroup(g, c);
       },

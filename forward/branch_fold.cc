@@ -7,6 +7,9 @@ namespace capfit {
 BranchFold FindFold(const std::vector<std::pair<double, double>>& branch) {
   BranchFold fold;
   const int n = static_cast<int>(branch.size());
+  if (n >= 2)
+    fold.slope = (branch[n - 1].second - branch[n - 2].second) /
+                 (branch[n - 1].first - branch[n - 2].first);
   if (n < kFoldPoints) return fold;
   Eigen::MatrixXd A(kFoldPoints - 1, 2);
   Eigen::VectorXd y(kFoldPoints - 1);
@@ -24,7 +27,6 @@ BranchFold FindFold(const std::vector<std::pair<double, double>>& branch) {
   }
   const Eigen::Vector2d c = A.colPivHouseholderQr().solve(y);
   const double eps_last = branch.back().first;
-  fold.slope = previous;
   if (!(c[1] < 0.0) || previous < kFoldSlope) return fold;
   fold.eps = -c[0] / c[1];
   fold.found = fold.eps <= eps_last * (1.0 + kFoldReach);

@@ -18,7 +18,7 @@ namespace capfit {
 struct BranchFold {
   bool found = false;
   double eps = 0.0;    // eps*, when the fit has a zero ahead
-  double slope = 0.0;  // last secant slope dLx/deps
+  double slope = 0.0;  // last secant slope dLx/deps (0 with fewer than two points)
 };
 
 inline constexpr int kFoldPoints = 5;

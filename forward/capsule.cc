@@ -791,10 +791,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   // it does not look like a fold yet (on the neo-Hookean capsule at N = 64, docs/model.md).
   constexpr double kRunawaySlope = 20.0;
   const bool folds = fold.found && fold.eps < target;
-  const std::size_t k = branch.size();
-  const double slope = k >= 2 ? (branch[k - 1].second - branch[k - 2].second) /
-                                    (branch[k - 1].first - branch[k - 2].first)
-                              : 0.0;
+  const double slope = fold.slope;
   const bool runaway = why.find("max_lambda1") != std::string::npos ||
                        why.find("max_length") != std::string::npos || folds ||
                        slope > kRunawaySlope;

@@ -15,8 +15,9 @@
 //  - self (the target lies on the element at t0, or at one of its ends): the element is split at
 //    t0 and each side mapped by t - t0 ~ u^self_exponent, which turns the log singularity
 //    M ~ -2 ln|x - x0| I into u^(p-1) ln u, then self_points Gauss points in u. p = 5 with 16
-//    points meets the geometric grading it replaced (ratio 0.3 down to 1e-10, 10 points per
-//    piece, about 200 samples a side) at 2e-11 of the largest entry, with 16 samples a side.
+//    points is as accurate as the geometric grading it replaced (ratio 0.3 down to 1e-10, 10
+//    points per piece, about 200 samples a side): 2.7e-11 of the largest entry with either
+//    (MembraneBoundary.SelfRowMatchesAdaptiveQuadrature), with 16 samples a side.
 // The tests compare these rules with adaptive GSL quadrature to 1e-11.
 #ifndef CAPFIT_FORWARD_LAYER_ASSEMBLY_H_
 #define CAPFIT_FORWARD_LAYER_ASSEMBLY_H_
