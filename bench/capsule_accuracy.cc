@@ -7,6 +7,8 @@
 // integration to its steady criteria) on the same case, Newton converged both to the velocity
 // residual the explicit run ends with (the same steady tolerance) and to its own default.
 //
+// Then the direct start from the sphere against the continuation alone.
+//
 // Sample runs:
 //   build/bench/capsule_accuracy            # full table (several minutes)
 //   build/bench/capsule_accuracy --quick    # one case, fast preset: the CTest smoke run
@@ -49,6 +51,38 @@ void PrintRow(const char* preset, const char* method, double tolerance, const Ca
               static_cast<double>(explicit_run.operator_evaluations) / s.operator_evaluations);
 }
 
+// The direct probe from the sphere (CapsuleSolverOptions::direct_iterations) against the
+// continuation alone, standard preset: kept when one continuation step is reported.
+int DirectAgainstContinuation() {
+  const Case cases[] = {
+      {"Sk C=1, alpha 2.5%, a/R 0.8, eps 0.03", Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.03)},
+      {"Sk C=1, alpha 2.5%, a/R 0.8, eps 0.06", Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.06)},
+      {"Sk C=1, alpha 2.5%, a/R 0.8, eps 0.2", Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.2)},
+      {"Sk C=1, alpha 10%, a/R 1.0, eps 0.1", Make(capfit::SkalakLaw{1.0}, 0.1, 1.0, 0.1)},
+      {"ES A=3, alpha 2.5%, a/R 0.8, eps 0.05", Make(capfit::EvansSkalakLaw{3.0}, 0.025, 0.8, 0.05)},
+      {"NH, alpha 3%, a/R 0.83, eps 0.24", Make(capfit::MooneyRivlinLaw{1.0}, 0.03, 0.83, 0.24)},
+  };
+  std::printf("\nThe direct start from the sphere against the continuation alone (standard preset)\n\n"
+              "| case | status | probe | evaluations | without probe | s | without probe | "
+              "max node difference, R |\n|---|---|---|---|---|---|---|---|\n");
+  for (const Case& c : cases) {
+    CapsuleSolverOptions o;
+    capfit::ApplyPreset("standard", &o, nullptr);
+    const CapsuleSolution with = CapsuleSolver(o).Solve(c.p);
+    o.direct_iterations = 0;
+    const CapsuleSolution without = CapsuleSolver(o).Solve(c.p);
+    char difference[32] = "-";
+    if (with.nodes.size() > 0 && with.nodes.cols() == without.nodes.cols())
+      std::snprintf(difference, sizeof difference, "%.1e",
+                    (with.nodes - without.nodes).cwiseAbs().maxCoeff());
+    std::printf("| %s | %s | %s | %d | %d | %.2f | %.2f | %s |\n", c.name,
+                capfit::ToString(with.status), with.continuation_steps == 1 ? "kept" : "discarded",
+                with.operator_evaluations, without.operator_evaluations, with.wall_seconds,
+                without.wall_seconds, difference);
+  }
+  return 0;
+}
+
 int NewtonAgainstExplicit() {
   const CapsuleParameters p = Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.03);
   std::printf("Sk C=1, alpha 2.5%%, a/R 0.8, eps 0.03, from the inflated sphere\n\n"
@@ -72,7 +106,7 @@ int NewtonAgainstExplicit() {
       PrintRow(preset, "newton", tolerance, CapsuleSolver(on).Solve(p), e);
     }
   }
-  return 0;
+  return DirectAgainstContinuation();
 }
 
 }  // namespace

@@ -44,6 +44,7 @@ bool CapsuleSolverOptions::IsValid(std::string* error) const {
     return fail("membrane_intervals must be in [8, 512]");
   if (!(velocity_tolerance > 0.0)) return fail("velocity_tolerance must be > 0");
   if (max_newton_iterations < 1) return fail("max_newton_iterations must be >= 1");
+  if (direct_iterations < 0) return fail("direct_iterations must be >= 0");
   if (!(min_eps_step > 0.0 && min_eps_step <= initial_eps_step && initial_eps_step <= max_eps_step))
     return fail("need 0 < min_eps_step <= initial_eps_step <= max_eps_step");
   if (max_continuation_steps < 1) return fail("max_continuation_steps must be >= 1");
@@ -132,7 +133,7 @@ struct CapsuleSolver::Impl {
   int modes;                // M
   Eigen::MatrixXd basis;    // stacked nodal (x_j, r_j) <- shape coefficients
   Eigen::MatrixXd project;  // shape/residual modes <- stacked nodal field (x even, r odd)
-  std::unique_ptr<ContainerSolver> container;
+  std::shared_ptr<ContainerSolver> container;  // shared: a discarded attempt restores it
   double container_lo = 0.0, container_hi = 0.0;
   int operator_evaluations = 0;
   int iterations = 0;
@@ -246,7 +247,9 @@ struct CapsuleSolver::Impl {
       SetMap(map);
       Evaluation trial;
       std::string why;
-      const bool converged = Newton(pr, eps, tolerance, 100.0, &Zr, &trial, &why);
+      const bool converged =
+          Newton(pr, eps, tolerance, 100.0, &Zr, &trial, &why, options.max_newton_iterations,
+                 NewtonMode::kFull);
       const double new_score = converged ? TailScore(Zr, trial) : score;
       if (!converged || new_score > 0.9 * score) {
         SetMap(old);
@@ -276,7 +279,7 @@ struct CapsuleSolver::Impl {
     if (container && lo >= container_lo && hi <= container_hi) return;
     container_lo = lo - 0.5;
     container_hi = hi + 0.5;
-    container = std::make_unique<ContainerSolver>(
+    container = std::make_shared<ContainerSolver>(
         MakeTubeContainer(container_lo, container_hi, options.tube), options.quadrature);
   }
 
@@ -441,14 +444,20 @@ struct CapsuleSolver::Impl {
            std::abs(ev.F[q + 1]) <= 1e-12;
   }
 
+  // kFull: the solver's iteration. kProbe: a cheap attempt that may fail, with no measured shape
+  // sensitivity (2N operator evaluations) and given up at the first residual that does not fall
+  // (a successful probe falls at every iteration: docs/numerics.md).
+  enum class NewtonMode { kFull, kProbe };
+
   // Pseudo-transient Newton (Kelley & Keyes 1998, SIAM J. Numer. Anal. 35, 508): steps solve
   // (J - M/dtau) delta = -F, with M the identity on the node coordinates (the residual there is
   // the node velocity dX/dt in the capsule frame) and zero on U, kappa and the constraints; dtau
   // grows by switched evolution relaxation, dtau_(k+1) = dtau_k |F_k| / |F_(k+1)|, so the
   // iteration follows the physical relaxation towards the steady shape while far from it and
-  // becomes Newton near it. J is the frozen-operator Jacobian with Broyden corrections.
+  // becomes Newton near it. J is the frozen-operator Jacobian with Broyden corrections, and in
+  // kFull mode, when the convergence is slow, the measured shape sensitivity.
   bool Newton(const Problem& pr, double eps, double tolerance, double dtau, Eigen::VectorXd* Z,
-              Evaluation* ev, std::string* why) {
+              Evaluation* ev, std::string* why, int max_iterations, NewtonMode mode) {
     const int q = shape_unknowns(), m = q + 2;
     if (!Evaluate(pr, *Z, eps, ev)) {
       *why = ev->error;
@@ -462,18 +471,22 @@ struct CapsuleSolver::Impl {
     }
     auto velocity_norm = [q](const Evaluation& e) { return e.F.head(q).norm(); };
     std::vector<double> history;
-    for (int it = 0; it < options.max_newton_iterations; ++it) {
+    for (int it = 0; it < max_iterations; ++it) {
       if (Converged(*ev, tolerance)) {
         // The Broyden-corrected shape sensitivity is the best guess for the next solve nearby
         // (a continuation step, or a fit's next evaluation).
         geometric = correction;
         return true;
       }
+      if (mode == NewtonMode::kProbe && it > 0 && ev->velocity_residual >= history.back()) {
+        *why = "probe: the residual stopped falling";
+        return false;
+      }
       history.push_back(ev->velocity_residual);
       // Slow convergence: the frozen operator misses too much; measure what it misses.
       // Refreshed at most every kRefreshInterval iterations of the whole solve (it costs 2N
       // operator evaluations); Broyden updates track it in between.
-      if (it >= 2 && ev->velocity_residual > 0.3 * history[it - 2] &&
+      if (mode == NewtonMode::kFull && it >= 2 && ev->velocity_residual > 0.3 * history[it - 2] &&
           iterations - geometric_iteration >= kRefreshInterval) {
         if (!GeometricTerm(pr, *Z, eps, *ev, J, &geometric)) {
           *why = "degenerate shape in the Jacobian";
@@ -713,7 +726,40 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   std::string why = "no continuation step taken";
   bool have_solution = false;
   int steps = 0;
-  while (steps < options.max_continuation_steps) {
+  if (eps_start == 0.0 && options.direct_iterations > 0 && std::abs(step) < std::abs(target)) {
+    // Straight to the target: the pseudo-transient iteration from the sphere follows the
+    // capsule's relaxation in the flow, as the explicit method does, but with Newton's steps.
+    // It is a probe (NewtonMode::kProbe), so that a failure costs a few evaluations. Its result
+    // is kept only when it asks for no node clustering: it is then the continuation's own
+    // result, on the same nodes. Otherwise the continuation starts afresh, with the state it would have had, on
+    // the path it takes without this attempt (where a continuation stalls, and so its
+    // no_steady_state verdict, depends on that path and on the node maps along it:
+    // docs/model.md).
+    const Eigen::MatrixXd geometric_before = geometric;
+    const int geometric_iteration_before = geometric_iteration;
+    const std::shared_ptr<ContainerSolver> container_before = container;
+    const double lo_before = container_lo, hi_before = container_hi;
+    Eigen::VectorXd Zd = Z;
+    Evaluation trial;
+    MaterialMap denser;
+    if (Newton(pr, target, options.velocity_tolerance, 0.5, &Zd, &trial, &why,
+               options.direct_iterations, NewtonMode::kProbe) &&
+        !DenserMap(trial, TailScore(Zd, trial), &denser)) {
+      steps = 1;
+      Z = Zd;
+      eps_c = target;
+      branch.emplace_back(eps_c, trial.x_max - trial.x_min);
+      ev = std::move(trial);
+      have_solution = true;
+    } else {
+      geometric = geometric_before;
+      geometric_iteration = geometric_iteration_before;
+      container = container_before;
+      container_lo = lo_before;
+      container_hi = hi_before;
+    }
+  }
+  while (!(have_solution && eps_c == target) && steps < options.max_continuation_steps) {
     ++steps;
     const double eps_t = (step == 0.0 || std::abs(target - eps_c) <= std::abs(step)) ? target
                                                                                      : eps_c + step;
@@ -726,7 +772,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     // from a converged neighbour, almost pure Newton.
     const double dtau0 = have_solution || eps_start > 0.0 ? 100.0 : 0.5;
     if (Newton(pr, eps_t, eps_t == target ? options.velocity_tolerance : loose, dtau0, &Zt,
-               &trial, &why)) {
+               &trial, &why, options.max_newton_iterations, NewtonMode::kFull)) {
       Z_prev = Z;
       eps_prev = eps_c;
       Z = Zt;

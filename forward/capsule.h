@@ -90,6 +90,9 @@ struct CapsuleSolverOptions {
   QuadratureOptions quadrature;
   double velocity_tolerance = 1e-8;  // max |u - U e_x - kappa n| at a steady state, in V
   int max_newton_iterations = 60;    // per continuation step
+  // From the sphere, the target eps is first tried directly, with at most this many pseudo-
+  // transient Newton iterations (0: never); when that fails, the continuation below decides.
+  int direct_iterations = 40;
   double initial_eps_step = 0.01;
   double max_eps_step = 0.1;
   double min_eps_step = 5e-5;
