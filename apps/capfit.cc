@@ -593,7 +593,7 @@ CLI::Option* AddSweepOptions(CLI::App* cmd, SweepArgs& sweep, const std::string&
   cmd->add_option("--size", sweep.sizes, "a/R values")->required();
   cmd->add_option("--eps", sweep.eps, "Capillary numbers (solved in increasing order)")->required();
   cmd->add_option("--bending", sweep.base.bending, "Bending modulus B");
-  cmd->add_option("--preset", sweep.base.preset, "Resolution preset: fast, standard, fine")
+  cmd->add_option("--preset", sweep.base.preset, "Resolution preset: fast, standard, fine, extra")
       ->check(CLI::IsMember(capfit::PresetNames()));
   cmd->add_option("--out", sweep.out, "Output folder")->required();
   cmd->add_option("--jobs", sweep.jobs, "Branches solved in parallel (threads)")
@@ -612,7 +612,7 @@ void AddCapsuleOptions(CLI::App* cmd, SolveArgs& a, const std::vector<std::strin
   cmd->add_option("--alpha", a.alpha, "Pre-inflation alpha (0.03 is 3%)");
   cmd->add_option("--size", a.size, "a/R, the inflated radius over the tube radius")->required();
   cmd->add_option("--bending", a.bending, "Bending modulus B = B_s/(G_s R^2)");
-  cmd->add_option("--preset", a.preset, "Resolution preset: fast, standard, fine")
+  cmd->add_option("--preset", a.preset, "Resolution preset: fast, standard, fine, extra")
       ->check(CLI::IsMember(capfit::PresetNames()));
   cmd->add_option("--end-gap", a.end_gap, "Tube length beyond the object on each side, in R");
   cmd->add_flag("--json", a.json, "Print one JSON object");
@@ -687,7 +687,7 @@ int main(int argc, char** argv) {
   synth_cmd->add_option("--eps", synth.eps, "Capillary numbers: list or start:stop:step (solved ascending)")
       ->required();
   synth_cmd->add_option("--bending", synth.law.bending, "Bending modulus B = B_s/(G_s R^2)");
-  synth_cmd->add_option("--preset", synth.law.preset, "Resolution preset: fast, standard, fine")
+  synth_cmd->add_option("--preset", synth.law.preset, "Resolution preset: fast, standard, fine, extra")
       ->check(CLI::IsMember(capfit::PresetNames()));
   synth_cmd->add_option("--sigma", synth.options.sigma, "Gaussian noise normal to the curve, in R");
   CLI::Option* pixel_size = synth_cmd->add_option(

@@ -23,6 +23,7 @@
 #include "data/fit_state.h"
 #include "data/manifest.h"
 #include "data/measured_capsule_io.h"
+#include "forward/presets.h"
 
 namespace fs = std::filesystem;
 
@@ -218,8 +219,8 @@ void AddFitOptions(CLI::App* cmd, FitArgs& a) {
   for (capfit::ProfileMetric m : kMetrics) metrics.push_back(capfit::ToString(m));
   cmd->add_option("--metric", a.metric, "Profile distance minimised by nlopt")
       ->check(CLI::IsMember(metrics));
-  cmd->add_option("--preset", a.preset, "Forward resolution: fast, standard, fine")
-      ->check(CLI::IsMember({"fast", "standard", "fine"}));
+  cmd->add_option("--preset", a.preset, "Forward resolution: fast, standard, fine, extra")
+      ->check(CLI::IsMember(capfit::PresetNames()));
   cmd->add_option("--jobs", a.jobs, "Capsules fitted in parallel")->check(CLI::Range(1, 64));
   cmd->add_option("--out", a.out, "Output directory (results.json/csv/h5, report.html)");
   cmd->add_option("--max-seconds", a.max_seconds,

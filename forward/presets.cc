@@ -3,7 +3,7 @@
 namespace capfit {
 
 const std::vector<std::string>& PresetNames() {
-  static const std::vector<std::string> names{"fast", "standard", "fine"};
+  static const std::vector<std::string> names{"fast", "standard", "fine", "extra"};
   return names;
 }
 
@@ -21,8 +21,10 @@ bool Lookup(const std::string& name, Resolution* r, std::string* error) {
     *r = {16, 48, 0.1, 0.5};
   } else if (name == "fine") {
     *r = {32, 64, 0.05, 0.25};
+  } else if (name == "extra") {
+    *r = {48, 96, 0.05, 0.25};
   } else {
-    if (error) *error = "unknown preset '" + name + "' (expected fast, standard or fine)";
+    if (error) *error = "unknown preset '" + name + "' (expected fast, standard, fine or extra)";
     return false;
   }
   return true;

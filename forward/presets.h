@@ -1,5 +1,7 @@
 // Named resolution presets: every setting that trades time for accuracy, under one name. Their
-// measured error and cost are in docs/numerics.md (bench/presets_table).
+// measured error and cost are in docs/numerics.md (bench/numerics_tables, the rigid sphere) and
+// docs/accuracy.md (bench/capsule_accuracy, the capsule). `extra` (N = 96) is for the sharpest
+// parachute rims, which the others flag under-resolved (eps = 0.6 at a/R = 0.8).
 #ifndef CAPFIT_FORWARD_PRESETS_H_
 #define CAPFIT_FORWARD_PRESETS_H_
 
@@ -11,7 +13,7 @@
 
 namespace capfit {
 
-const std::vector<std::string>& PresetNames();  // fast, standard, fine
+const std::vector<std::string>& PresetNames();  // fast, standard, fine, extra
 
 // Sets the resolution fields of *options; false (with *error) for an unknown name.
 bool ApplyPreset(const std::string& name, RigidSphereOptions* options, std::string* error);

@@ -135,6 +135,20 @@ TEST(Capsule, UnstressedCapsuleHasAConcaveRear) {
   EXPECT_FALSE(s.max_growth_rate > 0.0);  // NaN when no tension is compressive
 }
 
+// Paper, section 4.1: an unstressed Sk capsule (alpha = 0, a/R = 0.8) reaches a steady shape up to
+// eps = 0.6. Its parachute rim (curvature about 50/R) takes the extra preset (N = 96; the fine
+// preset flags it under-resolved, docs/model.md); measured Cr = -1.225, Lx = 1.966, 97 s.
+TEST(Capsule, UnstressedCapsuleIsSteadyAtLargeFlow) {
+  CapsuleSolverOptions o;
+  ASSERT_TRUE(ApplyPreset("extra", &o, nullptr));
+  const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.0, 0.8, 0.6));
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_LT(s.volume_error, 1e-10);
+  EXPECT_LT(s.Cr, -1.0);
+  EXPECT_GT(s.Lx - s.Lfr, 0.0);
+  EXPECT_FALSE(s.max_growth_rate > 0.0);
+}
+
 // Paper, section 4.1: B = 0 and B = 1e-5 profiles of a Sk capsule superimpose: every material
 // node within 1e-3 R.
 TEST(Capsule, SmallBendingDoesNotChangeTheProfile) {
