@@ -52,8 +52,9 @@ void PrintRow(const char* preset, const char* method, double tolerance, const Ca
 }
 
 // The direct probe from the sphere (CapsuleSolverOptions::direct_iterations) against the
-// continuation alone, standard preset: kept when one continuation step is reported.
-int DirectAgainstContinuation() {
+// continuation alone, standard preset. Every target is above initial_eps_step, so one
+// continuation step reported means the probe was kept.
+void DirectAgainstContinuation() {
   const Case cases[] = {
       {"Sk C=1, alpha 2.5%, a/R 0.8, eps 0.03", Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.03)},
       {"Sk C=1, alpha 2.5%, a/R 0.8, eps 0.06", Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.06)},
@@ -72,7 +73,10 @@ int DirectAgainstContinuation() {
     o.direct_iterations = 0;
     const CapsuleSolution without = CapsuleSolver(o).Solve(c.p);
     char difference[32] = "-";
-    if (with.nodes.size() > 0 && with.nodes.cols() == without.nodes.cols())
+    const bool same_nodes = with.map.strength == without.map.strength &&
+                            with.map.center == without.map.center &&
+                            with.map.width == without.map.width;
+    if (with.nodes.size() > 0 && with.nodes.cols() == without.nodes.cols() && same_nodes)
       std::snprintf(difference, sizeof difference, "%.1e",
                     (with.nodes - without.nodes).cwiseAbs().maxCoeff());
     std::printf("| %s | %s | %s | %d | %d | %.2f | %.2f | %s |\n", c.name,
@@ -80,10 +84,9 @@ int DirectAgainstContinuation() {
                 with.operator_evaluations, without.operator_evaluations, with.wall_seconds,
                 without.wall_seconds, difference);
   }
-  return 0;
 }
 
-int NewtonAgainstExplicit() {
+void NewtonAgainstExplicit() {
   const CapsuleParameters p = Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.03);
   std::printf("Sk C=1, alpha 2.5%%, a/R 0.8, eps 0.03, from the inflated sphere\n\n"
               "| preset | method | velocity tolerance | status | final residual | iterations | "
@@ -106,13 +109,16 @@ int NewtonAgainstExplicit() {
       PrintRow(preset, "newton", tolerance, CapsuleSolver(on).Solve(p), e);
     }
   }
-  return DirectAgainstContinuation();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc > 1 && std::strcmp(argv[1], "--methods") == 0) return NewtonAgainstExplicit();
+  if (argc > 1 && std::strcmp(argv[1], "--methods") == 0) {
+    NewtonAgainstExplicit();
+    DirectAgainstContinuation();
+    return 0;
+  }
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   std::vector<Case> cases = {
       {"Sk C=1, alpha 2.5%, a/R 0.8, eps 0.03 (slug)", Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.03)},

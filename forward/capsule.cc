@@ -445,8 +445,8 @@ struct CapsuleSolver::Impl {
   }
 
   // kFull: the solver's iteration. kProbe: a cheap attempt that may fail, with no measured shape
-  // sensitivity (2N operator evaluations) and given up at the first residual that does not fall
-  // (a successful probe falls at every iteration: docs/numerics.md).
+  // sensitivity (2N operator evaluations), given up at the first rejected step or residual that
+  // does not fall (the successful probes of docs/accuracy.md fall at every iteration).
   enum class NewtonMode { kFull, kProbe };
 
   // Pseudo-transient Newton (Kelley & Keyes 1998, SIAM J. Numer. Anal. 35, 508): steps solve
@@ -518,6 +518,10 @@ struct CapsuleSolver::Impl {
       Evaluation trial;
       if (!Evaluate(pr, *Z + step, eps, &trial) ||
           velocity_norm(trial) > 4.0 * velocity_norm(*ev)) {
+        if (mode == NewtonMode::kProbe) {
+          *why = "probe: step rejected" + (trial.ok ? std::string() : ": " + trial.error);
+          return false;
+        }
         dtau *= 0.25;  // too bold: back off towards the physical relaxation
         if (dtau < 1e-8) {
           *why = trial.ok ? "pseudo-time step collapsed" : trial.error;
@@ -726,34 +730,44 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   std::string why = "no continuation step taken";
   bool have_solution = false;
   int steps = 0;
-  if (eps_start == 0.0 && options.direct_iterations > 0 && std::abs(step) < std::abs(target)) {
+  const auto accept = [&](Eigen::VectorXd& Zt, double eps_t, Evaluation& trial) {
+    Z_prev = Z;
+    eps_prev = eps_c;
+    Z = std::move(Zt);
+    eps_c = eps_t;
+    branch.emplace_back(eps_c, trial.x_max - trial.x_min);
+    ev = std::move(trial);
+    have_solution = true;
+  };
+  if (eps_start == 0.0 && options.direct_iterations > 0 &&
+      std::abs(target) > options.initial_eps_step) {
     // Straight to the target: the pseudo-transient iteration from the sphere follows the
     // capsule's relaxation in the flow, as the explicit method does, but with Newton's steps.
-    // It is a probe (NewtonMode::kProbe), so that a failure costs a few evaluations. Its result
-    // is kept only when it asks for no node clustering: it is then the continuation's own
-    // result, on the same nodes. Otherwise the continuation starts afresh, with the state it would have had, on
-    // the path it takes without this attempt (where a continuation stalls, and so its
-    // no_steady_state verdict, depends on that path and on the node maps along it:
-    // docs/model.md).
+    // It is a probe (NewtonMode::kProbe), so that a failure costs a few evaluations. Its shape
+    // is kept only when it is resolved, under tension everywhere (no stability question) and
+    // asks for no node clustering, as the continuation's shape on the same uniform nodes would
+    // (the same shape to the velocity tolerance in the measured cases, docs/accuracy.md).
+    // Otherwise the continuation starts afresh, with the state it would have had, on the path
+    // it takes without the probe: where a stalled continuation ends, and so its
+    // no_steady_state verdict, depends on that path and its node maps (docs/model.md).
+    // What a probe may change: the Broyden-corrected sensitivity it leaves on success, and the
+    // tube around the capsule when it lengthens by more than the tube's margin (EnsureContainer).
     const Eigen::MatrixXd geometric_before = geometric;
-    const int geometric_iteration_before = geometric_iteration;
     const std::shared_ptr<ContainerSolver> container_before = container;
     const double lo_before = container_lo, hi_before = container_hi;
     Eigen::VectorXd Zd = Z;
     Evaluation trial;
     MaterialMap denser;
+    std::string unresolved;
     if (Newton(pr, target, options.velocity_tolerance, 0.5, &Zd, &trial, &why,
                options.direct_iterations, NewtonMode::kProbe) &&
+        Resolved(Zd, trial, &unresolved) &&
+        std::min(trial.membrane.T1.minCoeff(), trial.membrane.T2.minCoeff()) >= 0.0 &&
         !DenserMap(trial, TailScore(Zd, trial), &denser)) {
       steps = 1;
-      Z = Zd;
-      eps_c = target;
-      branch.emplace_back(eps_c, trial.x_max - trial.x_min);
-      ev = std::move(trial);
-      have_solution = true;
+      accept(Zd, target, trial);
     } else {
       geometric = geometric_before;
-      geometric_iteration = geometric_iteration_before;
       container = container_before;
       container_lo = lo_before;
       container_hi = hi_before;
@@ -773,13 +787,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     const double dtau0 = have_solution || eps_start > 0.0 ? 100.0 : 0.5;
     if (Newton(pr, eps_t, eps_t == target ? options.velocity_tolerance : loose, dtau0, &Zt,
                &trial, &why, options.max_newton_iterations, NewtonMode::kFull)) {
-      Z_prev = Z;
-      eps_prev = eps_c;
-      Z = Zt;
-      eps_c = eps_t;
-      branch.emplace_back(eps_c, trial.x_max - trial.x_min);
-      ev = std::move(trial);
-      have_solution = true;
+      accept(Zt, eps_t, trial);
       AdaptNodes(pr, eps_c, eps_c == target ? options.velocity_tolerance : loose, &Z, &ev,
                  &Z_prev, &remaps);
       if (eps_c == target) break;

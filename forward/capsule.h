@@ -26,7 +26,8 @@
 // iteration slows down, then kept (also for later solves) and corrected by Broyden secant updates.
 // Steps solve (J - M/dtau) delta = -F with M the identity on node coordinates, dtau growing by
 // switched evolution relaxation, so that far from the solution the iteration follows the physical
-// relaxation dX/dt = u - U e_x. Continuation in eps from the inflated sphere (or from a
+// relaxation dX/dt = u - U e_x. From the inflated sphere, a probe straight to the target eps
+// first (direct_iterations); unless it is kept, continuation in eps from the sphere (or from a
 // neighbouring solution) with a secant predictor and steps adapted to the iteration count.
 // When a parachute's rim sharpens, the material nodes are clustered there (material_map.h): the
 // converged shape is re-interpolated onto the new nodes and re-converged.
@@ -90,8 +91,9 @@ struct CapsuleSolverOptions {
   QuadratureOptions quadrature;
   double velocity_tolerance = 1e-8;  // max |u - U e_x - kappa n| at a steady state, in V
   int max_newton_iterations = 60;    // per continuation step
-  // From the sphere, the target eps is first tried directly, with at most this many pseudo-
-  // transient Newton iterations (0: never); when that fails, the continuation below decides.
+  // From the sphere, a target eps above initial_eps_step is first tried directly, with at most
+  // this many pseudo-transient Newton iterations (0: never); the shape is kept when resolved,
+  // under tension and on uniform nodes, otherwise the continuation below decides.
   int direct_iterations = 40;
   double initial_eps_step = 0.01;
   double max_eps_step = 0.1;

@@ -206,24 +206,42 @@ TEST(Capsule, WarmStartIsCheaper) {
 // Kept, it is the continuation's shape on the same nodes: at a/R 0.8, eps 0.03 (a convex rear,
 // N = 48), both converged to 1e-8 V, the nodes agree to 5e-10 R (measured; 1e-8 asserted, the
 // velocity tolerance times a relaxation time of order 1), in 12 operator evaluations against 38.
-// Discarded (eps 0.06, a parachute whose rim asks for clustered nodes), it leaves no trace: the
-// continuation then returns what it returns without the attempt, node for node.
+// Discarded, it leaves no trace: at eps 0.06 (a parachute whose rim asks for clustered nodes)
+// the continuation returns what it returns without the probe, node for node; and the
+// neo-Hookean capsule beyond its fold (eps 0.24, N = 32) stalls at the same point with the same
+// verdict.
 TEST(Capsule, DirectStartIsTheContinuationsShape) {
   CapsuleSolverOptions continued = Options(48);
   continued.direct_iterations = 0;
   const CapsuleParameters small = Skalak(0.025, 0.8, 0.03);
-  const CapsuleSolution direct = SolveSteady(small, 48);
+  const CapsuleSolution direct = CapsuleSolver(Options(48)).Solve(small);
   const CapsuleSolution continuation = CapsuleSolver(continued).Solve(small);
+  ASSERT_EQ(direct.status, SolveStatus::kSteady) << direct.message;
   ASSERT_EQ(continuation.status, SolveStatus::kSteady) << continuation.message;
   EXPECT_EQ(direct.continuation_steps, 1);
   EXPECT_LT((direct.nodes - continuation.nodes).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT(direct.operator_evaluations, continuation.operator_evaluations / 2);
+
   const CapsuleParameters p = Skalak(0.025, 0.8, 0.06);
-  const CapsuleSolution tried = SolveSteady(p, 48), reference = CapsuleSolver(continued).Solve(p);
+  const CapsuleSolution tried = CapsuleSolver(Options(48)).Solve(p);
+  const CapsuleSolution reference = CapsuleSolver(continued).Solve(p);
+  ASSERT_EQ(tried.status, SolveStatus::kSteady) << tried.message;
+  ASSERT_EQ(reference.status, SolveStatus::kSteady) << reference.message;
   EXPECT_GT(tried.continuation_steps, 1);
   EXPECT_EQ(tried.continuation_steps, reference.continuation_steps);
   EXPECT_EQ((tried.nodes - reference.nodes).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GT(tried.operator_evaluations, reference.operator_evaluations);
+
+  CapsuleParameters nh = Skalak(0.03, 0.83, 0.24);
+  nh.law = MooneyRivlinLaw{1.0};
+  CapsuleSolverOptions coarse = Options(32);
+  const CapsuleSolution beyond = CapsuleSolver(coarse).Solve(nh);
+  coarse.direct_iterations = 0;
+  const CapsuleSolution beyond_reference = CapsuleSolver(coarse).Solve(nh);
+  EXPECT_EQ(beyond.status, SolveStatus::kNoSteadyState) << beyond.message;
+  EXPECT_EQ(beyond.message, beyond_reference.message);
+  EXPECT_EQ(beyond.continuation_steps, beyond_reference.continuation_steps);
+  EXPECT_GT(beyond.operator_evaluations, beyond_reference.operator_evaluations);
 }
 
 // A parachute too sharp for the nodes is reported, not printed as steady (at eps = 0.6 the
@@ -336,8 +354,9 @@ TEST(Capsule, SqueezedStartReachesTheSameShape) {
 // The paper's explicit time integration from the inflated sphere, stopped by its steady
 // criteria, reaches the shape Newton finds (eps = 0.03, N = 32): measured |dLx| = 4e-3,
 // |dCr| = 1.3e-3, dp within 1%, the criteria being loose (a rate of 1e-2 G_s per time unit). In
-// operator evaluations Newton is at least 100 times cheaper (issue 4's target; 1361 against 12
-// measured, the direct probe from the sphere being kept here).
+// operator evaluations Newton is at least 100 times cheaper (issue 4's target), the direct probe
+// from the sphere being kept here (one step; at the fast preset 1361 against 12,
+// docs/accuracy.md).
 TEST(Capsule, ExplicitReferenceAgreesWithNewton) {
   const CapsuleParameters p = Skalak(0.025, 0.8, 0.03);
   const CapsuleSolution newton = SolveSteady(p);
@@ -349,6 +368,7 @@ TEST(Capsule, ExplicitReferenceAgreesWithNewton) {
   EXPECT_NEAR(expl.Lx, newton.Lx, 1e-2);
   EXPECT_NEAR(expl.Cr, newton.Cr, 1e-2);
   EXPECT_NEAR(expl.dp, newton.dp, 0.02 * newton.dp);
+  EXPECT_EQ(newton.continuation_steps, 1);
   EXPECT_GE(expl.operator_evaluations, 100 * newton.operator_evaluations);
 }
 
