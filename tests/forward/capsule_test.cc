@@ -202,6 +202,19 @@ TEST(Capsule, WarmStartIsCheaper) {
   EXPECT_EQ(b.continuation_steps, 1);
 }
 
+// One capsule solved with the direct probe from the sphere (the default) and without it.
+struct ProbePair {
+  CapsuleSolution with, without;
+};
+ProbePair SolveWithAndWithoutProbe(const CapsuleParameters& p, int n) {
+  CapsuleSolverOptions o = Options(n);
+  ProbePair out;
+  out.with = CapsuleSolver(o).Solve(p);
+  o.direct_iterations = 0;
+  out.without = CapsuleSolver(o).Solve(p);
+  return out;
+}
+
 // From the sphere the target is first solved directly (CapsuleSolverOptions::direct_iterations).
 // Kept, it is the continuation's shape on the same nodes: at a/R 0.8, eps 0.03 (a convex rear,
 // N = 48), both converged to 1e-8 V, the nodes agree to 5e-10 R (measured; 1e-8 asserted, the
@@ -211,37 +224,28 @@ TEST(Capsule, WarmStartIsCheaper) {
 // neo-Hookean capsule beyond its fold (eps 0.24, N = 32) stalls at the same point with the same
 // verdict.
 TEST(Capsule, DirectStartIsTheContinuationsShape) {
-  CapsuleSolverOptions continued = Options(48);
-  continued.direct_iterations = 0;
-  const CapsuleParameters small = Skalak(0.025, 0.8, 0.03);
-  const CapsuleSolution direct = CapsuleSolver(Options(48)).Solve(small);
-  const CapsuleSolution continuation = CapsuleSolver(continued).Solve(small);
-  ASSERT_EQ(direct.status, SolveStatus::kSteady) << direct.message;
-  ASSERT_EQ(continuation.status, SolveStatus::kSteady) << continuation.message;
-  EXPECT_EQ(direct.continuation_steps, 1);
-  EXPECT_LT((direct.nodes - continuation.nodes).cwiseAbs().maxCoeff(), 1e-8);
-  EXPECT_LT(direct.operator_evaluations, continuation.operator_evaluations / 2);
+  const ProbePair small = SolveWithAndWithoutProbe(Skalak(0.025, 0.8, 0.03), 48);
+  ASSERT_EQ(small.with.status, SolveStatus::kSteady) << small.with.message;
+  ASSERT_EQ(small.without.status, SolveStatus::kSteady) << small.without.message;
+  EXPECT_EQ(small.with.continuation_steps, 1);
+  EXPECT_LT((small.with.nodes - small.without.nodes).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT(small.with.operator_evaluations, small.without.operator_evaluations / 2);
 
-  const CapsuleParameters p = Skalak(0.025, 0.8, 0.06);
-  const CapsuleSolution tried = CapsuleSolver(Options(48)).Solve(p);
-  const CapsuleSolution reference = CapsuleSolver(continued).Solve(p);
-  ASSERT_EQ(tried.status, SolveStatus::kSteady) << tried.message;
-  ASSERT_EQ(reference.status, SolveStatus::kSteady) << reference.message;
-  EXPECT_GT(tried.continuation_steps, 1);
-  EXPECT_EQ(tried.continuation_steps, reference.continuation_steps);
-  EXPECT_EQ((tried.nodes - reference.nodes).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_GT(tried.operator_evaluations, reference.operator_evaluations);
+  const ProbePair parachute = SolveWithAndWithoutProbe(Skalak(0.025, 0.8, 0.06), 48);
+  ASSERT_EQ(parachute.with.status, SolveStatus::kSteady) << parachute.with.message;
+  ASSERT_EQ(parachute.without.status, SolveStatus::kSteady) << parachute.without.message;
+  EXPECT_GT(parachute.with.continuation_steps, 1);
+  EXPECT_EQ(parachute.with.continuation_steps, parachute.without.continuation_steps);
+  EXPECT_EQ((parachute.with.nodes - parachute.without.nodes).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(parachute.with.operator_evaluations, parachute.without.operator_evaluations);
 
   CapsuleParameters nh = Skalak(0.03, 0.83, 0.24);
   nh.law = MooneyRivlinLaw{1.0};
-  CapsuleSolverOptions coarse = Options(32);
-  const CapsuleSolution beyond = CapsuleSolver(coarse).Solve(nh);
-  coarse.direct_iterations = 0;
-  const CapsuleSolution beyond_reference = CapsuleSolver(coarse).Solve(nh);
-  EXPECT_EQ(beyond.status, SolveStatus::kNoSteadyState) << beyond.message;
-  EXPECT_EQ(beyond.message, beyond_reference.message);
-  EXPECT_EQ(beyond.continuation_steps, beyond_reference.continuation_steps);
-  EXPECT_GT(beyond.operator_evaluations, beyond_reference.operator_evaluations);
+  const ProbePair beyond = SolveWithAndWithoutProbe(nh, 32);
+  EXPECT_EQ(beyond.with.status, SolveStatus::kNoSteadyState) << beyond.with.message;
+  EXPECT_EQ(beyond.with.message, beyond.without.message);
+  EXPECT_EQ(beyond.with.continuation_steps, beyond.without.continuation_steps);
+  EXPECT_GT(beyond.with.operator_evaluations, beyond.without.operator_evaluations);
 }
 
 // A parachute too sharp for the nodes is reported, not printed as steady (at eps = 0.6 the
