@@ -137,10 +137,16 @@ TEST(Capsule, UnstressedCapsuleHasAConcaveRear) {
 
 // Paper, section 4.1: an unstressed Sk capsule (alpha = 0, a/R = 0.8) reaches a steady shape up to
 // eps = 0.6. Its parachute rim (curvature about 50/R) takes the extra preset (N = 96; the fine
-// preset flags it under-resolved, docs/model.md); measured Cr = -1.225, Lx = 1.966, 97 s.
+// preset flags it under-resolved, docs/model.md); measured Cr = -1.225, Lx = 1.966, 97 s. Not run
+// under AddressSanitizer, where it takes over ten minutes (the code it runs is that of the other
+// tests at N = 32 to 64); the wall-time limit is raised so that a loaded machine cannot fail it.
 TEST(Capsule, UnstressedCapsuleIsSteadyAtLargeFlow) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "over ten minutes under AddressSanitizer";
+#endif
   CapsuleSolverOptions o;
   ASSERT_TRUE(ApplyPreset("extra", &o, nullptr));
+  o.max_wall_seconds = 3600.0;
   const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.0, 0.8, 0.6));
   ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
   EXPECT_LT(s.volume_error, 1e-10);
