@@ -248,8 +248,7 @@ struct CapsuleSolver::Impl {
       Evaluation trial;
       std::string why;
       const bool converged =
-          Newton(pr, eps, tolerance, 100.0, &Zr, &trial, &why, options.max_newton_iterations,
-                 NewtonMode::kFull);
+          Newton(pr, eps, tolerance, 100.0, &Zr, &trial, &why, NewtonMode::kFull);
       const double new_score = converged ? TailScore(Zr, trial) : score;
       if (!converged || new_score > 0.9 * score) {
         SetMap(old);
@@ -438,15 +437,21 @@ struct CapsuleSolver::Impl {
     return std::isfinite(*rate);
   }
 
+  // A tension below zero somewhere: the equilibrium may be unstable (check_stability).
+  static bool Compressed(const MembraneState& s) {
+    return std::min(s.T1.minCoeff(), s.T2.minCoeff()) < 0.0;
+  }
+
   bool Converged(const Evaluation& ev, double tolerance) const {
     const int q = shape_unknowns();
     return ev.ok && ev.velocity_residual <= tolerance && std::abs(ev.F[q]) <= 1e-12 &&
            std::abs(ev.F[q + 1]) <= 1e-12;
   }
 
-  // kFull: the solver's iteration. kProbe: a cheap attempt that may fail, with no measured shape
-  // sensitivity (2N operator evaluations), given up at the first rejected step or residual that
-  // does not fall (the successful probes of docs/accuracy.md fall at every iteration).
+  // kFull: the solver's iteration, at most max_newton_iterations. kProbe: a cheap attempt that may
+  // fail, at most direct_iterations, with no measured shape sensitivity (2N operator
+  // evaluations), given up at the first rejected step or residual that does not fall (the
+  // successful probes of docs/accuracy.md fall at every iteration).
   enum class NewtonMode { kFull, kProbe };
 
   // Pseudo-transient Newton (Kelley & Keyes 1998, SIAM J. Numer. Anal. 35, 508): steps solve
@@ -457,8 +462,10 @@ struct CapsuleSolver::Impl {
   // becomes Newton near it. J is the frozen-operator Jacobian with Broyden corrections, and in
   // kFull mode, when the convergence is slow, the measured shape sensitivity.
   bool Newton(const Problem& pr, double eps, double tolerance, double dtau, Eigen::VectorXd* Z,
-              Evaluation* ev, std::string* why, int max_iterations, NewtonMode mode) {
+              Evaluation* ev, std::string* why, NewtonMode mode) {
     const int q = shape_unknowns(), m = q + 2;
+    const int max_iterations =
+        mode == NewtonMode::kProbe ? options.direct_iterations : options.max_newton_iterations;
     if (!Evaluate(pr, *Z, eps, ev)) {
       *why = ev->error;
       return false;
@@ -760,9 +767,8 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     MaterialMap denser;
     std::string unresolved;
     if (Newton(pr, target, options.velocity_tolerance, 0.5, &Zd, &trial, &why,
-               options.direct_iterations, NewtonMode::kProbe) &&
-        Resolved(Zd, trial, &unresolved) &&
-        std::min(trial.membrane.T1.minCoeff(), trial.membrane.T2.minCoeff()) >= 0.0 &&
+               NewtonMode::kProbe) &&
+        Resolved(Zd, trial, &unresolved) && !Compressed(trial.membrane) &&
         !DenserMap(trial, TailScore(Zd, trial), &denser)) {
       steps = 1;
       accept(Zd, target, trial);
@@ -786,7 +792,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     // from a converged neighbour, almost pure Newton.
     const double dtau0 = have_solution || eps_start > 0.0 ? 100.0 : 0.5;
     if (Newton(pr, eps_t, eps_t == target ? options.velocity_tolerance : loose, dtau0, &Zt,
-               &trial, &why, options.max_newton_iterations, NewtonMode::kFull)) {
+               &trial, &why, NewtonMode::kFull)) {
       accept(Zt, eps_t, trial);
       AdaptNodes(pr, eps_c, eps_c == target ? options.velocity_tolerance : loose, &Z, &ev,
                  &Z_prev, &remaps);
@@ -809,7 +815,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       out.eps = eps_prev >= 0.0 ? eps_prev : 0.0;  // the target itself is not a usable result
       return out;
     }
-    const bool compressed = std::min(ev.membrane.T1.minCoeff(), ev.membrane.T2.minCoeff()) < 0.0;
+    const bool compressed = Compressed(ev.membrane);
     double rate = std::numeric_limits<double>::quiet_NaN();
     if (options.check_stability && compressed) {
       if (!GrowthRate(pr, Z, eps_c, ev, &rate)) {
