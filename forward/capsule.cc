@@ -442,10 +442,15 @@ struct CapsuleSolver::Impl {
     return std::min(s.T1.minCoeff(), s.T2.minCoeff()) < 0.0;
   }
 
+  // The volume and gauge constraints to 1e-4 of the velocity tolerance (1e-12 at the default
+  // 1e-8), never below 1e-12 (the volume quadrature's round-off). A loose intermediate
+  // continuation point held to 1e-12 took two or three iterations more per step, spent on the
+  // constraints alone, which its successor's Newton corrects anyway.
   bool Converged(const Evaluation& ev, double tolerance) const {
     const int q = shape_unknowns();
-    return ev.ok && ev.velocity_residual <= tolerance && std::abs(ev.F[q]) <= 1e-12 &&
-           std::abs(ev.F[q + 1]) <= 1e-12;
+    const double constraints = std::max(1e-12, 1e-4 * tolerance);
+    return ev.ok && ev.velocity_residual <= tolerance && std::abs(ev.F[q]) <= constraints &&
+           std::abs(ev.F[q + 1]) <= constraints;
   }
 
   // kFull: the solver's iteration, at most max_newton_iterations. kProbe: a cheap attempt that may
@@ -791,8 +796,21 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     // From the sphere, a small pseudo-time step (the relaxation time of the capsule is O(1));
     // from a converged neighbour, almost pure Newton.
     const double dtau0 = have_solution || eps_start > 0.0 ? 100.0 : 0.5;
-    if (Newton(pr, eps_t, eps_t == target ? options.velocity_tolerance : loose, dtau0, &Zt,
-               &trial, &why, NewtonMode::kFull)) {
+    bool converged = Newton(pr, eps_t, eps_t == target ? options.velocity_tolerance : loose,
+                            dtau0, &Zt, &trial, &why, NewtonMode::kFull);
+    // The node clustering (AdaptNodes) needs the spectral tails to grow through its window step
+    // by step. A step past the resolution limit that more than doubles them is too long: Newton
+    // landed on a shape the nodes cannot follow (MR Psi = 1, a/R 0.8, from eps 0.023 to 0.040:
+    // from 0.05 to 20 times the thresholds, where no remap re-converged), so it is retried
+    // shorter.
+    if (converged && have_solution) {
+      const double score = TailScore(Zt, trial);
+      if (score > 1.0 && score > 2.0 * TailScore(Z, ev)) {
+        converged = false;
+        why = "the step's shape is beyond the resolution";
+      }
+    }
+    if (converged) {
       accept(Zt, eps_t, trial);
       AdaptNodes(pr, eps_c, eps_c == target ? options.velocity_tolerance : loose, &Z, &ev,
                  &Z_prev, &remaps);
@@ -867,6 +885,14 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
                   eps_c, slope, why.c_str());
   out.status = runaway ? SolveStatus::kNoSteadyState : SolveStatus::kNotConverged;
   out.message = buf;
+  // Where a branch beyond the resolution stalls or folds depends on its node maps (docs/model.md).
+  const double score = have_solution ? TailScore(Z, ev) : 0.0;
+  if (score > 1.0) {
+    std::snprintf(buf, sizeof buf,
+                  "; the last steady shape is under-resolved (spectral tails %.3g times the "
+                  "thresholds): a finer preset may go further", score);
+    out.message += buf;
+  }
   out.eps = eps_c;
   return out;
 }

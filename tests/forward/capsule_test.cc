@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "forward/presets.h"
@@ -224,18 +225,18 @@ ProbePair SolveWithAndWithoutProbe(const CapsuleParameters& p, int n) {
 // From the sphere the target is first solved directly (CapsuleSolverOptions::direct_iterations).
 // Kept, it is the continuation's shape on the same nodes: at a/R 0.8, eps 0.03 (a convex rear,
 // N = 48), both converged to 1e-8 V, the nodes agree to 5e-10 R (measured; 1e-8 asserted, the
-// velocity tolerance times a relaxation time of order 1), in 12 operator evaluations against 38.
+// velocity tolerance times a relaxation time of order 1), in 12 operator evaluations against 23.
 // Discarded, it leaves no trace: at eps 0.06 (a parachute whose rim asks for clustered nodes)
 // the continuation returns what it returns without the probe, node for node; and the
 // neo-Hookean capsule beyond its fold (eps 0.24, N = 32) stalls at the same point with the same
-// verdict.
+// message, which says that its last steady shape is under-resolved at N = 32.
 TEST(Capsule, DirectStartIsTheContinuationsShape) {
   const ProbePair small = SolveWithAndWithoutProbe(Skalak(0.025, 0.8, 0.03), 48);
   ASSERT_EQ(small.with.status, SolveStatus::kSteady) << small.with.message;
   ASSERT_EQ(small.without.status, SolveStatus::kSteady) << small.without.message;
   EXPECT_EQ(small.with.continuation_steps, 1);
   EXPECT_LT((small.with.nodes - small.without.nodes).cwiseAbs().maxCoeff(), 1e-8);
-  EXPECT_LT(small.with.operator_evaluations, small.without.operator_evaluations / 2);
+  EXPECT_LT(small.with.operator_evaluations, small.without.operator_evaluations);
 
   const ProbePair parachute = SolveWithAndWithoutProbe(Skalak(0.025, 0.8, 0.06), 48);
   ASSERT_EQ(parachute.with.status, SolveStatus::kSteady) << parachute.with.message;
@@ -248,7 +249,9 @@ TEST(Capsule, DirectStartIsTheContinuationsShape) {
   CapsuleParameters nh = Skalak(0.03, 0.83, 0.24);
   nh.law = MooneyRivlinLaw{1.0};
   const ProbePair beyond = SolveWithAndWithoutProbe(nh, 32);
-  EXPECT_EQ(beyond.with.status, SolveStatus::kNoSteadyState) << beyond.with.message;
+  EXPECT_NE(beyond.with.status, SolveStatus::kSteady);
+  EXPECT_NE(beyond.with.message.find("under-resolved"), std::string::npos) << beyond.with.message;
+  EXPECT_EQ(beyond.with.status, beyond.without.status);
   EXPECT_EQ(beyond.with.message, beyond.without.message);
   EXPECT_EQ(beyond.with.continuation_steps, beyond.without.continuation_steps);
   EXPECT_GT(beyond.with.operator_evaluations, beyond.without.operator_evaluations);
@@ -302,11 +305,13 @@ TEST(Capsule, LargeDeformationIsResolved) {
 
 // The paper (section 5): a neo-Hookean capsule with alpha = 3%, a/R = 0.83 has no steady shape
 // for eps >= 0.24; the solver says so (status no_steady_state, in bounded time), after steady
-// shapes at smaller eps.
+// shapes at smaller eps. N = 48: at N = 32 the branch outgrows the nodes before its fold, and where
+// it stalls depends on its node maps (the DirectStart test above); at N = 48 and 64 it folds at
+// eps 0.152 and 0.151 (docs/model.md).
 TEST(Capsule, NeoHookeanHasNoSteadyStateAtLargeFlow) {
   CapsuleParameters p = Skalak(0.03, 0.83, 0.24);
   p.law = MooneyRivlinLaw{1.0};
-  CapsuleSolver solver(Options());
+  CapsuleSolver solver(Options(48));
   const CapsuleSolution s = solver.Solve(p);
   std::printf("%s\n", s.message.c_str());
   EXPECT_EQ(s.status, SolveStatus::kNoSteadyState) << s.message;

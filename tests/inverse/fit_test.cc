@@ -108,11 +108,14 @@ TEST(Fit, RecoversTheShearModulusFromFlowRates) {
 // alpha = 3%, a/R = 0.83) at eps = 0.06 and 0.24, sigma = 0.003 R. Sk ranks first by AIC with its
 // RMS at sigma; ES (A from 1 to 50) cannot match both profiles (its strain softening
 // over-elongates at 0.24, as the paper's figure 16 shows), and the neo-Hookean capsule has no
-// steady shape at eps = 0.24 (paper: none for eps >= 0.24).
+// steady shape at eps = 0.24 (paper: none for eps >= 0.24). The standard preset: at the fast one
+// the neo-Hookean branch outgrows its nodes before it folds (capsule_test.cc), and the verdict is
+// not_converged, under-resolved.
 TEST(Fit, RanksTheGeneratingLawFirst) {
   const double sigma = 0.003;
   MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.83, {0.06, 0.24}, sigma, 0.0);
   FitOptions o = Options(FitBackend::kCeres);
+  o.preset = "standard";
   o.laws = {FitLaw::kEvansSkalak, FitLaw::kNeoHookean, FitLaw::kSkalak};
   const CapsuleFit f = FitCapsule(c, o);
   for (const LawFit& l : f.laws)
