@@ -138,7 +138,7 @@ TEST(Capsule, UnstressedCapsuleHasAConcaveRear) {
 
 // Paper, section 4.1: an unstressed Sk capsule (alpha = 0, a/R = 0.8) reaches a steady shape up to
 // eps = 0.6. Its parachute rim (curvature about 50/R) takes the extra preset (N = 96; the fine
-// preset flags it under-resolved, docs/model.md); measured Cr = -1.225, Lx = 1.966, 97 s. Not run
+// preset flags it under-resolved, docs/model.md); measured Cr = -1.210, Lx = 1.966, 112 s. Not run
 // under AddressSanitizer, where it takes over ten minutes (the code it runs is that of the other
 // tests at N = 32 to 64); the wall-time limit is raised so that a loaded machine cannot fail it.
 TEST(Capsule, UnstressedCapsuleIsSteadyAtLargeFlow) {
@@ -224,7 +224,7 @@ ProbePair SolveWithAndWithoutProbe(const CapsuleParameters& p, int n) {
 
 // From the sphere the target is first solved directly (CapsuleSolverOptions::direct_iterations).
 // Kept, it is the continuation's shape on the same nodes: at a/R 0.8, eps 0.03 (a convex rear,
-// N = 48), both converged to 1e-8 V, the nodes agree to 5e-10 R (measured; 1e-8 asserted, the
+// N = 48), both converged to 1e-8 V, the nodes agree to 4e-11 R (measured; 1e-8 asserted, the
 // velocity tolerance times a relaxation time of order 1), in 12 operator evaluations against 23.
 // Discarded, it leaves no trace: at eps 0.06 (a parachute whose rim asks for clustered nodes)
 // the continuation returns what it returns without the probe, node for node; and the
@@ -235,6 +235,9 @@ TEST(Capsule, DirectStartIsTheContinuationsShape) {
   ASSERT_EQ(small.with.status, SolveStatus::kSteady) << small.with.message;
   ASSERT_EQ(small.without.status, SolveStatus::kSteady) << small.without.message;
   EXPECT_EQ(small.with.continuation_steps, 1);
+  std::printf("eps 0.03: nodes %.1e R apart, %d operator evaluations against %d\n",
+              (small.with.nodes - small.without.nodes).cwiseAbs().maxCoeff(),
+              small.with.operator_evaluations, small.without.operator_evaluations);
   EXPECT_LT((small.with.nodes - small.without.nodes).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT(small.with.operator_evaluations, small.without.operator_evaluations);
 
@@ -270,7 +273,9 @@ TEST(Capsule, UnderResolvedShapeIsNotSteady) {
 // Clustered material nodes resolve a parachute's rim that uniform ones cannot (Sk C = 1,
 // alpha = 2.5%, a/R = 0.8, eps = 0.12). Reference: uniform N = 96 (Lx 1.5911947, Cr -0.958779,
 // dp 6.833568); clustered N = 48 agrees with it to 2e-6 in Lx and 3e-4 in Cr, clustered N = 32
-// to 3e-5 and 1.7e-3 (measured), hence the tolerances, about 3 times those.
+// to 3e-5 and 1.7e-3 (measured), hence the tolerances, about 3 times those. The node maps follow
+// the continuation's steps: since its intermediate points' volume tolerance changed
+// (docs/model.md), N = 32 agrees to 1e-6 and 9e-4, N = 48 to 1e-6 and 3e-4.
 TEST(Capsule, ClusteredNodesResolveTheRim) {
   const CapsuleParameters p = Skalak(0.025, 0.8, 0.12);
   CapsuleSolver uniform(Options(32, false));
