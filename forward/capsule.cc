@@ -800,9 +800,10 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
                             dtau0, &Zt, &trial, &why, NewtonMode::kFull);
     // The node clustering (AdaptNodes) needs the spectral tails to grow through its window step
     // by step. A step past the resolution limit that more than doubles them is too long: Newton
-    // landed on a shape the nodes cannot follow (MR Psi = 1, a/R 0.8, from eps 0.023 to 0.040:
-    // from 0.05 to 20 times the thresholds, where no remap re-converged), so it is retried
-    // shorter.
+    // landed on a shape the nodes cannot follow (MR Psi = 1, a/R 0.8, N = 32, from eps 0.023 to
+    // 0.040: from 0.05 to 20 times the thresholds, where no remap re-converged; in
+    // Capsule.StableAtTheExtremes), so it is retried shorter. Not on the first step of a warm
+    // start, whose start shape has no evaluation to score.
     if (converged && have_solution) {
       const double score = TailScore(Zt, trial);
       if (score > 1.0 && score > 2.0 * TailScore(Z, ev)) {

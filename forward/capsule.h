@@ -28,8 +28,9 @@
 // switched evolution relaxation, so that far from the solution the iteration follows the physical
 // relaxation dX/dt = u - U e_x. From the inflated sphere, a probe straight to the target eps
 // first (direct_iterations); unless it is kept, continuation in eps from the sphere (or from a
-// neighbouring solution) with a secant predictor and steps adapted to the iteration count.
-// When a parachute's rim sharpens, the material nodes are clustered there (material_map.h): the
+// neighbouring solution) with a secant predictor and steps adapted to the iteration count; a
+// step whose shape's spectral tails pass the resolution limit and more than double is retried
+// shorter. When a parachute's rim sharpens, the material nodes are clustered there (material_map.h): the
 // converged shape is re-interpolated onto the new nodes and re-converged.
 // docs/model.md and docs/numerics.md discuss why (the rear-inversion transition is very sharp).
 //
@@ -89,7 +90,9 @@ struct CapsuleSolverOptions {
   int membrane_intervals = 48;   // N; N + 1 material nodes (the standard preset)
   TubeOptions tube;
   QuadratureOptions quadrature;
-  double velocity_tolerance = 1e-8;  // max |u - U e_x - kappa n| at a steady state, in V
+  // max |u - U e_x - kappa n| at a steady state, in V; the volume and gauge constraints are held
+  // to max(1e-12, 1e-4 velocity_tolerance).
+  double velocity_tolerance = 1e-8;
   int max_newton_iterations = 60;    // per continuation step
   // From the sphere, a target eps above initial_eps_step is first tried directly, with at most
   // this many pseudo-transient Newton iterations (0: never); the shape is kept when resolved,

@@ -128,17 +128,6 @@ ParameterLayout MakeLayout(const MeasuredCapsule& c, FitLaw law, const FitOption
   return L;
 }
 
-// A forward solve's failure reason (EvaluationFailure), from its status and message.
-EvaluationFailure Classify(const CapsuleSolution& s) {
-  if (s.status == SolveStatus::kNoSteadyState) return EvaluationFailure::kNoSteadyState;
-  const auto has = [&](const char* what) { return s.message.find(what) != std::string::npos; };
-  if (has("under-resolved")) return EvaluationFailure::kUnderResolved;
-  if (has("unstable")) return EvaluationFailure::kUnstable;
-  if (has("wall-time limit")) return EvaluationFailure::kTimeLimit;
-  if (has("stopped by request")) return EvaluationFailure::kStopped;
-  if (has("non-finite") || has("not finite")) return EvaluationFailure::kNonFinite;
-  return EvaluationFailure::kNotConverged;
-}
 
 // Why a fit must stop before its optimiser does: the law's wall-time limit, or the caller's stop.
 enum class Halt { kNone, kTimeLimit, kStopped };
@@ -223,7 +212,7 @@ class FitResidual {
       const CapsuleSolution& s = out[i].model;
       if (s.status != SolveStatus::kSteady) {
         failure[i] = std::string(ToString(s.status)) + ": " + Summary(s.message);
-        reason[i] = Classify(s);
+        reason[i] = ClassifyFailure(s);
         return;
       }
       const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(s, kCurvePoints);
@@ -702,6 +691,17 @@ bool ParseEvaluationFailure(const std::string& name, EvaluationFailure* failure)
       return true;
     }
   return false;
+}
+
+EvaluationFailure ClassifyFailure(const CapsuleSolution& s) {
+  if (s.status == SolveStatus::kNoSteadyState) return EvaluationFailure::kNoSteadyState;
+  const auto has = [&](const char* what) { return s.message.find(what) != std::string::npos; };
+  if (has("converged but under-resolved")) return EvaluationFailure::kUnderResolved;
+  if (has("unstable")) return EvaluationFailure::kUnstable;
+  if (has("wall-time limit")) return EvaluationFailure::kTimeLimit;
+  if (has("stopped by request")) return EvaluationFailure::kStopped;
+  if (has("non-finite") || has("not finite")) return EvaluationFailure::kNonFinite;
+  return EvaluationFailure::kNotConverged;
 }
 
 bool FitOptions::IsValid(std::string* error) const {

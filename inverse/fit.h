@@ -77,6 +77,10 @@ inline constexpr int kEvaluationFailureKinds = 8;
 // "profile_distance", "stopped"
 const char* ToString(EvaluationFailure failure);
 bool ParseEvaluationFailure(const std::string& name, EvaluationFailure* failure);
+// The reason of a failed forward solve (not kSteady). kUnderResolved only for a converged shape
+// the resolution check refused ("converged but under-resolved"); a stall whose last steady shape
+// is under-resolved keeps the reason it stopped for (stagnation, the time limit).
+EvaluationFailure ClassifyFailure(const CapsuleSolution& s);
 
 // One fitted quantity: start, bounds, whether it is held fixed.
 struct FitParameter {

@@ -253,7 +253,8 @@ TEST(Capsule, DirectStartIsTheContinuationsShape) {
   nh.law = MooneyRivlinLaw{1.0};
   const ProbePair beyond = SolveWithAndWithoutProbe(nh, 32);
   EXPECT_NE(beyond.with.status, SolveStatus::kSteady);
-  EXPECT_NE(beyond.with.message.find("under-resolved"), std::string::npos) << beyond.with.message;
+  EXPECT_NE(beyond.with.message.find("the last steady shape is under-resolved"), std::string::npos)
+      << beyond.with.message;
   EXPECT_EQ(beyond.with.status, beyond.without.status);
   EXPECT_EQ(beyond.with.message, beyond.without.message);
   EXPECT_EQ(beyond.with.continuation_steps, beyond.without.continuation_steps);
@@ -267,7 +268,7 @@ TEST(Capsule, UnderResolvedShapeIsNotSteady) {
   CapsuleSolver solver(Options(32));
   const CapsuleSolution s = solver.Solve(Skalak(0.025, 0.8, 0.6));
   EXPECT_EQ(s.status, SolveStatus::kNotConverged);
-  EXPECT_NE(s.message.find("under-resolved"), std::string::npos) << s.message;
+  EXPECT_EQ(s.message.rfind("converged but under-resolved", 0), 0u) << s.message;
 }
 
 // Clustered material nodes resolve a parachute's rim that uniform ones cannot (Sk C = 1,
@@ -275,13 +276,14 @@ TEST(Capsule, UnderResolvedShapeIsNotSteady) {
 // dp 6.833568); clustered N = 48 agrees with it to 2e-6 in Lx and 3e-4 in Cr, clustered N = 32
 // to 3e-5 and 1.7e-3 (measured), hence the tolerances, about 3 times those. The node maps follow
 // the continuation's steps: since its intermediate points' volume tolerance changed
-// (docs/model.md), N = 32 agrees to 1e-6 and 9e-4, N = 48 to 1e-6 and 3e-4.
+// (docs/model.md), N = 32 agrees to 1e-6 and 9e-4, N = 48 to 1e-6 and 3e-4; the tolerances are
+// kept for the path dependence the old maps showed.
 TEST(Capsule, ClusteredNodesResolveTheRim) {
   const CapsuleParameters p = Skalak(0.025, 0.8, 0.12);
   CapsuleSolver uniform(Options(32, false));
   const CapsuleSolution u = uniform.Solve(p);
   EXPECT_EQ(u.status, SolveStatus::kNotConverged);
-  EXPECT_NE(u.message.find("under-resolved"), std::string::npos) << u.message;
+  EXPECT_EQ(u.message.rfind("converged but under-resolved", 0), 0u) << u.message;
   const CapsuleSolution s = SolveSteady(p);
   EXPECT_GT(s.map.strength, 0.0);
   EXPECT_GT(s.map.MaterialAngle(s.map.center), M_PI / 2);  // behind the equator: the rim
@@ -311,8 +313,8 @@ TEST(Capsule, LargeDeformationIsResolved) {
 // The paper (section 5): a neo-Hookean capsule with alpha = 3%, a/R = 0.83 has no steady shape
 // for eps >= 0.24; the solver says so (status no_steady_state, in bounded time), after steady
 // shapes at smaller eps. N = 48: at N = 32 the branch outgrows the nodes before its fold, and where
-// it stalls depends on its node maps (the DirectStart test above); at N = 48 and 64 it folds at
-// eps 0.152 and 0.151 (docs/model.md).
+// it stalls depends on its node maps (the DirectStart test above); at N = 48 and 64 its fold is
+// fitted at eps* = 0.152 (docs/model.md).
 TEST(Capsule, NeoHookeanHasNoSteadyStateAtLargeFlow) {
   CapsuleParameters p = Skalak(0.03, 0.83, 0.24);
   p.law = MooneyRivlinLaw{1.0};
