@@ -30,8 +30,8 @@
 // first (direct_iterations); unless it is kept, continuation in eps from the sphere (or from a
 // neighbouring solution) with a secant predictor and steps adapted to the iteration count; a
 // step whose shape's spectral tails pass the resolution limit and more than double is retried
-// shorter. When a parachute's rim sharpens, the material nodes are clustered there (material_map.h): the
-// converged shape is re-interpolated onto the new nodes and re-converged.
+// shorter. When a parachute's rim sharpens, the material nodes are clustered there
+// (material_map.h): the converged shape is re-interpolated onto the new nodes and re-converged.
 // docs/model.md and docs/numerics.md discuss why (the rear-inversion transition is very sharp).
 //
 // Explicit (SteadyMethod::kExplicit, the paper's reference): dX/dt = u(X) - U_f e_x from the

@@ -128,7 +128,6 @@ ParameterLayout MakeLayout(const MeasuredCapsule& c, FitLaw law, const FitOption
   return L;
 }
 
-
 // Why a fit must stop before its optimiser does: the law's wall-time limit, or the caller's stop.
 enum class Halt { kNone, kTimeLimit, kStopped };
 

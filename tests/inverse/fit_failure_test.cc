@@ -157,8 +157,9 @@ TEST(FitFailure, ClassifiesSolveMessages) {
     return ClassifyFailure(s);
   };
   const SolveStatus nc = SolveStatus::kNotConverged;
-  EXPECT_EQ(reason(nc, "converged but under-resolved with N = 32 (spectral tail: geometry 1.2e-03, "
-                       "tension 2.0e-02; nodes 8.0 times denser at theta = 2.50); use a finer preset"),
+  EXPECT_EQ(reason(nc, "converged but under-resolved with N = 32 (spectral tail: geometry "
+                       "1.2e-03, tension 2.0e-02; nodes 8.0 times denser at theta = 2.50); use a "
+                       "finer preset"),
             EvaluationFailure::kUnderResolved);
   EXPECT_EQ(reason(nc, "continuation stopped: last steady eps = 0.14303 (dLx/deps = 9.7 there): "
                        "iteration stagnated" + note),
@@ -172,8 +173,9 @@ TEST(FitFailure, ClassifiesSolveMessages) {
   EXPECT_EQ(reason(nc, "converged to an unstable equilibrium (compressive tension, growth rate "
                        "0.506 V/R): the physical shape buckles away from it"),
             EvaluationFailure::kUnstable);
-  EXPECT_EQ(reason(SolveStatus::kNoSteadyState, "no steady shape beyond the last steady eps" + note),
-            EvaluationFailure::kNoSteadyState);
+  EXPECT_EQ(
+      reason(SolveStatus::kNoSteadyState, "no steady shape beyond the last steady eps" + note),
+      EvaluationFailure::kNoSteadyState);
 }
 
 }  // namespace
