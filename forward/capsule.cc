@@ -140,6 +140,29 @@ struct CapsuleSolver::Impl {
   Eigen::MatrixXd geometric;  // last measured (dG/dX) load/eps, reused while shapes are close
   int geometric_iteration = -1000;  // value of `iterations` when it was measured
   static constexpr int kRefreshInterval = 12;
+  // The sensitivity the last stability check measured (GrowthRate), and where: a check at a state
+  // whose nodes and load/eps are within kReuse (relative) of it, on the same nodes and tube,
+  // reuses it. The term is (dG/dX) load/eps, so it changes by O(kReuse) there; a reused rate
+  // differed from a fresh one by about half the relative change of eps, 4.6e-4 of itself at
+  // 1e-3 (an ES shape, Capsule.StabilityCheckReusesANearbySensitivity), so only rates within
+  // about 1e-3 V/R of zero, growth times beyond 1000 R/V, can change sign. A fit's forward
+  // differences solve each profile at parameters 1e-4 (relative) apart, and every compressed
+  // shape among them needs a check (4N/3 operator evaluations when measured).
+  struct CheckedSensitivity {
+    static constexpr double kReuse = 1e-3;
+    Eigen::MatrixXd E;
+    Eigen::Matrix2Xd nodes;
+    Eigen::VectorXd load_over_eps;
+    const ContainerSolver* container = nullptr;
+    double lo = 0.0, hi = 0.0;
+    bool Near(const Eigen::Matrix2Xd& X, const Eigen::VectorXd& f, const ContainerSolver* c,
+              double c_lo, double c_hi) const {
+      if (E.size() == 0 || c != container || c_lo != lo || c_hi != hi) return false;
+      const double scale = nodes.cwiseAbs().maxCoeff(), load = load_over_eps.cwiseAbs().maxCoeff();
+      return (X - nodes).cwiseAbs().maxCoeff() <= kReuse * scale &&
+             (f - load_over_eps).cwiseAbs().maxCoeff() <= kReuse * load;
+    }
+  } checked;
   // TailScore at the last rejected remap, kept across warm solves (which adopt the start's
   // nodes) so that a fit's many nearby solves do not retry it; reset by a solve from the sphere.
   double rejected_score = 0.0;
@@ -178,6 +201,7 @@ struct CapsuleSolver::Impl {
     sp = MeridianSpectral(n(), map);
     geometric.resize(0, 0);
     geometric_iteration = -1000;
+    checked = {};
   }
 
   // The shape Z (on the current nodes) re-interpolated at the material angles of `map`'s nodes
@@ -420,7 +444,15 @@ struct CapsuleSolver::Impl {
   bool GrowthRate(const Problem& pr, const Eigen::VectorXd& Z, double eps, const Evaluation& ev,
                   double* rate) {
     Eigen::MatrixXd J, E;
-    if (!FrozenJacobian(pr, Z, eps, ev, &J) || !GeometricTerm(pr, Z, eps, ev, J, &E)) return false;
+    if (!FrozenJacobian(pr, Z, eps, ev, &J)) return false;
+    const Eigen::Matrix2Xd X = NodesOf(Z);
+    const Eigen::VectorXd load_over_eps = ev.load / eps;
+    if (checked.Near(X, load_over_eps, container.get(), container_lo, container_hi)) {
+      E = checked.E;
+    } else {
+      if (!GeometricTerm(pr, Z, eps, ev, J, &E)) return false;
+      checked = {E, X, load_over_eps, container.get(), container_lo, container_hi};
+    }
     geometric = E;
     geometric_iteration = iterations;
     const Eigen::MatrixXd Jt = J + E;

@@ -209,6 +209,39 @@ TEST(Capsule, WarmStartIsCheaper) {
   EXPECT_EQ(b.continuation_steps, 1);
 }
 
+// A stability check next to the solver's previous one reuses that check's measured shape
+// sensitivity, as a fit's forward differences ask for (capsule.cc, CheckedSensitivity). The ES
+// fit of data/examples/sk_c1_a083 ends near A = 2.35, alpha 2.5%, a/R 0.83, where its eps =
+// 0.0286 profile has a compressive tension and a stable shape (largest rate -1.26 V/R at N = 32).
+// Solved again from it at eps (1 + 1e-4), the fit's difference step, the check costs no operator
+// evaluation (a measurement costs 4N/3 = 42; 3 evaluations in all, measured), and the rate agrees
+// with a fresh solver's measurement to 4.7e-5 relative (measured: about half the relative change
+// of eps, from 1e-6 to 3e-3; 5e-4 asserted, the error at the reuse radius 1e-3). At eps
+// (1 + 1e-2), beyond the radius, the check measures again.
+TEST(Capsule, StabilityCheckReusesANearbySensitivity) {
+  CapsuleParameters p;
+  p.law = EvansSkalakLaw{2.35};
+  p.alpha = 0.025;
+  p.size = 0.83;
+  p.eps = 0.0286;
+  CapsuleSolver solver(Options());
+  const CapsuleSolution first = solver.Solve(p);
+  ASSERT_EQ(first.status, SolveStatus::kSteady) << first.message;
+  ASSERT_LT(first.max_growth_rate, 0.0);  // checked, so compressed, and stable
+  const int measurement = 4 * 32 / 3;
+  p.eps *= 1.0 + 1e-4;
+  const CapsuleSolution near = solver.Solve(p, first);
+  ASSERT_EQ(near.status, SolveStatus::kSteady) << near.message;
+  EXPECT_LT(near.operator_evaluations, measurement);
+  const CapsuleSolution fresh = CapsuleSolver(Options()).Solve(p);
+  ASSERT_EQ(fresh.status, SolveStatus::kSteady) << fresh.message;
+  EXPECT_NEAR(near.max_growth_rate, fresh.max_growth_rate, 5e-4 * std::abs(fresh.max_growth_rate));
+  p.eps *= 1.0 + 1e-2;
+  const CapsuleSolution farther = solver.Solve(p, near);
+  ASSERT_EQ(farther.status, SolveStatus::kSteady) << farther.message;
+  EXPECT_GE(farther.operator_evaluations, measurement);
+}
+
 // One capsule solved with the direct probe from the sphere (the default) and without it.
 struct ProbePair {
   CapsuleSolution with, without;
