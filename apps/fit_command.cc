@@ -74,31 +74,39 @@ std::string SafeName(std::string id) {
   return id.empty() ? "_" : id;
 }
 
-// Progress on stderr: a redrawn bar with ETA on a terminal, plain lines otherwise.
+// Progress on stderr, counted in law fits (a capsule's laws may run on different threads): a
+// redrawn bar with ETA on a terminal, plain lines otherwise.
 class Progress {
  public:
   Progress(int total, bool quiet) : total_(total), quiet_(quiet), tty_(isatty(2)), start_(Clock::now()) {}
-  void Done(const std::string& what) {
+  // `units` law fits more are finished (0 for a capsule's closing line); what says which.
+  void Advance(int units, const std::string& what) {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++done_;
+    done_ += units;
     if (quiet_) return;
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const double eta = done_ < total_ ? elapsed / done_ * (total_ - done_) : 0.0;
+    const double eta = done_ > 0 && done_ < total_ ? elapsed / done_ * (total_ - done_) : 0.0;
     if (tty_) {
-      const int width = 30, filled = width * done_ / total_;
-      std::fprintf(stderr, "\r[%s%s] %d/%d capsules, %.0f s, ETA %.0f s  %s\033[K",
+      const int width = 30, filled = total_ > 0 ? width * done_ / total_ : width;
+      std::fprintf(stderr, "\r[%s%s] %d/%d law fits, %.0f s, ETA %.0f s  %s\033[K",
                    std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
                    done_, total_, elapsed, eta, what.c_str());
-      if (done_ == total_) std::fprintf(stderr, "\n");
+      drawn_ = true;
     } else {
-      std::fprintf(stderr, "capfit fit: %d/%d capsules done (%.0f s, ETA %.0f s): %s\n", done_,
+      std::fprintf(stderr, "capfit fit: %d/%d law fits done (%.0f s, ETA %.0f s): %s\n", done_,
                    total_, elapsed, eta, what.c_str());
     }
+  }
+  // Ends the redrawn line.
+  void Finish() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (drawn_) std::fprintf(stderr, "\n");
+    drawn_ = false;
   }
 
  private:
   int total_, done_ = 0;
-  bool quiet_, tty_;
+  bool quiet_, tty_, drawn_ = false;
   Clock::time_point start_;
   std::mutex mutex_;
 };
@@ -221,7 +229,10 @@ void AddFitOptions(CLI::App* cmd, FitArgs& a) {
       ->check(CLI::IsMember(metrics));
   cmd->add_option("--preset", a.preset, "Forward resolution: fast, standard, fine, extra")
       ->check(CLI::IsMember(capfit::PresetNames()));
-  cmd->add_option("--jobs", a.jobs, "Capsules fitted in parallel")->check(CLI::Range(1, 64));
+  cmd->add_option("--jobs", a.jobs,
+                  "Threads: law fits run in parallel (one task per capsule and law); with fewer "
+                  "fits than threads, each fit's profiles are solved in parallel")
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--out", a.out, "Output directory (results.json/csv/h5, report.html)");
   cmd->add_option("--max-seconds", a.max_seconds,
                   "Wall-time limit of each law's fit of each capsule, in s (0: none); a fit that "
@@ -260,17 +271,18 @@ int RunFit(const FitArgs& a) {
   // Left by a run that was killed while writing.
   capfit::RemoveStaleTemporaries(a.out);
   capfit::RemoveStaleTemporaries((fs::path(a.out) / "capsules").string());
-  std::vector<capfit::FittedCapsule> results(folders.size());
-  std::vector<bool> finished(folders.size(), false);
+  const size_t n = folders.size(), laws = options.laws.size();
+  std::vector<capfit::FittedCapsule> results(n);
+  std::vector<bool> finished(n, false);
   std::vector<std::string> bad;  // folders that could not be read, with why
   bool io_failed = false;
   std::mutex mutex;
-  Progress progress(static_cast<int>(folders.size()), a.quiet);
+  Progress progress(static_cast<int>(n * laws), a.quiet);
 
   // The aggregate files hold every capsule finished so far; rewritten (atomically) after each.
   const auto write_outputs = [&]() {
     std::vector<capfit::FittedCapsule> done;
-    for (size_t i = 0; i < folders.size(); ++i)
+    for (size_t i = 0; i < n; ++i)
       if (finished[i]) done.push_back(results[i]);
     std::string e;
     if (!capfit::WriteFitResultsJson(a.out, done, options, &e) ||
@@ -281,50 +293,96 @@ int RunFit(const FitArgs& a) {
       io_failed = true;
     }
   };
+  const auto best_of = [](const capfit::CapsuleFit& fit) {
+    const capfit::LawFit* best = capfit::BestLaw(fit);
+    return best ? std::string("best ") + capfit::ToString(best->law)
+                : std::string(capfit::ToString(fit.status));
+  };
 
-  // After an interrupt only the stored results are still collected (cheap, and finished).
-  ParallelFor(folders.size(), a.jobs, [&](size_t i) {
-    capfit::FittedCapsule c;
+  // Reading the folders and the stored results is cheap: done first, in order.
+  std::vector<std::string> states(n), fingerprints(n);
+  std::vector<size_t> to_fit;
+  for (size_t i = 0; i < n; ++i) {
+    capfit::FittedCapsule& c = results[i];
     std::vector<capfit::ReadError> errors;
     if (!capfit::LoadMeasuredCapsule(folders[i], &c.measured, &errors)) {
-      std::lock_guard<std::mutex> lock(mutex);
       std::string why;
       for (const capfit::ReadError& r : errors) why += "\n  " + r.ToString();
       bad.push_back(folders[i] + ":" + why);
-      progress.Done(folders[i] + " skipped (invalid input)");
-      return;
+      progress.Advance(static_cast<int>(laws), folders[i] + " skipped (invalid input)");
+      continue;
     }
-    const std::string state = (fs::path(a.out) / "capsules" / (SafeName(c.measured.id) + ".json")).string();
-    const std::string fingerprint = Fingerprint(folders[i], a);
+    states[i] = (fs::path(a.out) / "capsules" / (SafeName(c.measured.id) + ".json")).string();
+    fingerprints[i] = Fingerprint(folders[i], a);
     capfit::FittedCapsule stored;
     std::string stored_fingerprint, e;
-    const bool resumed = capfit::ReadFitState(state, &stored, &stored_fingerprint, &e) &&
-                         stored_fingerprint == fingerprint;
-    if (resumed) {
+    if (capfit::ReadFitState(states[i], &stored, &stored_fingerprint, &e) &&
+        stored_fingerprint == fingerprints[i]) {
       c = std::move(stored);
+      finished[i] = true;
+      progress.Advance(static_cast<int>(laws), c.fit.id + " (already done): " + best_of(c.fit));
     } else {
-      if (Interrupted()) return;
-      c.fit = capfit::FitCapsule(c.measured, options);
-      if (Interrupted()) return;  // a fit cut short is neither kept nor written
-      if (!capfit::WriteFitState(state, c, fingerprint, &e)) {
-        std::lock_guard<std::mutex> lock(mutex);
-        std::fprintf(stderr, "capfit fit: %s\n", e.c_str());
-        io_failed = true;
-      }
+      to_fit.push_back(i);
     }
+  }
+  if (to_fit.size() < n) write_outputs();
+
+  // The work is one task per (capsule, law), handed out longest first by FitCostEstimate (ties in
+  // folder and --laws order), so that a capsule's slow laws do not run one after the other on one
+  // thread at the end of the batch. The thread that finishes a capsule's last law ranks them,
+  // runs the critical route, and stores the capsule.
+  struct Task {
+    size_t capsule, law;
+    double cost;
+  };
+  std::vector<Task> tasks;
+  for (size_t i : to_fit)
+    for (size_t j = 0; j < laws; ++j)
+      tasks.push_back(
+          {i, j, capfit::FitCostEstimate(results[i].measured, options.laws[j], options)});
+  std::stable_sort(tasks.begin(), tasks.end(),
+                   [](const Task& x, const Task& y) { return x.cost > y.cost; });
+  // Fewer fits than threads (one capsule and one law, say): each fit solves its profiles on the
+  // threads left over (FitOptions::threads; the results do not depend on it).
+  options.threads = std::max(1, a.jobs / static_cast<int>(std::max<size_t>(1, tasks.size())));
+  std::vector<std::vector<capfit::LawFit>> law_fits(n, std::vector<capfit::LawFit>(laws));
+  std::vector<size_t> laws_left(n, laws);
+
+  // After an interrupt the remaining tasks return at once; a fit cut short is neither kept nor
+  // written, nor is a capsule with a law missing.
+  ParallelFor(tasks.size(), a.jobs, [&](size_t t) {
+    const Task task = tasks[t];
+    if (Interrupted()) return;
+    capfit::FittedCapsule& c = results[task.capsule];
+    capfit::LawFit fit = capfit::FitLawToCapsule(c.measured, options.laws[task.law], options);
+    if (Interrupted()) return;
+    progress.Advance(1, c.measured.id + " " + capfit::ToString(fit.law) + ": " +
+                            capfit::ToString(fit.status));
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      law_fits[task.capsule][task.law] = std::move(fit);
+      if (--laws_left[task.capsule] > 0) return;
+    }
+    // This thread owns the capsule now: no other task touches it.
+    c.fit = capfit::RankLawFits(c.measured, std::move(law_fits[task.capsule]), options);
+    if (Interrupted()) return;
+    std::string e;
+    const bool stored =
+        capfit::WriteFitState(states[task.capsule], c, fingerprints[task.capsule], &e);
     std::lock_guard<std::mutex> lock(mutex);
-    results[i] = std::move(c);
-    finished[i] = true;
+    if (!stored) {
+      std::fprintf(stderr, "capfit fit: %s\n", e.c_str());
+      io_failed = true;
+    }
+    finished[task.capsule] = true;
     write_outputs();
-    const capfit::LawFit* best = capfit::BestLaw(results[i].fit);
-    progress.Done(results[i].fit.id + (resumed ? " (already done)" : "") + ": " +
-                  (best ? std::string("best ") + capfit::ToString(best->law)
-                        : std::string(capfit::ToString(results[i].fit.status))));
+    progress.Advance(0, c.fit.id + ": " + best_of(c.fit));
   });
+  progress.Finish();
 
   std::vector<capfit::FittedCapsule> done;
   bool all_converged = true;
-  for (size_t i = 0; i < folders.size(); ++i)
+  for (size_t i = 0; i < n; ++i)
     if (finished[i]) {
       done.push_back(results[i]);
       all_converged = all_converged && results[i].fit.status == capfit::FitStatus::kConverged;

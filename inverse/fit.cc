@@ -210,7 +210,7 @@ class FitResidual {
       out[i] = {m.name, p.eps, kNaN, 0.0, kNaN, {}, solvers_[i]->Solve(p, start)};
       const CapsuleSolution& s = out[i].model;
       if (s.status != SolveStatus::kSteady) {
-        failure[i] = std::string(ToString(s.status)) + ": " + Summary(s.message);
+        failure[i] = std::string(ToString(s.status)) + ": " + FailureGroup(s.message);
         reason[i] = ClassifyFailure(s);
         return;
       }
@@ -291,12 +291,6 @@ class FitResidual {
   }
 
  private:
-  // The message without its numbers, so that failures group.
-  static std::string Summary(const std::string& message) {
-    const size_t colon = message.find(':');
-    return colon == std::string::npos ? message : message.substr(0, colon);
-  }
-
   const MeasuredCapsule& capsule_;
   FitLaw law_;
   const ParameterLayout& layout_;
@@ -703,6 +697,10 @@ EvaluationFailure ClassifyFailure(const CapsuleSolution& s) {
   return EvaluationFailure::kNotConverged;
 }
 
+std::string FailureGroup(const std::string& message) {
+  return message.substr(0, std::min(message.find(':'), message.find(" (")));
+}
+
 bool FitOptions::IsValid(std::string* error) const {
   std::string what;
   const auto check = [&](const FitParameter& p, const char* name) {
@@ -880,13 +878,19 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   return out;
 }
 
-CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options) {
+double FitCostEstimate(const MeasuredCapsule& capsule, FitLaw law, const FitOptions& options) {
+  const ParameterLayout L = MakeLayout(capsule, law, options);
+  return static_cast<double>(capsule.profiles.size()) * (L.free.size() + 1.0);
+}
+
+CapsuleFit RankLawFits(const MeasuredCapsule& capsule, std::vector<LawFit> laws,
+                       const FitOptions& options) {
   const Clock::time_point t0 = Clock::now();
   CapsuleFit out;
   out.id = capsule.id;
   out.size = capsule.size;
   out.size_spread = capsule.size_spread;
-  for (FitLaw law : options.laws) out.laws.push_back(FitLawToCapsule(capsule, law, options));
+  out.laws = std::move(laws);
   std::stable_sort(out.laws.begin(), out.laws.end(), [](const LawFit& a, const LawFit& b) {
     const bool ca = a.status == FitStatus::kConverged, cb = b.status == FitStatus::kConverged;
     if (ca != cb) return ca;
@@ -909,7 +913,14 @@ CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options)
     out.message = "no law could be fitted";
   }
   out.wall_seconds = Seconds(t0);
+  for (const LawFit& l : out.laws) out.wall_seconds += l.wall_seconds;
   return out;
+}
+
+CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options) {
+  std::vector<LawFit> laws;
+  for (FitLaw law : options.laws) laws.push_back(FitLawToCapsule(capsule, law, options));
+  return RankLawFits(capsule, std::move(laws), options);
 }
 
 }  // namespace capfit

@@ -81,6 +81,9 @@ bool ParseEvaluationFailure(const std::string& name, EvaluationFailure* failure)
 // the resolution check refused ("converged but under-resolved"); a stall whose last steady shape
 // is under-resolved keeps the reason it stopped for (stagnation, the time limit).
 EvaluationFailure ClassifyFailure(const CapsuleSolution& s);
+// A failed solve's message up to its details (the first ':' or " ("), where its numbers are, so
+// that LawFit::failure_summary counts alike failures together.
+std::string FailureGroup(const std::string& message);
 
 // One fitted quantity: start, bounds, whether it is held fixed.
 struct FitParameter {
@@ -173,13 +176,22 @@ struct CapsuleFit {
   double size_spread = std::numeric_limits<double>::quiet_NaN();
   std::vector<LawFit> laws;  // ranked: best (lowest AIC) first; unconverged laws last
   CriticalRouteResult critical;  // alpha from the transition, with the best law's eps and law
-  double wall_seconds = 0.0;
+  double wall_seconds = 0.0;  // its law fits' and the critical route's, summed
 };
 
-// Fits every law of options.laws to the capsule and ranks them.
+// Fits every law of options.laws to the capsule and ranks them: FitLawToCapsule for each law, in
+// turn, then RankLawFits.
 CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options);
 // One law.
 LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOptions& options);
+// Ranks the capsule's law fits (converged first, by AIC) and, with options.critical_route, runs
+// the critical route with the best law. The laws may have been fitted on different threads.
+CapsuleFit RankLawFits(const MeasuredCapsule& capsule, std::vector<LawFit> laws,
+                       const FitOptions& options);
+// What one law's fit costs, relative to others, to order a batch longest first: the forward solves
+// of one Ceres Jacobian, profiles x (free parameters + 1) (forward differences). A count, not a
+// time: a law that cannot reach a steady shape at the profiles' eps costs more per solve.
+double FitCostEstimate(const MeasuredCapsule& capsule, FitLaw law, const FitOptions& options);
 
 }  // namespace capfit
 

@@ -98,8 +98,10 @@ capfit_add_test(inverse_tests
   LIBS capfit::inverse)
 target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
+# Fit.RanksTheGeneratingLawFirst takes 70 s in Release and over ten minutes under the sanitizers;
+# started last, it alone ran on after the rest of the suite had finished.
 capfit_add_test(fit_tests SOURCES inverse/fit_test.cc inverse/fit_failure_test.cc
-                LIBS capfit::inverse)
+                LIBS capfit::inverse COST 900)
 target_include_directories(fit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # capfit fit on a bundled example capsule (one law, fast preset), its rerun resumes (nothing is

@@ -178,5 +178,19 @@ TEST(FitFailure, ClassifiesSolveMessages) {
       EvaluationFailure::kNoSteadyState);
 }
 
+// failure_summary groups failures by their message up to the numbers: two unstable equilibria
+// with different growth rates are one group, as are two stalls at different eps.
+TEST(FitFailure, GroupsMessagesWithoutTheirNumbers) {
+  EXPECT_EQ(FailureGroup("converged to an unstable equilibrium (compressive tension, growth rate "
+                         "2.1 V/R): the physical shape buckles away from it"),
+            "converged to an unstable equilibrium");
+  EXPECT_EQ(FailureGroup("converged but under-resolved with N = 48 (spectral tail: geometry "
+                         "5.7e-04, tension 2.4e-02; nodes 1.0 times denser at theta = 0.00)"),
+            "converged but under-resolved with N = 48");
+  EXPECT_EQ(FailureGroup("continuation stopped: last steady eps = 0.020962 (dLx/deps = 0 there)"),
+            "continuation stopped");
+  EXPECT_EQ(FailureGroup("wall-time limit reached"), "wall-time limit reached");
+}
+
 }  // namespace
 }  // namespace capfit

@@ -104,6 +104,23 @@ TEST(Fit, RecoversTheShearModulusFromFlowRates) {
   EXPECT_NEAR(f.alpha, 0.03, 0.005);
 }
 
+// FitOptions::threads solves a residual's profiles in parallel, each on its own solver, so the fit
+// is the same fit: the same parameters, bit for bit, in the same evaluations.
+TEST(Fit, ThreadsDoNotChangeTheResult) {
+  const MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.8, {0.02, 0.1}, 0.003, 0.0);
+  FitOptions o = Options(FitBackend::kCeres);
+  o.critical_route = false;
+  const LawFit one = FitLawToCapsule(c, FitLaw::kSkalak, o);
+  o.threads = 2;
+  const LawFit two = FitLawToCapsule(c, FitLaw::kSkalak, o);
+  ASSERT_EQ(one.status, FitStatus::kConverged) << one.message;
+  ASSERT_EQ(two.status, FitStatus::kConverged) << two.message;
+  EXPECT_EQ(one.alpha, two.alpha);
+  EXPECT_EQ(one.law_parameter, two.law_parameter);
+  EXPECT_EQ(one.cost, two.cost);
+  EXPECT_EQ(one.evaluations, two.evaluations);
+}
+
 // Law comparison (the paper's section 5 argument, automated): profiles made with Sk (C = 1,
 // alpha = 3%, a/R = 0.83) at eps = 0.06 and 0.24, sigma = 0.003 R. Sk ranks first by AIC with its
 // RMS at sigma; ES (A from 1 to 50) cannot match both profiles (its strain softening
