@@ -327,23 +327,34 @@ int RunFit(const FitArgs& a) {
   }
   if (to_fit.size() < n) write_outputs();
 
-  // The work is one task per (capsule, law), handed out longest first by FitCostEstimate (ties in
-  // folder and --laws order), so that a capsule's slow laws do not run one after the other on one
-  // thread at the end of the batch. The thread that finishes a capsule's last law ranks them,
-  // runs the critical route, and stores the capsule.
+  // The work is one task per (capsule, law). The capsules are handed out longest first by the
+  // summed FitCostEstimate of their laws, and each capsule's laws together, longest first (ties
+  // in folder and --laws order): a slow capsule's laws run side by side instead of one after the
+  // other at the end of the batch, and only about --jobs capsules are in progress at a time, so
+  // that an interrupted batch has stored the capsules it finished. The thread that finishes a
+  // capsule's last law ranks them, runs the critical route, and stores the capsule.
   struct Task {
     size_t capsule, law;
-    double cost;
+    double capsule_cost, cost;
   };
   std::vector<Task> tasks;
-  for (size_t i : to_fit)
-    for (size_t j = 0; j < laws; ++j)
-      tasks.push_back(
-          {i, j, capfit::FitCostEstimate(results[i].measured, options.laws[j], options)});
-  std::stable_sort(tasks.begin(), tasks.end(),
-                   [](const Task& x, const Task& y) { return x.cost > y.cost; });
-  // Fewer fits than threads (one capsule and one law, say): each fit solves its profiles on the
-  // threads left over (FitOptions::threads; the results do not depend on it).
+  for (size_t i : to_fit) {
+    const size_t first = tasks.size();
+    double total = 0.0;
+    for (size_t j = 0; j < laws; ++j) {
+      const double cost = capfit::FitCostEstimate(results[i].measured, options.laws[j], options);
+      tasks.push_back({i, j, 0.0, cost});
+      total += cost;
+    }
+    for (size_t t = first; t < tasks.size(); ++t) tasks[t].capsule_cost = total;
+  }
+  std::stable_sort(tasks.begin(), tasks.end(), [](const Task& x, const Task& y) {
+    if (x.capsule_cost != y.capsule_cost) return x.capsule_cost > y.capsule_cost;
+    if (x.capsule != y.capsule) return x.capsule < y.capsule;
+    return x.cost > y.cost;
+  });
+  // Fewer fits than threads (one capsule and one law, say): each fit solves its profiles on
+  // --jobs / fits threads, rounded down (FitOptions::threads; the results do not depend on it).
   options.threads = std::max(1, a.jobs / static_cast<int>(std::max<size_t>(1, tasks.size())));
   std::vector<std::vector<capfit::LawFit>> law_fits(n, std::vector<capfit::LawFit>(laws));
   std::vector<size_t> laws_left(n, laws);

@@ -141,11 +141,13 @@ struct CapsuleSolver::Impl {
   int geometric_iteration = -1000;  // value of `iterations` when it was measured
   static constexpr int kRefreshInterval = 12;
   // The sensitivity the last stability check measured (GrowthRate), and where: a check at a state
-  // whose nodes and load/eps are within kReuse (relative) of it, on the same nodes and tube,
-  // reuses it. The term is (dG/dX) load/eps, so it changes by O(kReuse) there; a reused rate
-  // differed from a fresh one by about half the relative change of eps, 4.6e-4 of itself at
-  // 1e-3 (an ES shape, Capsule.StabilityCheckReusesANearbySensitivity), so only rates within
-  // about 1e-3 V/R of zero, growth times beyond 1000 R/V, can change sign. A fit's forward
+  // whose nodes and load/eps are within kReuse (relative) of it, in the same tube (its bounds
+  // decide it) and on the same nodes (SetMap clears it), reuses it. The term is (dG/dX) load/eps
+  // and so changes by O(kReuse) there. On an ES shape a reused rate differed from a fresh
+  // measurement by 4.7e-5 of the rate at eps 1e-4 (relative) away and by 4.6e-4 at 1e-3
+  // (Capsule.StabilityCheckReusesANearbySensitivity; a scratch sweep). Where the rate's sign is
+  // what is sought (the buckling onset of forward/critical.h), the onset moves by at most about
+  // kReuse in eps, below that search's tolerance (1e-4, or 1% of eps_c). A fit's forward
   // differences solve each profile at parameters 1e-4 (relative) apart, and every compressed
   // shape among them needs a check (4N/3 operator evaluations when measured).
   struct CheckedSensitivity {
@@ -153,11 +155,10 @@ struct CapsuleSolver::Impl {
     Eigen::MatrixXd E;
     Eigen::Matrix2Xd nodes;
     Eigen::VectorXd load_over_eps;
-    const ContainerSolver* container = nullptr;
     double lo = 0.0, hi = 0.0;
-    bool Near(const Eigen::Matrix2Xd& X, const Eigen::VectorXd& f, const ContainerSolver* c,
-              double c_lo, double c_hi) const {
-      if (E.size() == 0 || c != container || c_lo != lo || c_hi != hi) return false;
+    bool Near(const Eigen::Matrix2Xd& X, const Eigen::VectorXd& f, double c_lo,
+              double c_hi) const {
+      if (E.size() == 0 || c_lo != lo || c_hi != hi) return false;
       const double scale = nodes.cwiseAbs().maxCoeff(), load = load_over_eps.cwiseAbs().maxCoeff();
       return (X - nodes).cwiseAbs().maxCoeff() <= kReuse * scale &&
              (f - load_over_eps).cwiseAbs().maxCoeff() <= kReuse * load;
@@ -447,11 +448,13 @@ struct CapsuleSolver::Impl {
     if (!FrozenJacobian(pr, Z, eps, ev, &J)) return false;
     const Eigen::Matrix2Xd X = NodesOf(Z);
     const Eigen::VectorXd load_over_eps = ev.load / eps;
-    if (checked.Near(X, load_over_eps, container.get(), container_lo, container_hi)) {
+    if (checked.Near(X, load_over_eps, container_lo, container_hi)) {
       E = checked.E;
     } else {
+      const double lo = container_lo, hi = container_hi;
       if (!GeometricTerm(pr, Z, eps, ev, J, &E)) return false;
-      checked = {E, X, load_over_eps, container.get(), container_lo, container_hi};
+      // Not kept when a perturbed shape lengthened the tube: E then mixes two tubes.
+      if (container_lo == lo && container_hi == hi) checked = {E, X, load_over_eps, lo, hi};
     }
     geometric = E;
     geometric_iteration = iterations;

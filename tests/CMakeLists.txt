@@ -134,11 +134,14 @@ set_tests_properties(capfit_fit_no_capsule PROPERTIES WILL_FAIL TRUE)
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   foreach(mode fit-kill sweep-kill fit-sigint sweep-sigint sweep-sigterm sweep-kill-jobs2
-               sweep-sigint-jobs2)
+               sweep-sigint-jobs2 fit-kill-jobs2 fit-sigint-jobs2)
     add_test(NAME capfit_interrupt_${mode}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt_test.py
                      $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_${mode} ${mode})
   endforeach()
+  # Two laws on two threads, three runs each: 65 s in Release, so started early.
+  set_tests_properties(capfit_interrupt_fit-kill-jobs2 capfit_interrupt_fit-sigint-jobs2
+                       PROPERTIES COST 500)
   # Sharded sweeps (docs/scaling.md): 4 shards merged, and --jobs 2, equal the whole sweep; bad
   # shard sets are refused.
   # Shape atlases (docs/atlas.md): built in 2 shards and merged; capfit fit --atlas agrees with

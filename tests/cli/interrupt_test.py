@@ -12,7 +12,8 @@ files after removing the `wall_seconds` fields (durations, which differ from run
 are also why results.h5 is not compared).
 *-sigint, *-sigterm: SIGINT (SIGTERM) once the first item exists: exit code 130, and what was
 finished is written and valid (the output lists exactly the items whose state files exist).
-*-jobs2: the same with --jobs 2 (two items in progress at once, which may finish out of order).
+*-jobs2: the same with --jobs 2 (two items in progress at once, which may finish out of order;
+for fit, two laws per capsule, each a task of its own).
 Standard library only.
 """
 import json
@@ -179,8 +180,9 @@ def signal_test(kind, sig):
         if ids != sorted(finished):
             fail("results.json lists %s, the finished state files are %s" % (ids, sorted(finished)))
         rows = read(os.path.join(out, "results.csv")).decode().splitlines()
-        if len([r for r in rows if r and not r.startswith("#")]) != 1 + len(finished):
-            fail("results.csv does not hold one row per finished capsule")
+        laws = len(FIT_ARGS[FIT_ARGS.index("--laws") + 1].split(","))
+        if len([r for r in rows if r and not r.startswith("#")]) != 1 + laws * len(finished):
+            fail("results.csv does not hold one row per law of each finished capsule")
     else:
         rows = [r for r in read(os.path.join(out, "sweep.csv")).decode().splitlines()
                 if r and not r.startswith("#")]
@@ -194,6 +196,10 @@ shutil.rmtree(WORK, ignore_errors=True)
 os.makedirs(WORK)
 kind, what, *jobs = MODE.split("-")
 JOBS = ["--jobs", jobs[0][len("jobs"):]] if jobs else []
+if jobs:
+    # Two laws, so that a capsule's law fits run on both threads and a capsule is stored only
+    # once both are finished.
+    FIT_ARGS = ["--laws", "nh,sk", "--preset", "fast"]
 capsules_root = capsules() if kind == "fit" else None
 tests = {"kill": kill_test, "sigint": lambda k: signal_test(k, signal.SIGINT),
          "sigterm": lambda k: signal_test(k, signal.SIGTERM)}

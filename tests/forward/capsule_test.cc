@@ -217,7 +217,8 @@ TEST(Capsule, WarmStartIsCheaper) {
 // evaluation (a measurement costs 4N/3 = 42; 3 evaluations in all, measured), and the rate agrees
 // with a fresh solver's measurement to 4.7e-5 relative (measured: about half the relative change
 // of eps, from 1e-6 to 3e-3; 5e-4 asserted, the error at the reuse radius 1e-3). At eps
-// (1 + 1e-2), beyond the radius, the check measures again.
+// (1 + 1e-2), beyond the radius, the check measures again: the rate is a fresh solver's, to
+// 1e-5 relative (the two shapes agree to the velocity tolerance).
 TEST(Capsule, StabilityCheckReusesANearbySensitivity) {
   CapsuleParameters p;
   p.law = EvansSkalakLaw{2.35};
@@ -240,6 +241,10 @@ TEST(Capsule, StabilityCheckReusesANearbySensitivity) {
   const CapsuleSolution farther = solver.Solve(p, near);
   ASSERT_EQ(farther.status, SolveStatus::kSteady) << farther.message;
   EXPECT_GE(farther.operator_evaluations, measurement);
+  const CapsuleSolution farther_fresh = CapsuleSolver(Options()).Solve(p);
+  ASSERT_TRUE(std::isfinite(farther.max_growth_rate));  // the check ran
+  EXPECT_NEAR(farther.max_growth_rate, farther_fresh.max_growth_rate,
+              1e-5 * std::abs(farther_fresh.max_growth_rate));
 }
 
 // One capsule solved with the direct probe from the sphere (the default) and without it.
