@@ -598,14 +598,22 @@ struct CapsuleSolver::Impl {
   CapsuleSolution Continue(const Problem& pr, Eigen::VectorXd Z, double eps_start);
   CapsuleSolution Sphere(const Problem& pr);
   CapsuleSolution Explicit(const Problem& pr, Eigen::VectorXd Z);
-  CapsuleSolution ViaParachute(const CapsuleParameters& p);
+  // The capsule pre-inflated by route_alpha continued from the sphere to max(p.eps, eps_detour),
+  // its pre-inflation taken back to p.alpha there, then continued to p.eps.
+  CapsuleSolution ViaPreInflation(const CapsuleParameters& p, double eps_detour);
 
   // The start of a continuation from eps = 0 on uniform nodes: the inflated sphere, or for a
   // capsule nearly as wide as the tube (whose sphere would touch the wall) the squeezed spheroid
-  // of its volume (CapsuleSolverOptions::max_start_radius). Forgets what earlier solves measured.
+  // of its volume (CapsuleSolverOptions::max_start_radius). Forgets what earlier solves measured
+  // and the tube they lengthened, so that a solve from the sphere is the same in a reused solver
+  // as in a fresh one: where two equilibria lie close together (past a buckling onset,
+  // forward/critical.h) the Newton path decides which one is found.
   Eigen::VectorXd ColdStart(double size) {
     SetMap(MaterialMap{});
+    geometric.resize(0, 0);
     geometric_iteration = -1000;
+    checked = {};
+    container.reset();
     rejected_score = 0.0;
     const double b = std::min(size, options.max_start_radius);
     return Pack(SpheroidNodes(size, b, sp), 2.0 * (1.0 - 0.5 * b * b), 0.0);
@@ -933,12 +941,13 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   return out;
 }
 
-CapsuleSolution CapsuleSolver::Impl::ViaParachute(const CapsuleParameters& p) {
+CapsuleSolution CapsuleSolver::Impl::ViaPreInflation(const CapsuleParameters& p,
+                                                     double eps_detour) {
   CapsuleParameters q = p;
   q.alpha = options.route_alpha;
-  q.eps = std::max(p.eps, options.route_eps);
+  q.eps = std::max(p.eps, eps_detour);
   CapsuleSolution s = Continue(MakeProblem(q), ColdStart(p.size), 0.0);
-  // The pre-inflation removed in equal steps at the parachute's eps, each from the previous shape.
+  // The pre-inflation removed in equal steps at the detour's eps, each from the previous shape.
   constexpr int kAlphaSteps = 5;
   for (int k = 1; k <= kAlphaSteps && s.status == SolveStatus::kSteady; ++k) {
     q.alpha = options.route_alpha + (p.alpha - options.route_alpha) * k / kAlphaSteps;
@@ -1068,19 +1077,23 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     // A start with other parameters is only an initial shape: when it leads nowhere, the
     // continuation from the sphere decides.
     if (!warm || (!same && options_.cold_fallback && out.status != SolveStatus::kSteady)) {
+      const bool newton = options_.method == SteadyMethod::kNewton;
       auto from_sphere = [&] {
+        if (newton && p.size > options_.max_start_radius && p.alpha < options_.route_alpha &&
+            p.eps > 0.0)
+          return impl_->ViaPreInflation(p, 0.0);
         const Eigen::VectorXd Z = impl_->ColdStart(p.size);
-        return options_.method == SteadyMethod::kExplicit ? impl_->Explicit(pr, Z)
-                                                          : impl_->Continue(pr, Z, 0.0);
+        return newton ? impl_->Continue(pr, Z, 0.0) : impl_->Explicit(pr, Z);
       };
-      const bool route = options_.method == SteadyMethod::kNewton && options_.parachute_route &&
+      auto via_parachute = [&] { return impl_->ViaPreInflation(p, options_.route_eps); };
+      const bool route = newton && options_.parachute_route &&
                          p.alpha < options_.route_alpha;
       // In flow strong enough for a parachute the second route is tried first: the continuation
       // from the sphere then mostly stalls on the compressed branch, after a long search.
       const bool parachute_first = route && p.eps >= options_.route_first_eps;
-      out = parachute_first ? impl_->ViaParachute(p) : from_sphere();
+      out = parachute_first ? via_parachute() : from_sphere();
       if (route && out.status == SolveStatus::kNotConverged) {
-        CapsuleSolution other = parachute_first ? from_sphere() : impl_->ViaParachute(p);
+        CapsuleSolution other = parachute_first ? from_sphere() : via_parachute();
         if (other.status == SolveStatus::kSteady) {
           out = std::move(other);
         } else {

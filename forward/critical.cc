@@ -39,13 +39,22 @@ struct SlugBranch {
   // False when the solve failed otherwise than by buckling; *slug tells which side eps is on.
   bool Evaluate(double eps, bool* slug, double* value) {
     p.eps = eps;
-    // Past the buckling onset a warm start can slide onto the buckled (rippled) branch, which is
-    // stable: the onset is located on the branch from the sphere, solved cold.
-    const CapsuleSolution& start = transition == SlugLoss::kBuckling ? CapsuleSolution{}
-                                   : (hi.status == SolveStatus::kSteady &&
-                                      std::abs(hi.eps - eps) < std::abs(lo.eps - eps)) ? hi : lo;
+    // Without pre-inflation the slug's growth rate rises through zero at the buckling onset,
+    // where the branch from the sphere crosses a second one and exchanges its stability with it
+    // (their rates are opposite there, docs/model.md). So each solve continues from the last
+    // stable slug below, on the branch from the sphere; one that slides onto the second branch,
+    // stable past the onset, is told by its rate falling with eps where the slug's rises. It
+    // counts as past the onset, its rate as the value: the two rates meet at zero, so the value
+    // still changes sign continuously there.
+    const bool buckling = transition == SlugLoss::kBuckling;
+    const CapsuleSolution& start = !buckling && hi.status == SolveStatus::kSteady &&
+                                           std::abs(hi.eps - eps) < std::abs(lo.eps - eps)
+                                       ? hi
+                                       : lo;
     CapsuleSolution s = solver->Solve(p, start);
     ++solves;
+    const bool slid = buckling && s.status == SolveStatus::kSteady && eps > lo.eps &&
+                      s.max_growth_rate < lo.max_growth_rate;
     const bool buckled = s.status == SolveStatus::kNotConverged && s.max_growth_rate > 0.0;
     if (s.status != SolveStatus::kSteady && !buckled) {
       char buf[320];
@@ -53,9 +62,11 @@ struct SlugBranch {
       failure = buf;
       return false;
     }
-    *slug = !buckled && s.Cr > 0.0;
+    *slug = !buckled && !slid && s.Cr > 0.0;
     if (transition == SlugLoss::kRearInversion)
       *value = buckled ? -1.0 : s.Cr;
+    else if (slid)
+      *value = s.max_growth_rate;
     else  // a slug without compression has no growth rate: it is simply stable
       *value = std::isnan(s.max_growth_rate) ? (*slug ? 1.0 : -1.0) : -s.max_growth_rate;
     if (*slug) {
@@ -104,6 +115,7 @@ CriticalResult FindCriticalCapillary(const CapsuleSolverOptions& solver_options,
                         (f.failure.empty() ? std::string() : " (last failure: " + f.failure + ")"));
     if (f.Evaluate(eps, &slug, &value)) f.failure.clear();
   }
+  const double first_eps = f.lo_eps, first_rate = f.lo.max_growth_rate;
   // Bracket: march up from the last slug; a step that fails otherwise is halved.
   double step = o.eps_step;
   while (!f.have_hi || f.hi_eps < f.lo_eps) {
@@ -155,9 +167,19 @@ CriticalResult FindCriticalCapillary(const CapsuleSolverOptions& solver_options,
   r.eps_lo = std::min(r.eps_lo, r.eps_c - half);
   r.eps_hi = std::max(r.eps_hi, r.eps_c + half);
   bool slug_lo = false, slug_hi = true;
-  if (!f.Evaluate(r.eps_lo, &slug_lo, &value) || !f.Evaluate(r.eps_hi, &slug_hi, &value) ||
+  double value_lo = 0.0, value_hi = 0.0;
+  if (!f.Evaluate(r.eps_lo, &slug_lo, &value_lo) || !f.Evaluate(r.eps_hi, &slug_hi, &value_hi) ||
       !(slug_lo && !slug_hi))
     return finish(SolveStatus::kNotConverged, "final bracket does not straddle the transition");
+  // A buckling onset is a zero of the growth rate: at the bracket's ends the rate is no larger
+  // than a crossing at the mean slope from the first slug allows (3 times, for its curvature).
+  // A larger one is a jump between two branches (a/R 0.9 at N = 32: -1.6 on both sides).
+  const double allowed = 3.0 * -first_rate / (r.eps_c - first_eps) * (r.eps_hi - r.eps_lo);
+  if (f.transition == SlugLoss::kBuckling && std::isfinite(allowed) &&
+      !(std::abs(value_lo) <= allowed && std::abs(value_hi) <= allowed))
+    return finish(SolveStatus::kNotConverged,
+                  "the growth rate jumps across the final bracket instead of passing through "
+                  "zero: the slug changes branch there (under-resolved?)");
   return finish(SolveStatus::kSteady, f.transition == SlugLoss::kRearInversion
                                           ? "Cr changes sign"
                                           : "the compressed convex rear buckles (growth rate 0)");

@@ -411,6 +411,35 @@ TEST(Capsule, SqueezedStartReachesTheSameShape) {
   EXPECT_NEAR(a.dp, b.dp, 1e-6 * a.dp);
 }
 
+// A solve from the sphere in a reused solver is the fresh solver's, node for node: earlier
+// solves leave no measured sensitivity, stability check or lengthened tube behind (the critical
+// search's cold solves past a buckling onset, where two equilibria lie close together, found
+// either one, depending on the solves before).
+TEST(Capsule, SolveFromTheSphereForgetsEarlierSolves) {
+  const CapsuleParameters p = Skalak(0.025, 0.8, 0.03);
+  CapsuleSolver fresh(Options()), reused(Options());
+  const CapsuleSolution a = fresh.Solve(p);
+  ASSERT_EQ(reused.Solve(Skalak(0.1, 0.8, 0.1)).status, SolveStatus::kSteady);
+  const CapsuleSolution b = reused.Solve(p);
+  ASSERT_EQ(a.status, SolveStatus::kSteady) << a.message;
+  ASSERT_EQ(b.status, SolveStatus::kSteady) << b.message;
+  EXPECT_EQ(a.operator_evaluations, b.operator_evaluations);
+  EXPECT_EQ((a.nodes - b.nodes).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// Without pre-inflation the squeezed spheroid is far from the steady shape in weak flow (a thin
+// film between capsule and wall) and the continuation from it stagnated at its first step (a/R
+// 1.0, alpha 0: from eps 0.004 down at N = 32, 0.005 at N = 48, at every eps up to 0.04 at N =
+// 64); the capsule is continued pre-inflated and deflated at eps instead. At eps = 0.004 the
+// shape is steady and stable, inside the tube, and convex as the paper finds it in weak flow
+// (a/R 1.0, eps 0.012, figure 6a).
+TEST(Capsule, TubeWideUnstressedCapsuleStartsPreInflated) {
+  const CapsuleSolution s = SolveSteady(Skalak(0.0, 1.0, 0.004));
+  EXPECT_GT(s.Cr, 0.0);
+  EXPECT_LT(s.Ly, 2.0);
+  EXPECT_LT(s.max_growth_rate, 0.0);
+}
+
 // The paper's explicit time integration from the inflated sphere, stopped by its steady
 // criteria, reaches the shape Newton finds (eps = 0.03, N = 32): measured |dLx| = 4e-3,
 // |dCr| = 1.3e-3, dp within 1%, the criteria being loose (a rate of 1e-2 G_s per time unit). In

@@ -58,5 +58,17 @@ TEST(Critical, UnstressedSlugIsLostByBuckling) {
   EXPECT_LT(r.eps_c, 0.0025);
 }
 
+// A capsule as wide as the tube without pre-inflation, started pre-inflated (capsule.h,
+// max_start_radius). The paper finds it convex at eps = 0.012 (figure 6a) and concave at 0.06
+// (figure 6b); its rear inverts at eps_c = 0.0209 at N = 32, 0.0203 at N = 48 and 64
+// (docs/accuracy.md).
+TEST(Critical, TubeWideUnstressedCapsuleIsASlugAtWeakFlow) {
+  const CriticalResult r = Find(0.0, 1.0, 32);
+  EXPECT_EQ(r.transition, SlugLoss::kRearInversion);
+  EXPECT_GT(r.eps_lo, 0.012);
+  EXPECT_LT(r.eps_hi, 0.06);
+  EXPECT_NEAR(r.eps_c, 0.0203, 1e-3);
+}
+
 }  // namespace
 }  // namespace capfit
