@@ -50,6 +50,7 @@ bool CapsuleSolverOptions::IsValid(std::string* error) const {
   if (max_continuation_steps < 1) return fail("max_continuation_steps must be >= 1");
   if (!(route_alpha > 0.0 && route_eps > 0.0 && route_first_eps > 0.0))
     return fail("route_alpha, route_eps and route_first_eps must be > 0");
+  if (!(route_es_A > 0.0)) return fail("route_es_A must be > 0");
   if (!(max_start_radius > 0.0 && max_start_radius <= 1.0))
     return fail("max_start_radius must be in (0, 1]");
   if (!(explicit_step_factor > 0.0 && explicit_window > 0.0 && max_time_steps >= 1))
@@ -200,6 +201,10 @@ struct CapsuleSolver::Impl {
         map.width == sp.map().width)
       return;
     sp = MeridianSpectral(n(), map);
+    ForgetSensitivities();
+  }
+
+  void ForgetSensitivities() {
     geometric.resize(0, 0);
     geometric_iteration = -1000;
     checked = {};
@@ -601,6 +606,9 @@ struct CapsuleSolver::Impl {
   // The capsule pre-inflated by route_alpha continued from the sphere to max(p.eps, eps_detour),
   // its pre-inflation taken back to p.alpha there, then continued to p.eps.
   CapsuleSolution ViaPreInflation(const CapsuleParameters& p, double eps_detour);
+  // The Evans-Skalak capsule with A = route_es_A solved at p.eps, then A lowered to p's there in
+  // steps of a quarter of the way, each halved (at most four times) when it fails.
+  CapsuleSolution ViaStifferArea(const CapsuleParameters& p);
 
   // The start of a continuation from eps = 0 on uniform nodes: the inflated sphere, or for a
   // capsule nearly as wide as the tube (whose sphere would touch the wall) the squeezed spheroid
@@ -610,9 +618,7 @@ struct CapsuleSolver::Impl {
   // forward/critical.h) the Newton path decides which one is found.
   Eigen::VectorXd ColdStart(double size) {
     SetMap(MaterialMap{});
-    geometric.resize(0, 0);
-    geometric_iteration = -1000;
-    checked = {};
+    ForgetSensitivities();
     container.reset();
     rejected_score = 0.0;
     const double b = std::min(size, options.max_start_radius);
@@ -957,6 +963,29 @@ CapsuleSolution CapsuleSolver::Impl::ViaPreInflation(const CapsuleParameters& p,
   return Continue(MakeProblem(p), Pack(s.nodes, s.U, 0.0), q.eps);
 }
 
+CapsuleSolution CapsuleSolver::Impl::ViaStifferArea(const CapsuleParameters& p) {
+  const double target = std::get<EvansSkalakLaw>(p.law).A;
+  double A = options.route_es_A, step = 0.25 * (target - A);
+  CapsuleParameters q = p;
+  q.law = EvansSkalakLaw{A};
+  CapsuleSolution s = Continue(MakeProblem(q), ColdStart(p.size), 0.0);
+  for (int halvings = 0; s.status == SolveStatus::kSteady && A != target;) {
+    const double next = std::abs(target - A) <= std::abs(step) ? target : A + step;
+    q.law = EvansSkalakLaw{next};
+    SetMap(s.map);  // a failed step may have moved the nodes
+    CapsuleSolution t = Continue(MakeProblem(q), Pack(s.nodes, s.U, 0.0), p.eps);
+    if (t.status == SolveStatus::kSteady) {
+      s = std::move(t);
+      A = next;
+    } else if (++halvings > 4) {
+      return t;
+    } else {
+      step *= 0.5;
+    }
+  }
+  return s;
+}
+
 CapsuleSolution CapsuleSolver::Impl::Explicit(const Problem& pr, Eigen::VectorXd Z) {
   CapsuleSolution out;
   const int n = this->n(), q = shape_unknowns();
@@ -1078,16 +1107,17 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     // continuation from the sphere decides.
     if (!warm || (!same && options_.cold_fallback && out.status != SolveStatus::kSteady)) {
       const bool newton = options_.method == SteadyMethod::kNewton;
+      const bool squeezed =
+          newton && p.size > options_.max_start_radius && p.alpha < options_.route_alpha;
       auto from_sphere = [&] {
-        if (newton && p.size > options_.max_start_radius && p.alpha < options_.route_alpha &&
-            p.eps > 0.0)
-          return impl_->ViaPreInflation(p, 0.0);
+        if (squeezed) return impl_->ViaPreInflation(p, 0.0);
         const Eigen::VectorXd Z = impl_->ColdStart(p.size);
         return newton ? impl_->Continue(pr, Z, 0.0) : impl_->Explicit(pr, Z);
       };
       auto via_parachute = [&] { return impl_->ViaPreInflation(p, options_.route_eps); };
-      const bool route = newton && options_.parachute_route &&
-                         p.alpha < options_.route_alpha;
+      // (For a squeezed start from route_eps on, the two routes are the same solve.)
+      const bool route = newton && options_.parachute_route && p.alpha < options_.route_alpha &&
+                         !(squeezed && p.eps >= options_.route_eps);
       // In flow strong enough for a parachute the second route is tried first: the continuation
       // from the sphere then mostly stalls on the compressed branch, after a long search.
       const bool parachute_first = route && p.eps >= options_.route_first_eps;
@@ -1101,6 +1131,14 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
           out.message = names[parachute_first] + out.message + "; " + names[!parachute_first] +
                         other.message;
         }
+      }
+      const auto* es = std::get_if<EvansSkalakLaw>(&p.law);
+      if (newton && es && es->A < options_.route_es_A && out.status == SolveStatus::kNotConverged) {
+        CapsuleSolution other = impl_->ViaStifferArea(p);
+        if (other.status == SolveStatus::kSteady)
+          out = std::move(other);
+        else
+          out.message += "; via a stiffer area modulus: " + other.message;
       }
     }
   }

@@ -23,7 +23,8 @@
 //   J_frozen = du_P/dX + (1/eps) G dDelta f/dX   (G frozen at the current shape, dDelta f/dX by
 // finite differences of the O(N^2) membrane state); the shape sensitivity of the operator,
 // (1/eps)(dG/dX) Delta f, is measured by finite differences of the full residual only when the
-// iteration slows down, then kept (also for later solves) and corrected by Broyden secant updates.
+// iteration slows down, then kept (also for later warm solves; a solve from the sphere forgets
+// it) and corrected by Broyden secant updates.
 // Steps solve (J - M/dtau) delta = -F with M the identity on node coordinates, dtau growing by
 // switched evolution relaxation, so that far from the solution the iteration follows the physical
 // relaxation dX/dt = u - U e_x. From the inflated sphere, a probe straight to the target eps
@@ -115,7 +116,7 @@ struct CapsuleSolverOptions {
   bool cold_fallback = true;
   // The continuation starts from the inflated sphere, or, for a capsule wider than this (in R),
   // from the prolate spheroid of the same volume with this equatorial radius. With alpha below
-  // route_alpha (below) that spheroid is far from any steady shape in weak flow (the film between
+  // route_alpha (below), for the Newton method, that spheroid is far from any steady shape in weak flow (the film between
   // capsule and wall is thin) and its first continuation step can stagnate: the capsule
   // pre-inflated by route_alpha is continued to eps instead, and its pre-inflation taken back to
   // alpha there.
@@ -133,6 +134,11 @@ struct CapsuleSolverOptions {
   double route_alpha = 0.025;
   double route_eps = 0.2;
   double route_first_eps = 0.02;
+  // Evans-Skalak with a small area modulus: when the solve from the sphere does not converge for
+  // A < route_es_A, the law with A = route_es_A is solved at eps and A lowered from it there
+  // (the branch from the sphere of A = 1, alpha 2.5%, a/R 0.8 stalls near its rear inversion,
+  // eps 0.016 at the standard preset, while its parachute at eps 0.05 exists).
+  double route_es_A = 3.0;
   SteadyMethod method = SteadyMethod::kNewton;
   // Explicit method: Heun steps dt = explicit_step_factor * eps * (smallest node spacing), until
   // the paper's criteria |dT1max/dt| < 1e-2 G_s Q/(pi R^3) and |d Delta p/dt| < 1e-2 G_s Q/(pi R^4)

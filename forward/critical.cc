@@ -25,12 +25,13 @@ namespace {
 
 // One point of the slug branch: a steady solve warm-started from the nearest steady solution
 // seen so far, classified as a stable slug or not, with the value whose sign change Brent
-// refines (Cr, or minus the growth rate once the loss is known to be by buckling).
+// refines (Cr, or once the loss is known to be by buckling minus the growth rate, the rate
+// itself on the second branch).
 struct SlugBranch {
   CapsuleSolver* solver = nullptr;
   CapsuleParameters p;
-  CapsuleSolution lo, hi;     // last steady solutions with Cr > 0 and Cr < 0
-  double lo_eps = 0.0, hi_eps = 0.0;  // last eps with and without a stable slug
+  CapsuleSolution lo, hi;     // last steady solutions on either side: a stable slug, and not
+  double lo_eps = 0.0, hi_eps = 0.0;  // (concave, or on the second branch past a buckling onset)
   bool have_hi = false;
   SlugLoss transition = SlugLoss::kRearInversion;
   int solves = 0;
@@ -115,7 +116,6 @@ CriticalResult FindCriticalCapillary(const CapsuleSolverOptions& solver_options,
                         (f.failure.empty() ? std::string() : " (last failure: " + f.failure + ")"));
     if (f.Evaluate(eps, &slug, &value)) f.failure.clear();
   }
-  const double first_eps = f.lo_eps, first_rate = f.lo.max_growth_rate;
   // Bracket: march up from the last slug; a step that fails otherwise is halved.
   double step = o.eps_step;
   while (!f.have_hi || f.hi_eps < f.lo_eps) {
@@ -128,6 +128,7 @@ CriticalResult FindCriticalCapillary(const CapsuleSolverOptions& solver_options,
     }
   }
   // Refine with Brent on the value whose sign changes at the transition found.
+  const double from_eps = f.lo_eps, from_rate = f.lo.max_growth_rate;
   SilenceGslErrors();
   struct Callback {
     SlugBranch* f;
@@ -172,9 +173,10 @@ CriticalResult FindCriticalCapillary(const CapsuleSolverOptions& solver_options,
       !(slug_lo && !slug_hi))
     return finish(SolveStatus::kNotConverged, "final bracket does not straddle the transition");
   // A buckling onset is a zero of the growth rate: at the bracket's ends the rate is no larger
-  // than a crossing at the mean slope from the first slug allows (3 times, for its curvature).
-  // A larger one is a jump between two branches (a/R 0.9 at N = 32: -1.6 on both sides).
-  const double allowed = 3.0 * -first_rate / (r.eps_c - first_eps) * (r.eps_hi - r.eps_lo);
+  // than a crossing at the mean slope from the slug Brent started from allows (3 times, for its
+  // curvature). A larger one is a jump between two branches (a/R 0.9 at N = 32: -1.6 on both
+  // sides). A slug under tension everywhere has no rate to take the slope from: no check then.
+  const double allowed = 3.0 * -from_rate / (r.eps_c - from_eps) * (r.eps_hi - r.eps_lo);
   if (f.transition == SlugLoss::kBuckling && std::isfinite(allowed) &&
       !(std::abs(value_lo) <= allowed && std::abs(value_hi) <= allowed))
     return finish(SolveStatus::kNotConverged,

@@ -3,8 +3,8 @@
 //
 // March in eps along the branch continued from the inflated sphere, with warm-started steady
 // solves (capsule.h), until the slug is lost, then refine the bracket with GSL's Brent root
-// finder, each evaluation warm-started from the nearest steady solution. The slug is lost in
-// one of two ways:
+// finder, each evaluation warm-started from the nearest steady solution (from the last stable
+// slug below, once the loss is known to be by buckling). The slug is lost in one of two ways:
 //  - the rear curvature changes sign (Cr = 0): near eps_c the rear tension passes through zero
 //    and Cr falls very steeply, so the bracket is found before the root is refined
 //    (design/forward-solver.md);
