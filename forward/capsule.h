@@ -116,10 +116,10 @@ struct CapsuleSolverOptions {
   bool cold_fallback = true;
   // The continuation starts from the inflated sphere, or, for a capsule wider than this (in R),
   // from the prolate spheroid of the same volume with this equatorial radius. With alpha below
-  // route_alpha (below), for the Newton method, that spheroid is far from any steady shape in weak flow (the film between
-  // capsule and wall is thin) and its first continuation step can stagnate: the capsule
-  // pre-inflated by route_alpha is continued to eps instead, and its pre-inflation taken back to
-  // alpha there.
+  // route_alpha (below), for the Newton method, that spheroid is far from any steady shape in
+  // weak flow (the film between capsule and wall is thin) and its first continuation step can
+  // stagnate: the capsule pre-inflated by route_alpha is continued to eps instead, and its
+  // pre-inflation taken back to alpha there.
   double max_start_radius = 0.95;
   // Without pre-inflation the rear is compressed in weak flow, and the continuation from the
   // sphere can end on an unstable compressed equilibrium (see check_stability) or stall, while a
