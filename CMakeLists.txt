@@ -11,7 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BUILD_TESTING "Build the unit tests" ON)
-option(BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(BUILD_BENCHMARKS "Build the benchmarks and the table programs of docs/ (bench/)" OFF)
 option(CAPFIT_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CAPFIT_FUZZ "Build the libFuzzer targets of the readers (tests/fuzz; needs clang)" OFF)
 
@@ -20,7 +20,9 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 set(CAPFIT_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
                            -fno-omit-frame-pointer)
 if(CAPFIT_SANITIZE)
-  add_compile_options(${CAPFIT_SANITIZER_FLAGS})
+  # -O1 -g1 (after the build type's -O2 -g): half the compile time of -O2 -g, line tables enough
+  # for the reports' stack traces, and the optimisation level the sanitizers' manuals advise.
+  add_compile_options(${CAPFIT_SANITIZER_FLAGS} -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(CAPFIT_FUZZ)
@@ -60,7 +62,8 @@ endif()
 if(CAPFIT_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
-if(BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
+# bench/: its two table programs with smoke tests are built with the tests, everything else only
+# with BUILD_BENCHMARKS.
+if(BUILD_TESTING OR BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,4 +1,4 @@
-capfit_add_test(forward_tests
+capfit_add_test(forward_tests LABEL unit
   SOURCES
     forward/elliptic_test.cc
     forward/ring_kernel_test.cc
@@ -16,20 +16,37 @@ target_include_directories(forward_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(forward_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-capfit_add_test(capsule_tests SOURCES forward/capsule_test.cc forward/critical_test.cc
-                forward/solver_failure_test.cc
+capfit_add_test(capsule_tests LABEL solver
+                SOURCES forward/capsule_test.cc forward/critical_test.cc
+                        forward/solver_failure_test.cc
                 LIBS capfit::forward)
 target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
+# The large-deformation, extreme and long-path cases (up to 90 s each in Release).
+capfit_add_test(capsule_extremes_tests LABEL slow
+                SOURCES forward/capsule_extremes_test.cc forward/critical_extremes_test.cc
+                LIBS capfit::forward COST 800)
+target_include_directories(capsule_extremes_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
-capfit_add_test(data_tests
-  SOURCES data/atlas_test.cc data/result_io_test.cc data/sweep_io_test.cc data/profile_reader_test.cc
-          data/manifest_test.cc data/fit_io_test.cc data/measured_capsule_io_test.cc
-          data/synth_test.cc data/fit_state_test.cc data/atomic_file_test.cc
+# Writers, the atlas file and its interpolation, and the fit's state files.
+capfit_add_test(data_tests LABEL unit
+  SOURCES data/atlas_test.cc data/result_io_test.cc data/sweep_io_test.cc data/fit_io_test.cc
+          data/fit_state_test.cc data/atomic_file_test.cc
   LIBS capfit::data)
-target_compile_definitions(data_tests PRIVATE
-                           CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_include_directories(data_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(data_tests PRIVATE ${HDF5_LIBRARIES})
+# The profile readers, the manifest and a capsule folder's loading.
+capfit_add_test(reader_tests LABEL io
+  SOURCES data/profile_reader_test.cc data/manifest_test.cc data/measured_capsule_io_test.cc
+  LIBS capfit::data)
+# Synthetic capsule folders, solved at the fast preset.
+capfit_add_test(synth_tests LABEL solver SOURCES data/synth_test.cc LIBS capfit::data)
+target_compile_definitions(reader_tests PRIVATE
+                           CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# The command-line tests below run capfit, which every tier's build target builds.
+foreach(tier IN LISTS CAPFIT_TEST_TIERS)
+  capfit_tier_target(${tier} capfit)
+endforeach()
 
 # The CLI doubles as a smoke test (its JSON must parse and say "steady").
 add_test(NAME capfit_solve_rigid_smoke
@@ -83,6 +100,14 @@ set_tests_properties(capfit_synth_bad_eps PROPERTIES WILL_FAIL TRUE)
 add_test(NAME capfit_import_bad_folder
          COMMAND capfit import ${CMAKE_CURRENT_SOURCE_DIR}/data/capsules/bad)
 set_tests_properties(capfit_import_bad_folder PROPERTIES WILL_FAIL TRUE)
+capfit_label_tests(LABELS solver smoke
+                   TESTS capfit_solve_rigid_smoke capfit_solve_capsule_smoke capfit_critical_smoke
+                         capfit_sweep_smoke)
+capfit_label_tests(LABELS solver TESTS capfit_solve_under_resolved capfit_synth_smoke)
+capfit_label_tests(LABELS io
+                   TESTS capfit_solve_bad_size capfit_solve_bad_psi capfit_sweep_bad_list
+                         capfit_solve_unwritable_profile capfit_import_smoke capfit_synth_import
+                         capfit_synth_bad_eps capfit_import_bad_folder)
 
 # The bad-input corpus (tests/data/bad/cases.toml; docs/reliability.md, "Bad input"): every case
 # through capfit, its exit code and error message checked, no crash, no hang. The driver needs
@@ -92,17 +117,21 @@ add_test(NAME capfit_bad_input
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.py
                  --capfit $<TARGET_FILE:capfit> --work ${CMAKE_CURRENT_BINARY_DIR}/bad_input)
 set_tests_properties(capfit_bad_input PROPERTIES TIMEOUT 900)
+capfit_label_tests(LABELS io TESTS capfit_bad_input)
 
-capfit_add_test(inverse_tests
+capfit_add_test(inverse_tests LABEL unit
   SOURCES inverse/profile_geometry_test.cc inverse/profile_metrics_test.cc
   LIBS capfit::inverse)
 target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
-# Fit.RanksTheGeneratingLawFirst takes 70 s in Release and over ten minutes under the sanitizers;
-# started last, it alone ran on after the rest of the suite had finished.
-capfit_add_test(fit_tests SOURCES inverse/fit_test.cc inverse/fit_failure_test.cc
-                LIBS capfit::inverse COST 900)
+# Fits of synthetic capsules (Fit.RanksTheGeneratingLawFirst takes about a minute in Release): a
+# high COST starts them first.
+capfit_add_test(fit_tests LABEL slow SOURCES inverse/fit_test.cc LIBS capfit::inverse COST 900)
 target_include_directories(fit_tests PRIVATE ${PROJECT_SOURCE_DIR})
+# How a fit fails: injected failures, limits and stops, each in well under a second.
+capfit_add_test(fit_failure_tests LABEL solver SOURCES inverse/fit_failure_test.cc
+                LIBS capfit::inverse)
+target_include_directories(fit_failure_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # capfit fit on a bundled example capsule (one law, fast preset), its rerun resumes (nothing is
 # refitted), and a path with no capsule folder is refused.
@@ -126,6 +155,25 @@ set_tests_properties(capfit_fit_time_limit PROPERTIES
                      PASS_REGULAR_EXPRESSION "sk: 1 of 1 evaluations failed \\(1 time_limit\\)")
 add_test(NAME capfit_fit_no_capsule COMMAND capfit fit ${CMAKE_CURRENT_SOURCE_DIR}/forward)
 set_tests_properties(capfit_fit_no_capsule PROPERTIES WILL_FAIL TRUE)
+# The sanitizer tier's fit, end to end in about five seconds in Release: one law on a synthetic
+# capsule with one slug profile (Sk C = 1, alpha 3%, a/R 0.8, eps 0.04: no slug-to-parachute
+# transition, so no critical route), fast preset.
+add_test(NAME capfit_synth_slug
+         COMMAND capfit synth --law sk --alpha 0.03 --size 0.8 --eps 0.04 --preset fast
+                 --sigma 0.002 --out ${CMAKE_CURRENT_BINARY_DIR}/synth_slug)
+set_tests_properties(capfit_synth_slug PROPERTIES FIXTURES_SETUP synth_slug
+                     PASS_REGULAR_EXPRESSION "wrote 1 profile")
+add_test(NAME capfit_fit_synth_smoke
+         COMMAND capfit fit ${CMAKE_CURRENT_BINARY_DIR}/synth_slug --laws sk --preset fast --quiet
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/fit_synth_smoke)
+set_tests_properties(capfit_fit_synth_smoke PROPERTIES FIXTURES_REQUIRED synth_slug
+                     PASS_REGULAR_EXPRESSION "synth_slug +sk .*converged")
+# The longest test of the sanitizer tier (about a minute there): started first.
+set_tests_properties(capfit_synth_slug capfit_fit_synth_smoke PROPERTIES COST 100)
+capfit_label_tests(LABELS solver smoke TESTS capfit_fit_synth_smoke)
+capfit_label_tests(LABELS solver TESTS capfit_fit_time_limit capfit_synth_slug)
+capfit_label_tests(LABELS io TESTS capfit_fit_no_capsule)
+capfit_label_tests(LABELS slow TESTS capfit_fit_smoke capfit_fit_resume)
 
 # Interrupted work (docs/reliability.md): capfit fit and capfit sweep killed with SIGKILL part-way
 # and rerun (finished items reused, no temporary file left, outputs equal to an uninterrupted
@@ -142,17 +190,28 @@ if(Python3_Interpreter_FOUND)
   # Two laws on two threads, three runs each: 65 s in Release, so started early.
   set_tests_properties(capfit_interrupt_fit-kill-jobs2 capfit_interrupt_fit-sigint-jobs2
                        PROPERTIES COST 500)
-  # Sharded sweeps (docs/scaling.md): 4 shards merged, and --jobs 2, equal the whole sweep; bad
-  # shard sets are refused.
+  capfit_label_tests(LABELS solver
+                     TESTS capfit_interrupt_sweep-kill capfit_interrupt_sweep-sigint
+                           capfit_interrupt_sweep-sigterm capfit_interrupt_sweep-kill-jobs2
+                           capfit_interrupt_sweep-sigint-jobs2 capfit_interrupt_fit-sigint)
+  capfit_label_tests(LABELS slow
+                     TESTS capfit_interrupt_fit-kill capfit_interrupt_fit-kill-jobs2
+                           capfit_interrupt_fit-sigint-jobs2)
   # Shape atlases (docs/atlas.md): built in 2 shards and merged; capfit fit --atlas agrees with
   # the exact fit, and outside the atlas says so and solves exactly.
   add_test(NAME capfit_atlas
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/atlas_test.py
                    $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/atlas)
-  # Under the sanitizers (CI) it runs about ten times slower than in Release (88 s); a high
-  # COST starts it first, so that on a clean build it does not run alone at the end.
+  # Under the sanitizers (scripts/sanitize.sh --all) it runs about ten times slower than in
+  # Release; a high COST starts it first, so that it does not run alone at the end.
   set_tests_properties(capfit_atlas PROPERTIES TIMEOUT 1500 COST 1000)
+  capfit_label_tests(LABELS slow TESTS capfit_atlas)
+  # Sharded sweeps (docs/scaling.md): 4 shards merged, and --jobs 2, equal the whole sweep; bad
+  # shard sets are refused.
   add_test(NAME capfit_sweep_shards
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_test.py
                    $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/sweep_shards)
+  capfit_label_tests(LABELS io TESTS capfit_sweep_shards)
 endif()
+
+capfit_check_test_labels()

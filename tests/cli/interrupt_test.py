@@ -13,7 +13,7 @@ are also why results.h5 is not compared).
 *-sigint, *-sigterm: SIGINT (SIGTERM) once the first item exists: exit code 130, and what was
 finished is written and valid (the output lists exactly the items whose state files exist).
 *-jobs2: the same with --jobs 2 (two items in progress at once, which may finish out of order;
-for fit, two laws per capsule, each a task of its own).
+for fit, two laws per capsule, nh and mr, each a task of its own).
 Standard library only.
 """
 import json
@@ -198,8 +198,9 @@ kind, what, *jobs = MODE.split("-")
 JOBS = ["--jobs", jobs[0][len("jobs"):]] if jobs else []
 if jobs:
     # Two laws, so that a capsule's law fits run on both threads and a capsule is stored only
-    # once both are finished.
-    FIT_ARGS = ["--laws", "nh,sk", "--preset", "fast"]
+    # once both are finished; mr is the cheapest second law on these capsules (12.6 s for the
+    # three against 22.9 s for sk, measured at the fast preset).
+    FIT_ARGS = ["--laws", "nh,mr", "--preset", "fast"]
 capsules_root = capsules() if kind == "fit" else None
 tests = {"kill": kill_test, "sigint": lambda k: signal_test(k, signal.SIGINT),
          "sigterm": lambda k: signal_test(k, signal.SIGTERM)}

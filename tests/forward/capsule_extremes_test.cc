@@ -1,0 +1,195 @@
+// The steady capsule solver (capsule.h) at the extremes of its domain and along its harder
+// paths: large flow, extreme laws and pre-inflation, tube-wide and unstressed capsules, the
+// direct probe against the continuation, and the explicit reference. Each case takes from a few
+// seconds to a minute and a half in Release (label slow, docs/testing.md); the quick cases are in
+// capsule_test.cc.
+#include "forward/capsule.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "forward/presets.h"
+#include "tests/forward/capsule_test_support.h"
+
+namespace capfit {
+namespace {
+
+using test_support::Options;
+using test_support::Skalak;
+using test_support::SolveSteady;
+
+// Paper, section 4.1: an unstressed Sk capsule (alpha = 0, a/R = 0.8) reaches a steady shape up to
+// eps = 0.6. Its parachute rim (curvature about 50/R) takes the extra preset (N = 96; the fine
+// preset flags it under-resolved, docs/model.md); measured Cr = -1.210, Lx = 1.966, 112 s. Not run
+// under AddressSanitizer, where it takes over ten minutes (the code it runs is that of the other
+// tests at N = 32 to 64); the wall-time limit is raised so that a loaded machine cannot fail it.
+TEST(Capsule, UnstressedCapsuleIsSteadyAtLargeFlow) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "over ten minutes under AddressSanitizer";
+#endif
+  CapsuleSolverOptions o;
+  ASSERT_TRUE(ApplyPreset("extra", &o, nullptr));
+  o.max_wall_seconds = 3600.0;
+  const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.0, 0.8, 0.6));
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_LT(s.volume_error, 1e-10);
+  EXPECT_LT(s.Cr, -1.0);
+  EXPECT_GT(s.Lx - s.Lfr, 0.0);
+  EXPECT_FALSE(s.max_growth_rate > 0.0);
+}
+
+// One capsule solved with the direct probe from the sphere (the default) and without it.
+struct ProbePair {
+  CapsuleSolution with, without;
+};
+ProbePair SolveWithAndWithoutProbe(const CapsuleParameters& p, int n) {
+  CapsuleSolverOptions o = Options(n);
+  ProbePair out;
+  out.with = CapsuleSolver(o).Solve(p);
+  o.direct_iterations = 0;
+  out.without = CapsuleSolver(o).Solve(p);
+  return out;
+}
+
+// From the sphere the target is first solved directly (CapsuleSolverOptions::direct_iterations).
+// Kept, it is the continuation's shape on the same nodes: at a/R 0.8, eps 0.03 (a convex rear,
+// N = 48), both converged to 1e-8 V, the nodes agree to 4e-11 R (measured; 1e-8 asserted, the
+// velocity tolerance times a relaxation time of order 1), in 12 operator evaluations against 23.
+// Discarded, it leaves no trace: at eps 0.06 (a parachute whose rim asks for clustered nodes)
+// the continuation returns what it returns without the probe, node for node; and the
+// neo-Hookean capsule beyond its fold (eps 0.24, N = 32) stalls at the same point with the same
+// message, which says that its last steady shape is under-resolved at N = 32.
+TEST(Capsule, DirectStartIsTheContinuationsShape) {
+  const ProbePair small = SolveWithAndWithoutProbe(Skalak(0.025, 0.8, 0.03), 48);
+  ASSERT_EQ(small.with.status, SolveStatus::kSteady) << small.with.message;
+  ASSERT_EQ(small.without.status, SolveStatus::kSteady) << small.without.message;
+  EXPECT_EQ(small.with.continuation_steps, 1);
+  std::printf("eps 0.03: nodes %.1e R apart, %d operator evaluations against %d\n",
+              (small.with.nodes - small.without.nodes).cwiseAbs().maxCoeff(),
+              small.with.operator_evaluations, small.without.operator_evaluations);
+  EXPECT_LT((small.with.nodes - small.without.nodes).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT(small.with.operator_evaluations, small.without.operator_evaluations);
+
+  const ProbePair parachute = SolveWithAndWithoutProbe(Skalak(0.025, 0.8, 0.06), 48);
+  ASSERT_EQ(parachute.with.status, SolveStatus::kSteady) << parachute.with.message;
+  ASSERT_EQ(parachute.without.status, SolveStatus::kSteady) << parachute.without.message;
+  EXPECT_GT(parachute.with.continuation_steps, 1);
+  EXPECT_EQ(parachute.with.continuation_steps, parachute.without.continuation_steps);
+  EXPECT_EQ((parachute.with.nodes - parachute.without.nodes).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(parachute.with.operator_evaluations, parachute.without.operator_evaluations);
+
+  CapsuleParameters nh = Skalak(0.03, 0.83, 0.24);
+  nh.law = MooneyRivlinLaw{1.0};
+  const ProbePair beyond = SolveWithAndWithoutProbe(nh, 32);
+  EXPECT_NE(beyond.with.status, SolveStatus::kSteady);
+  EXPECT_NE(beyond.with.message.find("the last steady shape is under-resolved"), std::string::npos)
+      << beyond.with.message;
+  EXPECT_EQ(beyond.with.status, beyond.without.status);
+  EXPECT_EQ(beyond.with.message, beyond.without.message);
+  EXPECT_EQ(beyond.with.continuation_steps, beyond.without.continuation_steps);
+  EXPECT_GT(beyond.with.operator_evaluations, beyond.without.operator_evaluations);
+}
+
+// The paper (section 5): a neo-Hookean capsule with alpha = 3%, a/R = 0.83 has no steady shape
+// for eps >= 0.24; the solver says so (status no_steady_state, in bounded time), after steady
+// shapes at smaller eps. N = 48: at N = 32 the branch outgrows the nodes before its fold, and where
+// it stalls depends on its node maps (the DirectStart test above); at N = 48 and 64 its fold is
+// fitted at eps* = 0.152 (docs/model.md).
+TEST(Capsule, NeoHookeanHasNoSteadyStateAtLargeFlow) {
+  CapsuleParameters p = Skalak(0.03, 0.83, 0.24);
+  p.law = MooneyRivlinLaw{1.0};
+  CapsuleSolver solver(Options(48));
+  const CapsuleSolution s = solver.Solve(p);
+  std::printf("%s\n", s.message.c_str());
+  EXPECT_EQ(s.status, SolveStatus::kNoSteadyState) << s.message;
+  EXPECT_GT(s.eps, 0.1);  // the last steady eps reached on the way
+  EXPECT_LT(s.eps, 0.24);
+}
+
+// The extremes the issue lists, at eps = 0.05 and N = 32: large pre-inflation (10%, 15%), a
+// small capsule (a/R = 0.5), a nearly area-incompressible Skalak membrane (C = 10), Evans-Skalak
+// with A = 10 and A = 1 (reached from A = 3 at eps, route_es_A: its branch from the sphere
+// stalls at eps 0.02), extreme Mooney-Rivlin (Psi = 0) and neo-Hookean (Psi = 1). Each reaches a
+// steady, resolved shape with its volume kept; more pre-inflation makes the rear more convex, and
+// a stiffer area modulus keeps Lx closer to the sphere's 2a.
+TEST(Capsule, StableAtTheExtremes) {
+  struct Case {
+    MembraneLaw law;
+    double alpha, size;
+  };
+  const std::vector<Case> cases = {
+      {SkalakLaw{1.0}, 0.10, 0.8},       {SkalakLaw{1.0}, 0.15, 0.8},
+      {SkalakLaw{1.0}, 0.025, 0.5},      {SkalakLaw{10.0}, 0.025, 0.8},
+      {EvansSkalakLaw{10.0}, 0.025, 0.8}, {MooneyRivlinLaw{0.0}, 0.025, 0.8},
+      {MooneyRivlinLaw{1.0}, 0.025, 0.8}, {SkalakLaw{1.0}, 0.025, 0.8},
+      {SkalakLaw{1.0}, 0.025, 1.0},      {EvansSkalakLaw{1.0}, 0.025, 0.8}};
+  std::vector<CapsuleSolution> out;
+  for (const Case& c : cases) {
+    CapsuleParameters p = Skalak(c.alpha, c.size, 0.05);
+    p.law = c.law;
+    out.push_back(SolveSteady(p));
+    const CapsuleSolution& s = out.back();
+    EXPECT_TRUE(std::isfinite(s.Lx) && std::isfinite(s.Cr) && std::isfinite(s.dp));
+    EXPECT_LT(s.Ly, 2.0);
+    EXPECT_GT(s.T1max, 0.0);
+  }
+  EXPECT_GT(out[1].Cr, out[0].Cr);  // 15% vs 10% pre-inflation
+  EXPECT_LT(std::abs(out[3].Lx - 1.6), std::abs(out[7].Lx - 1.6));  // C = 10 vs C = 1
+  EXPECT_LT(std::abs(out[4].Lx - 1.6), std::abs(out[9].Lx - 1.6));  // A = 10 vs A = 1
+}
+
+// A capsule as wide as the tube starts from a squeezed spheroid (max_start_radius) since its
+// inflated sphere would touch the wall. The start does not select the steady shape: at a/R = 0.98,
+// where the sphere start works too, both reach the same shape on the same (uniform) nodes
+// (measured |dLx| 4e-9, |dCr| 4e-7, relative dp 1e-7: the Newton tolerance's level).
+TEST(Capsule, SqueezedStartReachesTheSameShape) {
+  const CapsuleParameters p = Skalak(0.025, 0.98, 0.03);
+  CapsuleSolverOptions from_sphere = Options(48, false);
+  from_sphere.max_start_radius = 1.0;
+  CapsuleSolver sphere_solver(from_sphere), squeezed_solver(Options(48, false));
+  const CapsuleSolution a = sphere_solver.Solve(p), b = squeezed_solver.Solve(p);
+  ASSERT_EQ(a.status, SolveStatus::kSteady) << a.message;
+  ASSERT_EQ(b.status, SolveStatus::kSteady) << b.message;
+  EXPECT_NEAR(a.Lx, b.Lx, 1e-6);
+  EXPECT_NEAR(a.Cr, b.Cr, 1e-5);
+  EXPECT_NEAR(a.dp, b.dp, 1e-6 * a.dp);
+}
+
+// Without pre-inflation the squeezed spheroid is far from the steady shape in weak flow (a thin
+// film between capsule and wall) and the continuation from it stagnated at its first step (a/R
+// 1.0, alpha 0: from eps 0.004 down at N = 32, 0.005 at N = 48, at every eps up to 0.04 at N =
+// 64); the capsule is continued pre-inflated and deflated at eps instead. At eps = 0.004 the
+// shape is steady and stable, and convex as the paper finds it in weak flow
+// (a/R 1.0, eps 0.012, figure 6a).
+TEST(Capsule, TubeWideUnstressedCapsuleStartsPreInflated) {
+  const CapsuleSolution s = SolveSteady(Skalak(0.0, 1.0, 0.004));
+  EXPECT_GT(s.Cr, 0.0);
+  EXPECT_LT(s.max_growth_rate, 0.0);
+}
+
+// The paper's explicit time integration from the inflated sphere, stopped by its steady
+// criteria, reaches the shape Newton finds (eps = 0.03, N = 32): measured |dLx| = 4e-3,
+// |dCr| = 1.3e-3, dp within 1%, the criteria being loose (a rate of 1e-2 G_s per time unit). In
+// operator evaluations Newton is at least 100 times cheaper, the direct probe from the sphere
+// being kept here (one step; at the fast preset 1361 against 12,
+// docs/accuracy.md).
+TEST(Capsule, ExplicitReferenceAgreesWithNewton) {
+  const CapsuleParameters p = Skalak(0.025, 0.8, 0.03);
+  const CapsuleSolution newton = SolveSteady(p);
+  CapsuleSolverOptions o = Options();
+  o.method = SteadyMethod::kExplicit;
+  CapsuleSolver solver(o);
+  const CapsuleSolution expl = solver.Solve(p);
+  ASSERT_EQ(expl.status, SolveStatus::kSteady) << expl.message;
+  EXPECT_NEAR(expl.Lx, newton.Lx, 1e-2);
+  EXPECT_NEAR(expl.Cr, newton.Cr, 1e-2);
+  EXPECT_NEAR(expl.dp, newton.dp, 0.02 * newton.dp);
+  EXPECT_EQ(newton.continuation_steps, 1);
+  EXPECT_GE(expl.operator_evaluations, 100 * newton.operator_evaluations);
+}
+
+}  // namespace
+}  // namespace capfit
