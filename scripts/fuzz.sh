@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Builds the readers' libFuzzer targets (tests/fuzz, clang with ASan and UBSan) in build-fuzz/ and
-# runs each for CAPFIT_FUZZ_SECONDS (default 60), CAPFIT_FUZZ_JOBS at a time (default: the
-# number of cores), seeded by the sample files and the bad-input corpus. Exits non-zero when any
-# fuzzer finds a crash, a leak, a sanitizer report, a broken reader promise (tests/fuzz/
-# fuzz_check.h), an input slower than 10 s or one needing more than 2 GB.
+# Builds the readers' libFuzzer targets (tests/fuzz, clang with ASan and UBSan) in build-fuzz/,
+# replays the committed corpora (the sample files and the bad-input corpus) through every fuzzer
+# once (-runs=0), then runs each for CAPFIT_FUZZ_SECONDS (default 60; 0 replays only),
+# CAPFIT_FUZZ_JOBS at a time (default: the number of cores), seeded by those corpora. Exits
+# non-zero when any input of the replay or of the fuzzing gives a crash, a leak, a sanitizer
+# report, a broken reader promise (tests/fuzz/fuzz_check.h), takes more than 10 s or needs more
+# than 2 GB.
 #   scripts/fuzz.sh [READER...]   readers: delimited imagej wpd_csv wpd_json manifest (default all)
 # Left in build-fuzz/: logs/<reader>.log, artifacts/<reader>/ (the failing inputs: crash-*,
 # leak-*, timeout-*, oom-*; rerun one with build-fuzz/tests/fuzz/<reader>_fuzzer FILE) and
@@ -40,6 +42,29 @@ symbolizer=/usr/lib/llvm-14/bin/llvm-symbolizer
 [ -x "$symbolizer" ] && export ASAN_SYMBOLIZER_PATH=${ASAN_SYMBOLIZER_PATH:-$symbolizer}
 
 mkdir -p "$build/logs"
+# The replay: every committed input through every fuzzer, deterministic and independent of the
+# time given to the fuzzing.
+status=0
+for reader in "${readers[@]}"; do
+  [ -x "$build/tests/fuzz/${reader}_fuzzer" ] || { echo "fuzz: no fuzzer '$reader'" >&2; exit 2; }
+  log="$build/logs/$reader.replay.log"
+  # libFuzzer may write into its first corpus directory: an empty scratch one, never the seeds.
+  sink="$build/replay/$reader"
+  rm -rf "$sink"
+  mkdir -p "$build/artifacts/$reader" "$sink"
+  if "$build/tests/fuzz/${reader}_fuzzer" -runs=0 -timeout=10 -rss_limit_mb=2048 \
+       -artifact_prefix="$build/artifacts/$reader/replay-" "$sink" "${seeds[@]}" > "$log" 2>&1 &&
+     ! grep -qE 'ERROR: (Address|Leak)Sanitizer|runtime error:' "$log"; then
+    echo "fuzz: $reader replay ok: $(sed -n 's/.*seed corpus: files: \([0-9]*\).*/\1/p' "$log") inputs"
+  else
+    status=1
+    echo "fuzz: $reader replay FAILED; log $log:"
+    tail -60 "$log"
+  fi
+done
+[ "$status" = 0 ] || exit "$status"
+[ "$seconds" -gt 0 ] || exit 0
+
 run() {  # reader: runs its fuzzer, leaving the exit code in logs/<reader>.rc
   local reader=$1 rc=0
   mkdir -p "$build/corpus/$reader" "$build/artifacts/$reader"
@@ -53,14 +78,12 @@ run() {  # reader: runs its fuzzer, leaving the exit code in logs/<reader>.rc
 
 echo "fuzz: ${readers[*]}, ${seconds} s each, $jobs at a time; seeds: ${seeds[*]#"$root/"}"
 for reader in "${readers[@]}"; do
-  [ -x "$build/tests/fuzz/${reader}_fuzzer" ] || { echo "fuzz: no fuzzer '$reader'" >&2; exit 2; }
   rm -f "$build/logs/$reader.rc"
   while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
   run "$reader" &
 done
 wait
 
-status=0
 for reader in "${readers[@]}"; do
   log="$build/logs/$reader.log"
   rc=$(cat "$build/logs/$reader.rc" 2>/dev/null || echo missing)
