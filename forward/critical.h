@@ -7,7 +7,7 @@
 // slug below, once the loss is known to be by buckling). The slug is lost in one of two ways:
 //  - the rear curvature changes sign (Cr = 0): near eps_c the rear tension passes through zero
 //    and Cr falls very steeply, so the bracket is found before the root is refined
-//    (design/forward-solver.md);
+//    (docs/model.md, "The steady capsule");
 //  - the convex rear, compressed (no or little pre-inflation, the paper's section 4.1), loses its
 //    linear stability: there the branch crosses a second one, stable beyond, which the
 //    presets do not resolve far (docs/model.md). Brent then refines the root of the largest

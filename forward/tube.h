@@ -1,12 +1,12 @@
 // The truncated tube around an object, in the frame that moves with it (lengths in R, mu = 1,
 // mean velocity V = Q/(pi R^2) = 1).
 //
-// Disturbance formulation (design/forward-solver.md; Pozrikidis 1992, 4.2): with u_P the Poiseuille
-// flow of the infinite tube, u_P = 2 (1 - sigma^2) e_x, the disturbance u - u_P vanishes on the
-// wall and decays like exp(-4.4663 |x|) along the tube (lowest axisymmetric Stokes eigenvalue of a
-// tube, 4.466299 + 1.467470 i). The tube is cut at end_gap beyond the object on both sides and
-// closed by two discs on which u - u_P = 0 is imposed; the container C = disc- + wall + disc+ then
-// carries the disturbance traction f_C, and for points in the fluid
+// Disturbance formulation (docs/model.md, "Flow problem"; Pozrikidis 1992, 4.2): with u_P the
+// Poiseuille flow of the infinite tube, u_P = 2 (1 - sigma^2) e_x, the disturbance u - u_P
+// vanishes on the wall and decays like exp(-4.4663 |x|) along the tube (lowest axisymmetric Stokes
+// eigenvalue of a tube, 4.466299 + 1.467470 i). The tube is cut at end_gap beyond the object on
+// both sides and closed by two discs on which u - u_P = 0 is imposed; the container
+// C = disc- + wall + disc+ then carries the disturbance traction f_C, and for points in the fluid
 //   u(x0) = u_P(x0) - S_P[f](x0) - S_C[f_C](x0)          (single layers of layer_assembly.h)
 // with f the traction of the fluid on the object (minus the membrane load for a capsule, eq. 2.6).
 // A uniform normal traction on a closed surface makes no velocity, so the container system is
