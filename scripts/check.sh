@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The quick loop for development: builds what the quick tiers need in build/ (Release) and runs
-# the tests labelled unit, io and solver (docs/testing.md), about three minutes on a 2-core
+# the tests labelled unit, io and solver (docs/testing.md), under a minute on a 2-core
 # machine once build/ is warm. The whole suite, the slow label included, is scripts/test.sh.
 #   scripts/check.sh [CTEST ARGS...]   e.g. -R Capsule while iterating
 set -euo pipefail
