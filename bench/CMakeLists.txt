@@ -1,6 +1,6 @@
 # The table generators of docs/numerics.md and docs/accuracy.md have quick CTest smoke runs, so
 # they are built with the tests too; the rest (Google Benchmark, the Table 1 grid, the fit table)
-# only with -DBUILD_BENCHMARKS=ON (docs/testing.md).
+# only with -DBUILD_BENCHMARKS=ON (docs/testing.md, "Benchmark programs").
 
 # Writes the preset and convergence tables of docs/numerics.md; --quick is its CTest smoke run.
 add_executable(numerics_tables numerics_tables.cc)

@@ -4,8 +4,10 @@
 #   solver  capsule, critical and fit-failure cases that run in seconds at the fast preset
 #   slow    fits, the fit interrupt tests, the atlas, large-deformation and extreme cases
 # and, beside it, `smoke` on the command-line runs of solve, critical, sweep and fit that the
-# sanitizer tier of CI runs. capfit_check_test_labels() refuses, at configure time, a test of its
-# directory without a tier label, so that no test drops out of every tier.
+# sanitizer tier of CI runs. capfit_add_test requires a tier; capfit_check_test_labels(), called
+# at the end of every directory that registers tests with add_test (CMake 3.25 reads a test's
+# properties only in its own directory), refuses one of them without a tier, so that no test
+# drops out of every tier.
 include(GoogleTest)
 
 set(CAPFIT_TEST_TIERS unit io solver slow)

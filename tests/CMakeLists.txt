@@ -38,15 +38,23 @@ target_link_libraries(data_tests PRIVATE ${HDF5_LIBRARIES})
 capfit_add_test(reader_tests LABEL io
   SOURCES data/profile_reader_test.cc data/manifest_test.cc data/measured_capsule_io_test.cc
   LIBS capfit::data)
-# Synthetic capsule folders, solved at the fast preset.
-capfit_add_test(synth_tests LABEL solver SOURCES data/synth_test.cc LIBS capfit::data)
 target_compile_definitions(reader_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# Synthetic capsule folders, solved at the fast preset.
+capfit_add_test(synth_tests LABEL solver SOURCES data/synth_test.cc LIBS capfit::data)
 
 # The command-line tests below run capfit, which every tier's build target builds.
 foreach(tier IN LISTS CAPFIT_TEST_TIERS)
   capfit_tier_target(${tier} capfit)
 endforeach()
+
+# fit and sweep resume from what their output folder holds: the tests that must compute afresh
+# start from an empty one.
+set(fresh_outputs sweep_smoke fit_smoke fit_time_limit fit_synth_smoke)
+list(TRANSFORM fresh_outputs PREPEND ${CMAKE_CURRENT_BINARY_DIR}/)
+add_test(NAME capfit_fresh_outputs COMMAND ${CMAKE_COMMAND} -E rm -rf ${fresh_outputs})
+set_tests_properties(capfit_fresh_outputs PROPERTIES FIXTURES_SETUP fresh_outputs)
+capfit_label_tests(LABELS unit TESTS capfit_fresh_outputs)
 
 # The CLI doubles as a smoke test (its JSON must parse and say "steady").
 add_test(NAME capfit_solve_rigid_smoke
@@ -67,7 +75,8 @@ set_tests_properties(capfit_critical_smoke PROPERTIES PASS_REGULAR_EXPRESSION "\
 add_test(NAME capfit_sweep_smoke
          COMMAND capfit sweep --law sk --alpha 0.025 --size 0.8 --eps 0.01,0.02 --preset fast
                  --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke --quiet)
-set_tests_properties(capfit_sweep_smoke PROPERTIES PASS_REGULAR_EXPRESSION "2 of 2 points steady")
+set_tests_properties(capfit_sweep_smoke PROPERTIES FIXTURES_REQUIRED fresh_outputs
+                     PASS_REGULAR_EXPRESSION "2 of 2 points steady")
 add_test(NAME capfit_sweep_bad_list
          COMMAND capfit sweep --size 0.8 --eps 0.1:0.01:x --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
 set_tests_properties(capfit_sweep_bad_list PROPERTIES WILL_FAIL TRUE)
@@ -139,6 +148,7 @@ add_test(NAME capfit_fit_smoke
          COMMAND capfit fit ${PROJECT_SOURCE_DIR}/data/examples/mr_psi0_a083 --laws sk
                  --preset fast --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/fit_smoke)
 set_tests_properties(capfit_fit_smoke PROPERTIES FIXTURES_SETUP fit_smoke
+                     FIXTURES_REQUIRED fresh_outputs
                      PASS_REGULAR_EXPRESSION "mr_psi0_a083 +sk .*converged")
 add_test(NAME capfit_fit_resume
          COMMAND capfit fit ${PROJECT_SOURCE_DIR}/data/examples/mr_psi0_a083 --laws sk
@@ -151,7 +161,7 @@ add_test(NAME capfit_fit_time_limit
          COMMAND capfit fit ${PROJECT_SOURCE_DIR}/data/examples/mr_psi0_a083 --laws sk
                  --preset fast --max-seconds 0.01 --quiet
                  --out ${CMAKE_CURRENT_BINARY_DIR}/fit_time_limit)
-set_tests_properties(capfit_fit_time_limit PROPERTIES
+set_tests_properties(capfit_fit_time_limit PROPERTIES FIXTURES_REQUIRED fresh_outputs
                      PASS_REGULAR_EXPRESSION "sk: 1 of 1 evaluations failed \\(1 time_limit\\)")
 add_test(NAME capfit_fit_no_capsule COMMAND capfit fit ${CMAKE_CURRENT_SOURCE_DIR}/forward)
 set_tests_properties(capfit_fit_no_capsule PROPERTIES WILL_FAIL TRUE)
@@ -166,11 +176,11 @@ set_tests_properties(capfit_synth_slug PROPERTIES FIXTURES_SETUP synth_slug
 add_test(NAME capfit_fit_synth_smoke
          COMMAND capfit fit ${CMAKE_CURRENT_BINARY_DIR}/synth_slug --laws sk --preset fast --quiet
                  --out ${CMAKE_CURRENT_BINARY_DIR}/fit_synth_smoke)
-set_tests_properties(capfit_fit_synth_smoke PROPERTIES FIXTURES_REQUIRED synth_slug
+set_tests_properties(capfit_fit_synth_smoke PROPERTIES FIXTURES_REQUIRED "synth_slug;fresh_outputs"
                      PASS_REGULAR_EXPRESSION "synth_slug +sk .*converged")
 # The longest test of the sanitizer tier (about a minute there): started first.
 set_tests_properties(capfit_synth_slug capfit_fit_synth_smoke PROPERTIES COST 100)
-capfit_label_tests(LABELS solver smoke TESTS capfit_fit_synth_smoke)
+capfit_label_tests(LABELS slow smoke TESTS capfit_fit_synth_smoke)
 capfit_label_tests(LABELS solver TESTS capfit_fit_time_limit capfit_synth_slug)
 capfit_label_tests(LABELS io TESTS capfit_fit_no_capsule)
 capfit_label_tests(LABELS slow TESTS capfit_fit_smoke capfit_fit_resume)
@@ -192,11 +202,11 @@ if(Python3_Interpreter_FOUND)
                        PROPERTIES COST 500)
   capfit_label_tests(LABELS solver
                      TESTS capfit_interrupt_sweep-kill capfit_interrupt_sweep-sigint
-                           capfit_interrupt_sweep-sigterm capfit_interrupt_sweep-kill-jobs2
-                           capfit_interrupt_sweep-sigint-jobs2 capfit_interrupt_fit-sigint)
+                           capfit_interrupt_sweep-sigterm capfit_interrupt_fit-sigint)
   capfit_label_tests(LABELS slow
                      TESTS capfit_interrupt_fit-kill capfit_interrupt_fit-kill-jobs2
-                           capfit_interrupt_fit-sigint-jobs2)
+                           capfit_interrupt_fit-sigint-jobs2 capfit_interrupt_sweep-kill-jobs2
+                           capfit_interrupt_sweep-sigint-jobs2)
   # Shape atlases (docs/atlas.md): built in 2 shards and merged; capfit fit --atlas agrees with
   # the exact fit, and outside the atlas says so and solves exactly.
   add_test(NAME capfit_atlas

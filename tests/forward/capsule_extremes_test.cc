@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,24 @@ TEST(Capsule, DirectStartIsTheContinuationsShape) {
   EXPECT_GT(beyond.with.operator_evaluations, beyond.without.operator_evaluations);
 }
 
+// Large deformation at the standard resolution (N = 48): steady, resolved parachutes up to
+// eps = 0.375, the largest capillary number of the paper's experimental profiles; the capsule
+// keeps lengthening and its rear stays concave.
+TEST(Capsule, LargeDeformationIsResolved) {
+  CapsuleSolver solver(Options(48));
+  CapsuleSolution previous;
+  for (double eps : {0.2, 0.375}) {
+    const CapsuleSolution s = solver.Solve(Skalak(0.025, 0.8, eps), previous);
+    ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+    EXPECT_LT(s.volume_error, 1e-10);
+    EXPECT_LT(s.Cr, 0.0);
+    if (previous.status == SolveStatus::kSteady) {
+      EXPECT_GT(s.Lx, previous.Lx + 0.05);
+    }
+    previous = s;
+  }
+}
+
 // The paper (section 5): a neo-Hookean capsule with alpha = 3%, a/R = 0.83 has no steady shape
 // for eps >= 0.24; the solver says so (status no_steady_state, in bounded time), after steady
 // shapes at smaller eps. N = 48: at N = 32 the branch outgrows the nodes before its fold, and where
@@ -109,7 +128,7 @@ TEST(Capsule, NeoHookeanHasNoSteadyStateAtLargeFlow) {
   EXPECT_LT(s.eps, 0.24);
 }
 
-// The extremes the issue lists, at eps = 0.05 and N = 32: large pre-inflation (10%, 15%), a
+// The extremes of the parameter domain, at eps = 0.05 and N = 32: large pre-inflation (10%, 15%), a
 // small capsule (a/R = 0.5), a nearly area-incompressible Skalak membrane (C = 10), Evans-Skalak
 // with A = 10 and A = 1 (reached from A = 3 at eps, route_es_A: its branch from the sphere
 // stalls at eps 0.02), extreme Mooney-Rivlin (Psi = 0) and neo-Hookean (Psi = 1). Each reaches a
@@ -159,7 +178,7 @@ TEST(Capsule, SqueezedStartReachesTheSameShape) {
 }
 
 // Without pre-inflation the squeezed spheroid is far from the steady shape in weak flow (a thin
-// film between capsule and wall) and the continuation from it stagnated at its first step (a/R
+// film between capsule and wall), and a continuation from it stagnates at its first step (a/R
 // 1.0, alpha 0: from eps 0.004 down at N = 32, 0.005 at N = 48, at every eps up to 0.04 at N =
 // 64); the capsule is continued pre-inflated and deflated at eps instead. At eps = 0.004 the
 // shape is steady and stable, and convex as the paper finds it in weak flow
@@ -174,8 +193,7 @@ TEST(Capsule, TubeWideUnstressedCapsuleStartsPreInflated) {
 // criteria, reaches the shape Newton finds (eps = 0.03, N = 32): measured |dLx| = 4e-3,
 // |dCr| = 1.3e-3, dp within 1%, the criteria being loose (a rate of 1e-2 G_s per time unit). In
 // operator evaluations Newton is at least 100 times cheaper, the direct probe from the sphere
-// being kept here (one step; at the fast preset 1361 against 12,
-// docs/accuracy.md).
+// being kept here (one step; at the fast preset 1361 against 12, docs/accuracy.md).
 TEST(Capsule, ExplicitReferenceAgreesWithNewton) {
   const CapsuleParameters p = Skalak(0.025, 0.8, 0.03);
   const CapsuleSolution newton = SolveSteady(p);

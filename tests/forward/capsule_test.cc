@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -237,24 +238,6 @@ TEST(Capsule, ClusteredNodesResolveTheRim) {
   EXPECT_NEAR(s.Lx, 1.5911947, 1e-4);
   EXPECT_NEAR(s.Cr, -0.958779, 5e-3);
   EXPECT_NEAR(s.dp, 6.833568, 1e-4);
-}
-
-// Large deformation at the standard resolution (N = 48): steady, resolved parachutes up to
-// eps = 0.375, the largest capillary number of the paper's experimental profiles; the capsule
-// keeps lengthening and its rear stays concave.
-TEST(Capsule, LargeDeformationIsResolved) {
-  CapsuleSolver solver(Options(48));
-  CapsuleSolution previous;
-  for (double eps : {0.2, 0.375}) {
-    const CapsuleSolution s = solver.Solve(Skalak(0.025, 0.8, eps), previous);
-    ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
-    EXPECT_LT(s.volume_error, 1e-10);
-    EXPECT_LT(s.Cr, 0.0);
-    if (previous.status == SolveStatus::kSteady) {
-      EXPECT_GT(s.Lx, previous.Lx + 0.05);
-    }
-    previous = s;
-  }
 }
 
 // A solve from the sphere in a reused solver is the fresh solver's, node for node: earlier
