@@ -20,9 +20,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 set(CAPFIT_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
                            -fno-omit-frame-pointer)
 if(CAPFIT_SANITIZE)
-  # -O1 -g1 (after the build type's -O2 -g): half the compile time of -O2 -g, line tables enough
-  # for the reports' stack traces, and the optimisation level the sanitizers' manuals advise.
-  add_compile_options(${CAPFIT_SANITIZER_FLAGS} -O1 -g1)
+  add_compile_options(${CAPFIT_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(CAPFIT_FUZZ)

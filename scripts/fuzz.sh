@@ -13,6 +13,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds=${CAPFIT_FUZZ_SECONDS:-60}
+[[ $seconds =~ ^[0-9]+$ ]] || { echo "fuzz: CAPFIT_FUZZ_SECONDS must be a whole number of seconds, found '$seconds'" >&2; exit 2; }
 jobs=${CAPFIT_FUZZ_JOBS:-$(nproc)}
 readers=("$@")
 [ ${#readers[@]} -gt 0 ] || readers=(delimited imagej wpd_csv wpd_json manifest)
