@@ -33,7 +33,7 @@
 // step whose shape's spectral tails pass the resolution limit and more than double is retried
 // shorter. When a parachute's rim sharpens, the material nodes are clustered there
 // (material_map.h): the converged shape is re-interpolated onto the new nodes and re-converged.
-// docs/model.md and docs/numerics.md discuss why (the rear-inversion transition is very sharp).
+// docs/model.md ("The steady capsule") says why: the rear-inversion transition is very sharp.
 //
 // Explicit (SteadyMethod::kExplicit, the paper's reference): dX/dt = u(X) - U_f e_x from the
 // inflated sphere, U_f the mean axial velocity of the two poles (keeping the gauge), Heun steps,
@@ -150,7 +150,7 @@ struct CapsuleSolverOptions {
   // of modes, relative to the largest, of x and r (geometry) and of T1. Above these the shape is
   // under-resolved (a parachute rim too sharp for N) and is not reported as steady. Calibrated on
   // Sk, a/R = 0.8: a tension tail of 2e-3 went with a rear-curvature error below 1%, one of 2e-2
-  // with 11% (docs/accuracy.md).
+  // with 11% (the presets' tails and errors: docs/accuracy.md).
   double max_geometry_tail = 5e-4;
   double max_tension_tail = 5e-3;
   // Node clustering at a parachute's rim (material_map.h): after a converged continuation step
