@@ -1,7 +1,7 @@
 #include "inverse/fit.h"
 
+#include <Eigen/SVD>
 #include <ceres/ceres.h>
-#include <ceres/covariance.h>
 
 #include <algorithm>
 #include <atomic>
@@ -335,6 +335,30 @@ std::unique_ptr<ceres::Problem> MakeCeresProblem(FitResidual* residual, const Pa
     problem->SetParameterUpperBound(x->data(), static_cast<int>(k), L.specs[L.free[k]].upper);
   }
   return problem;
+}
+
+// The covariance (J^T J)^+ of the fit's parameters at x, from one Jacobian of the problem's
+// residuals: the pseudo-inverse through the thin SVD J = U S V^T, V S^-2 V^T, dropping the
+// singular values below 1e-7 of the largest (a reciprocal condition number of J^T J below
+// 1e-14), as ceres::Covariance does with DENSE_SVD and null_space_rank = -1. False when the
+// Jacobian cannot be evaluated (a forward solve fails at a perturbed point, or the fit was halted
+// meanwhile): Ceres 2.1's covariance goes on with an empty Jacobian then and reads past it.
+bool ParameterCovariance(ceres::Problem* problem, Eigen::MatrixXd* covariance) {
+  ceres::CRSMatrix jacobian;
+  if (!problem->Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &jacobian) ||
+      jacobian.num_rows == 0 || jacobian.num_cols == 0)
+    return false;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(jacobian.num_rows, jacobian.num_cols);
+  for (int row = 0; row < jacobian.num_rows; ++row)
+    for (int i = jacobian.rows[row]; i < jacobian.rows[row + 1]; ++i)
+      J(row, jacobian.cols[i]) = jacobian.values[i];
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  Eigen::VectorXd inverse_squares = Eigen::VectorXd::Zero(s.size());
+  for (Eigen::Index i = 0; i < s.size() && s[i] >= 1e-7 * s[0]; ++i)
+    inverse_squares[i] = 1.0 / (s[i] * s[i]);
+  *covariance = svd.matrixV() * inverse_squares.asDiagonal() * svd.matrixV().transpose();
+  return true;
 }
 
 // Ends the Ceres iterations once the fit must halt (the residual then fails at once, so the
@@ -836,14 +860,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     out.bic = k * std::log(double(n)) + n * std::log(out.rss / n);
     // Covariance from the Jacobian at the optimum; with sigma unknown, scaled by the residual
     // variance 2 cost/(n - k).
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
-    ceres::Covariance covariance(co);
-    std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
-    Eigen::MatrixXd cov(k, k);
-    if (k > 0 && covariance.Compute(blocks, problem.get()) &&
-        covariance.GetCovarianceBlock(x.data(), x.data(), cov.data()) && cov.allFinite()) {
+    Eigen::MatrixXd cov;
+    if (k > 0 && ParameterCovariance(problem.get(), &cov) && cov.rows() == k &&
+        cov.allFinite()) {
       out.covariance = cov;
       if (!(std::isfinite(capsule.sigma) && capsule.sigma > 0.0) && n > k)
         out.covariance *= 2.0 * out.cost / (n - k);
