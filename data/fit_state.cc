@@ -44,9 +44,11 @@ FieldsOf<S, CapsuleParameters> Fields(IO& io, S& p) {
 template <class IO, class S>
 FieldsOf<S, CapsuleSolution> Fields(IO& io, S& s) {
   io("status", s.status);
+  io("failure", s.failure);
   io("message", s.message);
   io.Object("parameters", s.parameters);
   io("eps", s.eps);
+  io("fold_eps", s.fold_eps);
   io("nodes", s.nodes);
   io.Object("map", s.map);
   io("U", s.U);
@@ -69,6 +71,7 @@ FieldsOf<S, CapsuleSolution> Fields(IO& io, S& s) {
   io("iterations", s.iterations);
   io("operator_evaluations", s.operator_evaluations);
   io("continuation_steps", s.continuation_steps);
+  io("membrane_intervals", s.membrane_intervals);
 }
 
 template <class IO, class S>
@@ -198,6 +201,7 @@ class Writer {
   void operator()(const char* key, FitLaw v) { j_[key] = ToString(v); }
   void operator()(const char* key, FitStatus v) { j_[key] = ToString(v); }
   void operator()(const char* key, SolveStatus v) { j_[key] = ToString(v); }
+  void operator()(const char* key, SolveFailure v) { j_[key] = ToString(v); }
   void operator()(const char* key, CriticalRouteResult::Status v) { j_[key] = ToString(v); }
   void operator()(const char* key, const FailureCounts& v) { j_[key] = FailureCountsJson(v); }
   // A matrix as its rows (a vector as its entries), as the Reader reads it.
@@ -253,6 +257,7 @@ class Reader {
   void operator()(const char* key, FitLaw& v) { Enum(key, &v, ParseFitLaw); }
   void operator()(const char* key, FitStatus& v) { Enum(key, &v, ParseFitStatus); }
   void operator()(const char* key, SolveStatus& v) { Enum(key, &v, ParseSolveStatus); }
+  void operator()(const char* key, SolveFailure& v) { Enum(key, &v, ParseSolveFailure); }
   void operator()(const char* key, CriticalRouteResult::Status& v) {
     Enum(key, &v, ParseCriticalRouteStatus);
   }

@@ -21,7 +21,7 @@
 namespace capfit {
 
 // 2: the critical-capillary route; 3: failed evaluations by reason.
-inline constexpr int kFitStateVersion = 3;
+inline constexpr int kFitStateVersion = 4;
 
 nlohmann::json FitStateJson(const FittedCapsule& capsule, const std::string& input_fingerprint);
 // Returns false with *error set (out untouched) for another version or a missing or ill-typed

@@ -75,12 +75,15 @@ nlohmann::json ToJson(const CapsuleSolution& s) {
     j["volume_error"] = s.volume_error;
     j["residual"] = s.residual;
   } else {
+    j["failure"] = ToString(s.failure);
     j["last_steady_eps"] = s.eps;
+    if (std::isfinite(s.fold_eps)) j["fold_eps"] = s.fold_eps;
   }
   if (std::isfinite(s.max_growth_rate)) j["max_growth_rate"] = s.max_growth_rate;
   j["iterations"] = s.iterations;
   j["operator_evaluations"] = s.operator_evaluations;
   j["continuation_steps"] = s.continuation_steps;
+  j["membrane_intervals"] = s.membrane_intervals;
   j["wall_seconds"] = s.wall_seconds;
   j["units"] = kUnitsNote;
   return j;

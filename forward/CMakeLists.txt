@@ -1,7 +1,14 @@
 add_library(capfit_forward
   boundary.cc
-  branch_fold.cc
   capsule.cc
+  capsule_branch.cc
+  capsule_continuation.cc
+  capsule_descriptors.cc
+  capsule_explicit.cc
+  capsule_newton.cc
+  capsule_residual.cc
+  capsule_shape.cc
+  capsule_stability.cc
   critical.cc
   convergence.cc
   presets.cc

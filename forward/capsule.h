@@ -40,13 +40,19 @@
 // the shape projected on the same 2N/3 modes after each step, until the paper's steady criteria
 // hold; `iterations` then counts time steps.
 //
+// Where the continuation in eps stalls on a resolved branch, the branch is followed in its
+// arclength through turning points (capsule_branch.cc). The routes (pre-inflated parachute,
+// stiffer area modulus) are paths through parameter space, and every one is tried before a
+// failure is reported; a shape the nodes do not resolve is handed to a solver with more
+// intervals, up to max_membrane_intervals. docs/model.md, "Verdicts, branches and resolution".
+//
 // Status: kSteady (converged, resolved by the N material nodes (see max_tension_tail) and, where
-// some tension is compressive, linearly stable (see check_stability));
-// kNoSteadyState when the continuation cannot pass an eps below the target
-// while the capsule keeps lengthening (turning point of the steady branch, or stretch/length
-// beyond the set bounds: the neo-Hookean case at large eps); kNotConverged otherwise. Every loop
-// is bounded (iterations, steps, wall time, CapsuleSolverOptions::stop); a residual, Newton step
-// or descriptor that is not finite is kNotConverged with the reason, never a steady result.
+// some tension is compressive, linearly stable (see check_stability)); kNoSteadyState only for a
+// fold located on resolved shapes below the target, beyond which the branch runs away
+// (CapsuleSolution::fold_eps); kNotConverged otherwise, with the typed reason in
+// CapsuleSolution::failure (solve_status.h), set where it happened. Every loop is bounded
+// (iterations, steps, wall time, CapsuleSolverOptions::stop); a residual, Newton step or
+// descriptor that is not finite is kNotConverged (kNonFinite), never a steady result.
 //
 // Thread safety: a CapsuleSolver caches its tube factorisation and is not safe to share between
 // threads; use one solver per thread. Distinct solvers are independent and may run in parallel
@@ -63,6 +69,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "forward/layer_assembly.h"
 #include "forward/membrane.h"
@@ -89,6 +96,10 @@ enum class SteadyMethod {
 
 struct CapsuleSolverOptions {
   int membrane_intervals = 48;   // N; N + 1 material nodes (the standard preset)
+  // Resolution that adapts: a shape these nodes do not resolve (max_geometry_tail and
+  // max_tension_tail below) is handed to a solver with 1.5 times the intervals (a multiple of 8),
+  // up to this many, which continues from it. 0: membrane_intervals, no refinement.
+  int max_membrane_intervals = 0;
   TubeOptions tube;
   QuadratureOptions quadrature;
   // max |u - U e_x - kappa n| at a steady state, in V; the volume and gauge constraints are held
@@ -110,9 +121,10 @@ struct CapsuleSolverOptions {
   // true the solve stops as kNotConverged, "stopped by request" (a fit's own time limit, or an
   // interrupted batch). Empty: never.
   std::function<bool()> stop;
-  // Solve(p, start) with other parameters than start's: when the continuation from start fails,
-  // solve again from the sphere. A fit turns this off: its optimiser treats the failure as an
-  // infeasible point and steps back, which is far cheaper than a failing cold continuation.
+  // Solve(p, start): when the continuation from start fails, solve again from the sphere (not
+  // after a fold located on start's own branch, the time limit or a stop). A fit turns this off:
+  // its optimiser treats the failure as an infeasible point and steps back, which is far cheaper
+  // than a failing cold continuation.
   bool cold_fallback = true;
   // The continuation starts from the inflated sphere, or, for a capsule wider than this (in R),
   // from the prolate spheroid of the same volume with this equatorial radius. With alpha below
@@ -171,9 +183,13 @@ struct CapsuleSolverOptions {
 
 struct CapsuleSolution {
   SolveStatus status = SolveStatus::kNotConverged;
+  SolveFailure failure = SolveFailure::kStalled;  // why not steady, typed (solve_status.h)
   std::string message;
   CapsuleParameters parameters;
   double eps = 0.0;               // the target if steady, else the last eps reached steadily
+  // Where the steady branch turned back, when a fold was located (the verdict's eps with kFold;
+  // with another failure, a fold the branch was followed past, NaN when none).
+  double fold_eps = std::numeric_limits<double>::quiet_NaN();
   Eigen::Matrix2Xd nodes;         // steady profile (x, r) at the material nodes, front pole first
   MaterialMap map;                // the nodes' material angles: theta_i = map.MaterialAngle(pi i/N)
   MembraneState membrane;
@@ -189,6 +205,7 @@ struct CapsuleSolution {
   int iterations = 0;             // Newton iterations (time steps for kExplicit)
   int operator_evaluations = 0;   // boundary-integral operator assemblies
   int continuation_steps = 0;
+  int membrane_intervals = 0;     // the N the result was computed with (adaptive resolution)
   double wall_seconds = 0.0;
 };
 
@@ -203,10 +220,10 @@ class CapsuleSolver {
 
   // From the inflated sphere, with continuation in eps.
   CapsuleSolution Solve(const CapsuleParameters& p);
-  // From a neighbouring steady solution of the same kind of law and N: continuation in eps from
-  // start.eps, the start's shape the first guess. When alpha, size, bending or the law parameter
-  // differ too, and that continuation fails, the solve starts again from the sphere. A start of
-  // another law kind or N, or not steady, is ignored.
+  // From a neighbouring steady solution of the same kind of law: continuation in eps from
+  // start.eps, the start's shape the first guess, at the start's N (membrane_intervals up to
+  // max_membrane_intervals). When that continuation fails, the solve starts again from the
+  // sphere (cold_fallback). A start of another law kind or N, or not steady, is ignored.
   CapsuleSolution Solve(const CapsuleParameters& p, const CapsuleSolution& start);
 
   // The steady profile as a dense polyline: `points` points equally spaced in the spectral angle,
@@ -215,8 +232,12 @@ class CapsuleSolver {
 
  private:
   struct Impl;
+  // The solver with `intervals` (impl_'s, or a finer one, built on first use and kept for its
+  // tube factorisation); nullptr for another N than the options allow.
+  Impl* ImplFor(int intervals);
   CapsuleSolverOptions options_;
   std::unique_ptr<Impl> impl_;
+  std::vector<std::unique_ptr<Impl>> finer_;
 };
 
 }  // namespace capfit

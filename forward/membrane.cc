@@ -42,14 +42,18 @@ bool Fail(std::string* error, const char* what, int node) {
   return false;
 }
 
-bool CheckNodes(const Eigen::Matrix2Xd& X, int n, std::string* error) {
+bool CheckNodes(const Eigen::Matrix2Xd& X, int n, std::string* error, MembraneFailure* failure) {
+  *failure = MembraneFailure::kDegenerate;
   if (X.cols() != n + 1) {
     if (error) *error = "membrane: number of nodes does not match the spectral transform";
     return false;
   }
   const double scale = X.cwiseAbs().maxCoeff();
   for (int i = 0; i <= n; ++i)
-    if (!X.col(i).allFinite()) return Fail(error, "position is not finite", i);
+    if (!X.col(i).allFinite()) {
+      *failure = MembraneFailure::kNonFinite;
+      return Fail(error, "position is not finite", i);
+    }
   if (!(scale > 0.0)) return Fail(error, "all nodes at the origin", 0);
   for (int i : {0, n})
     if (std::abs(X(1, i)) > 1e-12 * scale) return Fail(error, "pole is not on the axis (r != 0)", i);
@@ -64,9 +68,14 @@ bool CheckNodes(const Eigen::Matrix2Xd& X, int n, std::string* error) {
 }  // namespace
 
 bool ComputeMembraneState(const Eigen::Matrix2Xd& X, const MembraneModel& model,
-                          const MeridianSpectral& sp, MembraneState* s, std::string* error) {
+                          const MeridianSpectral& sp, MembraneState* s, std::string* error,
+                          MembraneFailure* failure) {
+  MembraneFailure ignored;
+  if (!failure) failure = &ignored;
   const int n = sp.intervals();
-  if (!model.IsValid(error) || !CheckNodes(X, n, error)) return false;
+  *failure = MembraneFailure::kInvalidModel;
+  if (!model.IsValid(error) || !CheckNodes(X, n, error, failure)) return false;
+  *failure = MembraneFailure::kDegenerate;
   const Eigen::VectorXd x = X.row(0).transpose(), r = X.row(1).transpose();
   const Eigen::VectorXd& theta = sp.material_angle();
   // phi-derivatives of the geometry (phi the spectral angle; d theta/d phi = g').
@@ -126,8 +135,10 @@ bool ComputeMembraneState(const Eigen::Matrix2Xd& X, const MembraneModel& model,
   s->load.resize(2, m);
   for (int i = 0; i < m; ++i)
     s->load.col(i) = s->load_tangential[i] * s->tangent.col(i) + s->load_normal[i] * s->normal.col(i);
+  *failure = MembraneFailure::kNonFinite;
   for (int i = 0; i < m; ++i)
     if (!s->load.col(i).allFinite()) return Fail(error, "load is not finite", i);
+  *failure = MembraneFailure::kNone;
   return true;
 }
 

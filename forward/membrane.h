@@ -47,13 +47,17 @@ struct MembraneModel {
   bool IsValid(std::string* error) const;
 };
 
+// Why ComputeMembraneState failed.
+enum class MembraneFailure { kNone, kInvalidModel, kDegenerate, kNonFinite };
+
 // Computes the state of the membrane at the nodes X (2 x (N + 1)) with the transforms of
-// `spectral` (N intervals). Returns false with *error naming the node for degenerate input:
-// non-finite positions, a pole off the axis, an interior node on or beyond the axis, coincident
-// or reversed neighbouring nodes (vanishing stretch).
+// `spectral` (N intervals). Returns false with *error naming the node, and *failure (when given)
+// the kind: an invalid model; degenerate input (a pole off the axis, an interior node on or
+// beyond the axis, coincident or reversed neighbouring nodes: vanishing stretch); non-finite
+// positions or load.
 bool ComputeMembraneState(const Eigen::Matrix2Xd& X, const MembraneModel& model,
                           const MeridianSpectral& spectral, MembraneState* state,
-                          std::string* error);
+                          std::string* error, MembraneFailure* failure = nullptr);
 
 // Nodes of the sphere of radius a centred at the origin, at the material angles of `spectral`.
 Eigen::Matrix2Xd SphereNodes(double a, const MeridianSpectral& spectral);

@@ -11,18 +11,19 @@ namespace {
 struct Resolution {
   int sphere_elements;    // rigid sphere, uniform in polar angle
   int membrane_intervals; // capsule: N + 1 material nodes
+  int max_membrane_intervals;  // where an under-resolved shape may be refined to
   double wall_h, wall_h_max;
 };
 
 bool Lookup(const std::string& name, Resolution* r, std::string* error) {
   if (name == "fast") {
-    *r = {8, 32, 0.2, 0.6};
+    *r = {8, 32, 48, 0.2, 0.6};
   } else if (name == "standard") {
-    *r = {16, 48, 0.1, 0.5};
+    *r = {16, 48, 96, 0.1, 0.5};
   } else if (name == "fine") {
-    *r = {32, 64, 0.05, 0.25};
+    *r = {32, 64, 96, 0.05, 0.25};
   } else if (name == "extra") {
-    *r = {48, 96, 0.05, 0.25};
+    *r = {48, 96, 96, 0.05, 0.25};
   } else {
     if (error) *error = "unknown preset '" + name + "' (expected fast, standard, fine or extra)";
     return false;
@@ -44,6 +45,7 @@ bool ApplyPreset(const std::string& name, CapsuleSolverOptions* o, std::string* 
   Resolution r;
   if (!Lookup(name, &r, error)) return false;
   o->membrane_intervals = r.membrane_intervals;
+  o->max_membrane_intervals = r.max_membrane_intervals;
   o->tube.wall_h = r.wall_h;
   o->tube.wall_h_max = r.wall_h_max;
   return true;

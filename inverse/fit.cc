@@ -210,8 +210,8 @@ class FitResidual {
       out[i] = {m.name, p.eps, kNaN, 0.0, kNaN, {}, solvers_[i]->Solve(p, start)};
       const CapsuleSolution& s = out[i].model;
       if (s.status != SolveStatus::kSteady) {
-        failure[i] = std::string(ToString(s.status)) + ": " + FailureGroup(s.message);
-        reason[i] = ClassifyFailure(s);
+        failure[i] = std::string(ToString(s.failure)) + ": " + FailureGroup(s.message);
+        reason[i] = EvaluationFailureOf(s.failure);
         return;
       }
       const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(s, kCurvePoints);
@@ -710,14 +710,20 @@ bool ParseEvaluationFailure(const std::string& name, EvaluationFailure* failure)
   return false;
 }
 
-EvaluationFailure ClassifyFailure(const CapsuleSolution& s) {
-  if (s.status == SolveStatus::kNoSteadyState) return EvaluationFailure::kNoSteadyState;
-  const auto has = [&](const char* what) { return s.message.find(what) != std::string::npos; };
-  if (has("converged but under-resolved")) return EvaluationFailure::kUnderResolved;
-  if (has("unstable")) return EvaluationFailure::kUnstable;
-  if (has("wall-time limit")) return EvaluationFailure::kTimeLimit;
-  if (has("stopped by request")) return EvaluationFailure::kStopped;
-  if (has("non-finite") || has("not finite")) return EvaluationFailure::kNonFinite;
+EvaluationFailure EvaluationFailureOf(SolveFailure failure) {
+  switch (failure) {
+    case SolveFailure::kFold: return EvaluationFailure::kNoSteadyState;
+    case SolveFailure::kUnderResolved: return EvaluationFailure::kUnderResolved;
+    case SolveFailure::kUnstable: return EvaluationFailure::kUnstable;
+    case SolveFailure::kNonFinite: return EvaluationFailure::kNonFinite;
+    case SolveFailure::kTimeLimit: return EvaluationFailure::kTimeLimit;
+    case SolveFailure::kStopped: return EvaluationFailure::kStopped;
+    case SolveFailure::kNone:
+    case SolveFailure::kStalled:
+    case SolveFailure::kOutOfBounds:
+    case SolveFailure::kSingular:
+    case SolveFailure::kInvalidInput: return EvaluationFailure::kNotConverged;
+  }
   return EvaluationFailure::kNotConverged;
 }
 

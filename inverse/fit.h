@@ -59,9 +59,9 @@ enum class FitBackend { kCeres, kNlopt };
 const char* ToString(FitBackend backend);             // "ceres", "nlopt"
 enum class FitStatus { kConverged, kNoSteadyState, kNotConverged, kInvalidInput };
 const char* ToString(FitStatus status);               // "converged", "no_steady_state", ...
-// Why a residual evaluation failed. Classified from the failing forward solve: its status, then
-// its message (under-resolved, unstable equilibrium, wall-time limit, non-finite number);
-// kTimeLimit covers FitOptions::max_solve_seconds and max_wall_seconds.
+// Why a residual evaluation failed: the forward solve's typed reason (EvaluationFailureOf), or the
+// fit's own (profile distance, its limits); kTimeLimit covers FitOptions::max_solve_seconds and
+// max_wall_seconds.
 enum class EvaluationFailure {
   kNoSteadyState,
   kNotConverged,
@@ -77,10 +77,9 @@ inline constexpr int kEvaluationFailureKinds = 8;
 // "profile_distance", "stopped"
 const char* ToString(EvaluationFailure failure);
 bool ParseEvaluationFailure(const std::string& name, EvaluationFailure* failure);
-// The reason of a failed forward solve (not kSteady). kUnderResolved only for a converged shape
-// the resolution check refused ("converged but under-resolved"); a stall whose last steady shape
-// is under-resolved keeps the reason it stopped for (stagnation, the time limit).
-EvaluationFailure ClassifyFailure(const CapsuleSolution& s);
+// The fit's reason for a failed forward solve's SolveFailure: a located fold is kNoSteadyState;
+// stalls, bounds, singular systems and invalid input are kNotConverged; the rest keep their name.
+EvaluationFailure EvaluationFailureOf(SolveFailure failure);
 // A failed solve's message up to its details (the first ':' or " ("), where its numbers are, so
 // that LawFit::failure_summary counts alike failures together.
 std::string FailureGroup(const std::string& message);

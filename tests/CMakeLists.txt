@@ -10,7 +10,6 @@ capfit_add_test(forward_tests LABEL unit
     forward/material_map_test.cc
     forward/membrane_test.cc
     forward/membrane_boundary_test.cc
-    forward/branch_fold_test.cc
   LIBS capfit::forward)
 target_include_directories(forward_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(forward_tests PRIVATE
@@ -26,6 +25,11 @@ capfit_add_test(capsule_extremes_tests LABEL slow
                 SOURCES forward/capsule_extremes_test.cc forward/critical_extremes_test.cc
                 LIBS capfit::forward COST 800)
 target_include_directories(capsule_extremes_tests PRIVATE ${PROJECT_SOURCE_DIR})
+# Verdicts by every path, typed failures and adaptive resolution (standard-preset parachutes).
+capfit_add_test(capsule_verdict_tests LABEL slow
+                SOURCES forward/capsule_verdict_test.cc
+                LIBS capfit::forward COST 300)
+target_include_directories(capsule_verdict_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # Writers, the atlas file and its interpolation, and the fit's state files.
 capfit_add_test(data_tests LABEL unit
@@ -82,7 +86,7 @@ add_test(NAME capfit_sweep_bad_list
 set_tests_properties(capfit_sweep_bad_list PROPERTIES WILL_FAIL TRUE)
 # An under-resolved shape is reported (exit 3), not printed as steady.
 add_test(NAME capfit_solve_under_resolved
-         COMMAND capfit solve --law sk --alpha 0.025 --size 0.8 --eps 0.6 --preset fast)
+         COMMAND capfit solve --law nh --alpha 0.03 --size 0.83 --eps 0.3 --preset fast)
 set_tests_properties(capfit_solve_under_resolved PROPERTIES WILL_FAIL TRUE)
 add_test(NAME capfit_solve_unwritable_profile
          COMMAND capfit solve --law sk --alpha 0.025 --size 0.8 --eps 0.02 --preset fast

@@ -113,17 +113,21 @@ TEST(Capsule, LargeDeformationIsResolved) {
 }
 
 // The paper (section 5): a neo-Hookean capsule with alpha = 3%, a/R = 0.83 has no steady shape
-// for eps >= 0.24; the solver says so (status no_steady_state, in bounded time), after steady
-// shapes at smaller eps. N = 48: at N = 32 the branch outgrows the nodes before its fold, and where
-// it stalls depends on its node maps (the DirectStart test above); at N = 48 and 64 its fold is
-// fitted at eps* = 0.152 (docs/model.md).
-TEST(Capsule, NeoHookeanHasNoSteadyStateAtLargeFlow) {
+// for eps >= 0.24. Here its branch outgrows the nodes near eps 0.15 at every resolution: the
+// continuation stalls at eps 0.14303, 0.15183, 0.15122 and 0.14994 at N = 32, 48, 64 and 96 with
+// spectral tails 2 to 22 times the thresholds, and arclength continuation on those unresolved
+// shapes finds turning points that move with N (eps 0.1431, 0.1519 and 0.1500 at N = 32, 48 and
+// 96; measured 2026-12-20, docs/model.md). That is no located fold, so no verdict: not_converged,
+// under-resolved, with the last steady eps on the way and no fold_eps.
+TEST(Capsule, NeoHookeanBranchOutgrowsTheNodesBeforeAFold) {
   CapsuleParameters p = Skalak(0.03, 0.83, 0.24);
   p.law = MooneyRivlinLaw{1.0};
   CapsuleSolver solver(Options(48));
   const CapsuleSolution s = solver.Solve(p);
   std::printf("%s\n", s.message.c_str());
-  EXPECT_EQ(s.status, SolveStatus::kNoSteadyState) << s.message;
+  EXPECT_EQ(s.status, SolveStatus::kNotConverged) << s.message;
+  EXPECT_EQ(s.failure, SolveFailure::kUnderResolved) << s.message;
+  EXPECT_TRUE(std::isnan(s.fold_eps));
   EXPECT_GT(s.eps, 0.1);  // the last steady eps reached on the way
   EXPECT_LT(s.eps, 0.24);
 }

@@ -4,6 +4,7 @@
 // 1e-4 there (docs/accuracy.md). The large-deformation, extreme-parameter and path cases, which
 // take tens of seconds each, are in capsule_extremes_test.cc (label slow, docs/testing.md).
 #include "forward/capsule.h"
+#include "forward/presets.h"
 
 #include <gtest/gtest.h>
 
@@ -216,7 +217,27 @@ TEST(Capsule, UnderResolvedShapeIsNotSteady) {
   CapsuleSolver solver(Options(32));
   const CapsuleSolution s = solver.Solve(Skalak(0.025, 0.8, 0.6));
   EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+  EXPECT_EQ(s.failure, SolveFailure::kUnderResolved);
+  EXPECT_TRUE(std::isnan(s.fold_eps));
+  EXPECT_EQ(s.membrane_intervals, 32);
   EXPECT_EQ(s.message.rfind("converged but under-resolved", 0), 0u) << s.message;
+}
+
+// Adaptive resolution at the fast preset (N = 32, refined up to 48): the shape N = 32 cannot
+// resolve (the test above) is handed to N = 48 with its node map and is steady there.
+// Reference: the extra preset (N = 96), Lx 1.9272 and Cr -1.1974 (docs/accuracy.md); measured
+// at N = 48: Lx 1.92745, Cr -1.20651 (0.8%), hence 1e-3 R and 2% (the rim's Cr depends to about
+// 1% on the node maps, docs/accuracy.md).
+TEST(Capsule, UnderResolvedShapeIsRefined) {
+  CapsuleSolverOptions o;
+  ASSERT_TRUE(ApplyPreset("fast", &o, nullptr));
+  ASSERT_EQ(o.max_membrane_intervals, 48);
+  const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.025, 0.8, 0.6));
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_EQ(s.membrane_intervals, 48);
+  EXPECT_EQ(s.nodes.cols(), 49);
+  EXPECT_NEAR(s.Lx, 1.9272, 1e-3);
+  EXPECT_NEAR(s.Cr, -1.1974, 0.02 * 1.1974);
 }
 
 // Clustered material nodes resolve a parachute's rim that uniform ones cannot (Sk C = 1,
@@ -278,6 +299,7 @@ TEST(Capsule, UnstableCompressedEquilibriumIsNotSteady) {
   CapsuleSolver solver(o);
   const CapsuleSolution s = solver.Solve(Skalak(0.0, 0.8, 0.005));
   EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+  EXPECT_EQ(s.failure, SolveFailure::kUnstable);
   EXPECT_NE(s.message.find("unstable"), std::string::npos) << s.message;
   EXPECT_GT(s.max_growth_rate, 0.0);
 }
@@ -287,6 +309,7 @@ TEST(Capsule, RejectsParametersOutOfRange) {
   for (CapsuleParameters p : {Skalak(-0.01, 0.8, 0.1), Skalak(0.0, 0.8, -1.0), Skalak(0.0, 1.2, 0.1)}) {
     const CapsuleSolution s = solver.Solve(p);
     EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+    EXPECT_EQ(s.failure, SolveFailure::kInvalidInput);
     EXPECT_FALSE(s.message.empty());
   }
   CapsuleParameters p = Skalak(0.0, 0.8, 0.1);

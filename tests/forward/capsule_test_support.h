@@ -34,6 +34,7 @@ inline CapsuleSolution SolveSteady(const CapsuleParameters& p, int n = 32,
   CapsuleSolver solver(Options(n, adapt_nodes));
   CapsuleSolution s = solver.Solve(p);
   EXPECT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_EQ(s.failure, SolveFailure::kNone);
   EXPECT_LT(s.volume_error, 1e-10);
   return s;
 }

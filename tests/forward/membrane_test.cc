@@ -228,8 +228,16 @@ TEST(Membrane, DegenerateInputIsAnError) {
   EXPECT_NE(error.find("axis"), std::string::npos) << error;
   X = SphereNodes(0.8, sp);
   X(0, 3) = std::nan("");
-  EXPECT_FALSE(ComputeMembraneState(X, model, sp, &s, &error));
+  MembraneFailure kind = MembraneFailure::kNone;
+  EXPECT_FALSE(ComputeMembraneState(X, model, sp, &s, &error, &kind));
   EXPECT_NE(error.find("finite"), std::string::npos) << error;
+  EXPECT_EQ(kind, MembraneFailure::kNonFinite);
+  X = SphereNodes(0.8, sp);
+  X.col(5) = X.col(4);
+  EXPECT_FALSE(ComputeMembraneState(X, model, sp, &s, &error, &kind));
+  EXPECT_EQ(kind, MembraneFailure::kDegenerate);
+  EXPECT_TRUE(ComputeMembraneState(SphereNodes(0.8, sp), model, sp, &s, &error, &kind));
+  EXPECT_EQ(kind, MembraneFailure::kNone);
   EXPECT_FALSE(ComputeMembraneState(SphereNodes(0.8, MeridianSpectral(8)), model, sp, &s, &error));
   EXPECT_FALSE(ComputeMembraneState(SphereNodes(0.8, sp), {MooneyRivlinLaw{2.0}, 0.8, 0.0}, sp,
                                     &s, &error));

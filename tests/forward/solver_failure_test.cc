@@ -31,6 +31,7 @@ TEST(SolverFailure, OverflowingLawIsNotConvergedWithReason) {
   CapsuleSolver solver(Fast());
   const CapsuleSolution s = solver.Solve(Skalak(1e308, 0.05));
   EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+  EXPECT_EQ(s.failure, SolveFailure::kNonFinite) << s.message;
   EXPECT_NE(s.message.find("not finite"), std::string::npos) << s.message;
 }
 
@@ -43,6 +44,7 @@ TEST(SolverFailure, StopPredicateEndsTheSolve) {
   CapsuleSolver solver(o);
   const CapsuleSolution s = solver.Solve(Skalak(1.0, 0.05));
   EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+  EXPECT_EQ(s.failure, SolveFailure::kStopped) << s.message;
   EXPECT_NE(s.message.find("stopped by request"), std::string::npos) << s.message;
   EXPECT_GT(polls, 0);
   EXPECT_LE(s.iterations, 1);
@@ -58,6 +60,7 @@ TEST(SolverFailure, WallTimeLimitIsTheReason) {
     CapsuleSolver solver(o);
     const CapsuleSolution s = solver.Solve(Skalak(1.0, 0.05));
     EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+    EXPECT_EQ(s.failure, SolveFailure::kTimeLimit) << s.message;
     EXPECT_NE(s.message.find("wall-time limit reached"), std::string::npos) << s.message;
   }
 }

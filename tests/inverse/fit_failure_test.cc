@@ -143,39 +143,24 @@ TEST(FitFailure, ReasonNamesAndLimitValidity) {
   }
 }
 
-// A failed solve's reason comes from its status and message (forward/capsule.cc's wording): the
-// resolution check's refusal is under_resolved, while a stall whose last steady shape is
-// under-resolved keeps the reason it stopped for (the message then ends with a note saying so).
-TEST(FitFailure, ClassifiesSolveMessages) {
-  const std::string note =
-      "; the last steady shape is under-resolved (spectral tails 8.32 times the thresholds): a "
-      "finer preset may go further";
-  const auto reason = [](SolveStatus status, const std::string& message) {
-    CapsuleSolution s;
-    s.status = status;
-    s.message = message;
-    return ClassifyFailure(s);
-  };
-  const SolveStatus nc = SolveStatus::kNotConverged;
-  EXPECT_EQ(reason(nc, "converged but under-resolved with N = 32 (spectral tail: geometry "
-                       "1.2e-03, tension 2.0e-02; nodes 8.0 times denser at theta = 2.50); use a "
-                       "finer preset"),
-            EvaluationFailure::kUnderResolved);
-  EXPECT_EQ(reason(nc, "continuation stopped: last steady eps = 0.14303 (dLx/deps = 9.7 there): "
-                       "iteration stagnated" + note),
-            EvaluationFailure::kNotConverged);
-  EXPECT_EQ(reason(nc, "continuation stopped: last steady eps = 0.1 (dLx/deps = 3 there): "
-                       "wall-time limit reached" + note),
-            EvaluationFailure::kTimeLimit);
-  EXPECT_EQ(reason(nc, "continuation stopped: last steady eps = 0.1 (dLx/deps = 3 there): "
-                       "stopped by request" + note),
-            EvaluationFailure::kStopped);
-  EXPECT_EQ(reason(nc, "converged to an unstable equilibrium (compressive tension, growth rate "
-                       "0.506 V/R): the physical shape buckles away from it"),
-            EvaluationFailure::kUnstable);
-  EXPECT_EQ(
-      reason(SolveStatus::kNoSteadyState, "no steady shape beyond the last steady eps" + note),
-      EvaluationFailure::kNoSteadyState);
+// A failed solve's typed reason maps onto the fit's: the one physical verdict (a located fold) is
+// no_steady_state, the solver's own limits keep their names, and what the fit cannot act on
+// (stalls, bounds, singular systems) is not_converged. Every SolveFailure has a mapping.
+TEST(FitFailure, MapsSolveFailures) {
+  EXPECT_EQ(EvaluationFailureOf(SolveFailure::kFold), EvaluationFailure::kNoSteadyState);
+  EXPECT_EQ(EvaluationFailureOf(SolveFailure::kUnderResolved), EvaluationFailure::kUnderResolved);
+  EXPECT_EQ(EvaluationFailureOf(SolveFailure::kUnstable), EvaluationFailure::kUnstable);
+  EXPECT_EQ(EvaluationFailureOf(SolveFailure::kTimeLimit), EvaluationFailure::kTimeLimit);
+  EXPECT_EQ(EvaluationFailureOf(SolveFailure::kStopped), EvaluationFailure::kStopped);
+  EXPECT_EQ(EvaluationFailureOf(SolveFailure::kNonFinite), EvaluationFailure::kNonFinite);
+  for (SolveFailure f : {SolveFailure::kStalled, SolveFailure::kOutOfBounds,
+                         SolveFailure::kSingular, SolveFailure::kInvalidInput})
+    EXPECT_EQ(EvaluationFailureOf(f), EvaluationFailure::kNotConverged) << ToString(f);
+  for (int k = 0; k < kSolveFailureKinds; ++k) {
+    SolveFailure parsed;
+    ASSERT_TRUE(ParseSolveFailure(ToString(static_cast<SolveFailure>(k)), &parsed)) << k;
+    EXPECT_EQ(static_cast<int>(parsed), k);
+  }
 }
 
 // failure_summary groups failures by their message up to the numbers: two unstable equilibria

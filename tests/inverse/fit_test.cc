@@ -124,10 +124,10 @@ TEST(Fit, ThreadsDoNotChangeTheResult) {
 // Law comparison (the paper's section 5 argument, automated): profiles made with Sk (C = 1,
 // alpha = 3%, a/R = 0.83) at eps = 0.06 and 0.24, sigma = 0.003 R. Sk ranks first by AIC with its
 // RMS at sigma; ES (A from 1 to 50) cannot match both profiles (its strain softening
-// over-elongates at 0.24, as the paper's figure 16 shows), and the neo-Hookean capsule has no
-// steady shape at eps = 0.24 (paper: none for eps >= 0.24). The standard preset: at the fast one
-// the neo-Hookean branch outgrows its nodes before it folds (capsule_test.cc), and the verdict is
-// not_converged, under-resolved.
+// over-elongates at 0.24, as the paper's figure 16 shows). The paper finds no neo-Hookean steady
+// state for eps >= 0.24; here its branch outgrows the nodes near eps 0.15 at every preset, before
+// any fold is located (docs/model.md, Known limitations), so NH is not_converged, never ranked,
+// and none of its failures is a no_steady_state verdict.
 TEST(Fit, RanksTheGeneratingLawFirst) {
   const double sigma = 0.003;
   MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.83, {0.06, 0.24}, sigma, 0.0);
@@ -145,7 +145,9 @@ TEST(Fit, RanksTheGeneratingLawFirst) {
   const auto nh = std::find_if(f.laws.begin(), f.laws.end(),
                                [](const LawFit& l) { return l.law == FitLaw::kNeoHookean; });
   ASSERT_NE(nh, f.laws.end());
-  EXPECT_EQ(nh->status, FitStatus::kNoSteadyState) << nh->message;
+  EXPECT_EQ(nh->status, FitStatus::kNotConverged) << nh->message;
+  EXPECT_EQ(nh->failures[static_cast<int>(EvaluationFailure::kNoSteadyState)], 0)
+      << nh->failure_summary;
 }
 
 // The critical-capillary route: Sk (C = 1), alpha = 3%, a/R = 0.8 profiles at eps = 0.02 (a

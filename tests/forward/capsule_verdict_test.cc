@@ -1,0 +1,90 @@
+// Verdicts that do not depend on the path (forward/capsule.h, docs/model.md "Verdicts"): a
+// no_steady_state only where the branch folds and runs away, every failure typed, a sweep's warm
+// starts giving what a solve from the sphere gives, and under-resolved shapes refined. Slow
+// (label slow): standard-preset solves of parachutes and of a tube-wide capsule.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "forward/capsule.h"
+#include "forward/presets.h"
+#include "tests/forward/capsule_test_support.h"
+
+namespace capfit {
+namespace {
+
+using test_support::Options;
+using test_support::Skalak;
+
+CapsuleSolverOptions Preset(const char* name) {
+  CapsuleSolverOptions o;
+  EXPECT_TRUE(ApplyPreset(name, &o, nullptr));
+  return o;
+}
+
+// The issue-20 regression: Sk C = 1, alpha 1%, a/R 0.85, swept in eps with warm starts at the
+// standard preset. The sweep used to report not_converged at 0.02 and 0.06 and a false fold
+// (no_steady_state, "eps* = 0.0277") from 0.15 on, while solves from the sphere found steady
+// parachutes (and the paper finds Skalak steady up to eps 0.6). Every point is steady, and a solve
+// from the sphere gives the same shape as the sweep's warm start. The paths differ in their node
+// maps, and a parachute rim's Cr at N = 48 depends on them: measured 2.0% apart at eps 0.15
+// (Lx 2e-5 R), equal at 0.3 (printed below). Asserted: Lx to 1e-4 R, Cr to 3%.
+TEST(Verdict, SkalakSweepIsSteadyAtEveryFlowStrength) {
+  const CapsuleSolverOptions o = Preset("standard");
+  CapsuleSolver sweep(o);
+  CapsuleSolution previous;
+  for (double eps : {0.005, 0.02, 0.06, 0.15, 0.3, 0.5}) {
+    const CapsuleSolution s = sweep.Solve(Skalak(0.01, 0.85, eps), previous);
+    ASSERT_EQ(s.status, SolveStatus::kSteady) << "eps " << eps << ": " << s.message;
+    EXPECT_EQ(s.failure, SolveFailure::kNone);
+    if (eps == 0.15 || eps == 0.3) {
+      const CapsuleSolution cold = CapsuleSolver(o).Solve(Skalak(0.01, 0.85, eps));
+      ASSERT_EQ(cold.status, SolveStatus::kSteady) << "eps " << eps << ": " << cold.message;
+      std::printf("eps %g: sweep Lx %.7f Cr %.5f (N %d), cold Lx %.7f Cr %.5f (N %d)\n", eps,
+                  s.Lx, s.Cr, s.membrane_intervals, cold.Lx, cold.Cr, cold.membrane_intervals);
+      EXPECT_NEAR(s.Lx, cold.Lx, 1e-4);
+      EXPECT_NEAR(s.Cr, cold.Cr, 3e-2 * std::abs(cold.Cr));
+    }
+    previous = s;
+  }
+}
+
+// A tube-wide capsule with little pre-inflation (NH, alpha 1%, a/R 1, eps 0.02) used to be
+// no_steady_state: the parachute route (pre-inflated to 2.5% and continued to eps 0.2) folds at
+// eps 0.09, and that detour's fold was reported as the verdict at eps 0.02. A detour's failure is
+// no verdict: the other route finds the steady shape (a convex slug, Cr > 0: measured 0.244).
+TEST(Verdict, DetourFoldIsNoVerdict) {
+  CapsuleParameters p;
+  p.law = MooneyRivlinLaw{1.0};
+  p.alpha = 0.01;
+  p.size = 1.0;
+  p.eps = 0.02;
+  const CapsuleSolution s = CapsuleSolver(Preset("standard")).Solve(p);
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_GT(s.Cr, 0.0);
+}
+
+// The slug branch of Sk C = 1, alpha 1%, a/R 0.85 followed from the sphere (no parachute route,
+// N = 48) turns back at a fold (rear inversion), located by arclength continuation where t_eps
+// changes sign: just above the last eps the continuation in eps reached (measured: last steady
+// 0.015135, fold 0.015187). Beyond it the branch needs more nodes than N before it runs away or
+// turns again, so the fold is no verdict: not_converged, with the fold's eps reported. (At N = 64
+// the continuation's shapes pass the resolution limit before the fold, at eps 0.01504: the rear
+// inversion is sharp, docs/model.md.)
+TEST(Verdict, SlugFoldIsLocatedButNoVerdict) {
+  CapsuleSolverOptions o = Options(48);
+  o.parachute_route = false;
+  const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.01, 0.85, 0.05));
+  std::printf("fold at eps %.7f, last steady eps %.7f (%s)\n", s.fold_eps, s.eps,
+              ToString(s.failure));
+  EXPECT_EQ(s.status, SolveStatus::kNotConverged) << s.message;
+  EXPECT_NE(s.failure, SolveFailure::kFold) << s.message;
+  ASSERT_TRUE(std::isfinite(s.fold_eps)) << s.message;
+  EXPECT_GT(s.fold_eps, 0.015);
+  EXPECT_LT(s.fold_eps, 0.0155);
+}
+
+}  // namespace
+}  // namespace capfit
