@@ -138,6 +138,13 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     };
     const bool fallback = warm && options_.cold_fallback && out.status != SolveStatus::kSteady &&
                           !out_of_time(out) && !(same && out.failure == SolveFailure::kFold);
+    // Without the fallback, a fold on the branch through another capsule's shape is unconfirmed.
+    if (warm && !same && !options_.cold_fallback && out.failure == SolveFailure::kFold) {
+      out.status = SolveStatus::kNotConverged;
+      out.failure = SolveFailure::kStalled;
+      out.message = "a fold on the warm start's branch, not confirmed from the sphere: " +
+                    out.message;
+    }
     if (!warm || fallback) {
       solver = base;
       const bool squeezed =
