@@ -84,9 +84,11 @@ set_tests_properties(capfit_sweep_smoke PROPERTIES FIXTURES_REQUIRED fresh_outpu
 add_test(NAME capfit_sweep_bad_list
          COMMAND capfit sweep --size 0.8 --eps 0.1:0.01:x --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_bad)
 set_tests_properties(capfit_sweep_bad_list PROPERTIES WILL_FAIL TRUE)
-# An under-resolved shape is reported (exit 3), not printed as steady.
+# An under-resolved shape is reported (exit 3), not printed as steady: the unstressed parachute at
+# eps 0.6 is too sharp for the fast preset even refined to N = 48 (the extra preset's N = 96
+# resolves it, docs/accuracy.md).
 add_test(NAME capfit_solve_under_resolved
-         COMMAND capfit solve --law nh --alpha 0.03 --size 0.83 --eps 0.3 --preset fast)
+         COMMAND capfit solve --law sk --alpha 0 --size 0.8 --eps 0.6 --preset fast)
 set_tests_properties(capfit_solve_under_resolved PROPERTIES WILL_FAIL TRUE)
 add_test(NAME capfit_solve_unwritable_profile
          COMMAND capfit solve --law sk --alpha 0.025 --size 0.8 --eps 0.02 --preset fast

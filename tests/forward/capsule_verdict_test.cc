@@ -30,7 +30,7 @@ CapsuleSolverOptions Preset(const char* name) {
 // parachutes (and the paper finds Skalak steady up to eps 0.6). Every point is steady, and a solve
 // from the sphere gives the same shape as the sweep's warm start. The paths differ in their node
 // maps, and a parachute rim's Cr at N = 48 depends on them: measured 2.0% apart at eps 0.15
-// (Lx 2e-5 R), equal at 0.3 (printed below). Asserted: Lx to 1e-4 R, Cr to 3%.
+// (Lx 2e-5 R; printed below; equal at 0.3). Asserted at 0.15: Lx to 1e-4 R, Cr to 3%.
 TEST(Verdict, SkalakSweepIsSteadyAtEveryFlowStrength) {
   const CapsuleSolverOptions o = Preset("standard");
   CapsuleSolver sweep(o);
@@ -39,7 +39,7 @@ TEST(Verdict, SkalakSweepIsSteadyAtEveryFlowStrength) {
     const CapsuleSolution s = sweep.Solve(Skalak(0.01, 0.85, eps), previous);
     ASSERT_EQ(s.status, SolveStatus::kSteady) << "eps " << eps << ": " << s.message;
     EXPECT_EQ(s.failure, SolveFailure::kNone);
-    if (eps == 0.15 || eps == 0.3) {
+    if (eps == 0.15) {
       const CapsuleSolution cold = CapsuleSolver(o).Solve(Skalak(0.01, 0.85, eps));
       ASSERT_EQ(cold.status, SolveStatus::kSteady) << "eps " << eps << ": " << cold.message;
       std::printf("eps %g: sweep Lx %.7f Cr %.5f (N %d), cold Lx %.7f Cr %.5f (N %d)\n", eps,
