@@ -205,9 +205,10 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
                  solver->handover.valid &&
                  (next = FinerIntervals(solver->n(), options_.max_membrane_intervals)) > 0;) {
     const Impl::Handover h = solver->handover;
-    Impl* const fine = ImplFor(next);
-    if (std::find(used.begin(), used.end(), fine) != used.end()) break;
-    begin(fine);
+    // (N strictly grows, so this ends; a solver already used in this solve, the warm start's,
+    // keeps its counters.)
+    Impl* const fine = begin(ImplFor(next));
+    fine->handover = {};
     CapsuleSolution shape;
     shape.nodes = h.nodes;
     shape.map = h.map;
