@@ -133,17 +133,14 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     // A start is only an initial shape: when it leads nowhere, the continuation from the sphere
     // decides, so that a verdict does not depend on the path. A fold located on the start's own
     // branch (same parameters, eps continued from the start's) is one.
-    const auto out_of_time = [](const CapsuleSolution& s) {
-      return s.failure == SolveFailure::kTimeLimit || s.failure == SolveFailure::kStopped;
-    };
     const bool fallback = warm && options_.cold_fallback && out.status != SolveStatus::kSteady &&
-                          !out_of_time(out) && !(same && out.failure == SolveFailure::kFold);
+                          !IsStop(out.failure) && !(same && out.failure == SolveFailure::kFold);
     // Without the fallback, a fold on the branch through another capsule's shape is unconfirmed.
     if (warm && !same && !options_.cold_fallback && out.failure == SolveFailure::kFold) {
       out.status = SolveStatus::kNotConverged;
       out.failure = SolveFailure::kStalled;
-      out.message = "a fold on the warm start's branch, not confirmed from the sphere: " +
-                    out.message;
+      out.message =
+          "a fold on the warm start's branch, not confirmed from the sphere: " + out.message;
     }
     if (!warm || fallback) {
       solver = base;
@@ -182,7 +179,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       };
       out = parachute_first ? via_parachute() : from_sphere();
       keep_handover();
-      if (route && out.status != SolveStatus::kSteady && !out_of_time(out)) {
+      if (route && out.status != SolveStatus::kSteady && !IsStop(out.failure)) {
         const char* names[] = {"from the sphere: ", "via the pre-inflated parachute: "};
         out.message = names[parachute_first] + out.message;
         try_also(parachute_first ? from_sphere() : via_parachute(), names[!parachute_first]);
@@ -190,7 +187,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       }
       const auto* es = std::get_if<EvansSkalakLaw>(&p.law);
       if (newton && es && es->A < options_.route_es_A && out.status != SolveStatus::kSteady &&
-          !out_of_time(out)) {
+          !IsStop(out.failure)) {
         try_also(base->ViaStifferArea(p), "via a stiffer area modulus: ");
         keep_handover();
       }
@@ -201,8 +198,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   // intervals, which continues from it (re-sampled on its nodes, same node map), and from there
   // to p when it was a route's intermediate capsule.
   for (int next; out.status != SolveStatus::kSteady && out.failure != SolveFailure::kFold &&
-                 out.failure != SolveFailure::kTimeLimit && out.failure != SolveFailure::kStopped &&
-                 solver->handover.valid &&
+                 !IsStop(out.failure) && solver->handover.valid &&
                  (next = FinerIntervals(solver->n(), options_.max_membrane_intervals)) > 0;) {
     const Impl::Handover h = solver->handover;
     // (N strictly grows, so this ends; a solver already used in this solve, the warm start's,

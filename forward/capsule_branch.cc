@@ -188,8 +188,7 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
     BranchPoint next;
     const int before = iterations;
     if (!advance(*last, tz, te, h, &next)) {
-      if (why->reason == SolveFailure::kTimeLimit || why->reason == SolveFailure::kStopped)
-        return BranchEnd::kFailed;
+      if (IsStop(why->reason)) return BranchEnd::kFailed;
       if (why->reason == SolveFailure::kOutOfBounds && receding()) return BranchEnd::kFold;
       h *= 0.5;
       if (h < h0 / 64.0) return unfollowed(*why);
@@ -217,7 +216,6 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
     }
     if (direction * nte < 0.0 && direction * te > 0.0) {
       // t_eps changed sign between *last and next: regula falsi (Illinois) on t_eps(s).
-      BranchPoint a = *last;
       Eigen::VectorXd atz = tz;
       double ate = te, bte = nte, sa = 0.0, sb = h,
              fold = std::max(direction * last->eps, direction * next.eps);
@@ -234,7 +232,7 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
         if (!ok) break;
         fold = std::max(fold, direction * c.eps);
         if (cte * ate > 0.0) {
-          a = std::move(c), sa = s, ate = cte, atz = ctz;
+          sa = s, ate = cte, atz = ctz;
           bte *= 0.5;
         } else {
           sb = s, bte = cte;

@@ -191,8 +191,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   // A branch beyond the resolution is not followed: where it would stall or fold depends on its
   // node maps (docs/model.md).
   const double score = have_solution ? TailScore(Z, ev) : 0.0;
-  if (score > 1.0 && why.reason != SolveFailure::kTimeLimit &&
-      why.reason != SolveFailure::kStopped) {
+  if (score > 1.0 && !IsStop(why.reason)) {
     out.failure = SolveFailure::kUnderResolved;
     HandOver(pr, Z, eps_c);
     std::snprintf(buf, sizeof buf,
@@ -250,8 +249,7 @@ CapsuleSolution CapsuleSolver::Impl::Path(const CapsuleParameters& from, Capsule
     if (trial.status == SolveStatus::kSteady) {
       s = std::move(trial);
       t = next;
-    } else if (++halvings > 4 || trial.failure == SolveFailure::kTimeLimit ||
-               trial.failure == SolveFailure::kStopped) {
+    } else if (++halvings > 4 || IsStop(trial.failure)) {
       return trial;
     } else {
       step *= 0.5;

@@ -50,6 +50,11 @@ struct Failure {
   }
 };
 
+// The wall-time limit or a stop: a failure after which nothing more is tried.
+inline bool IsStop(SolveFailure f) {
+  return f == SolveFailure::kTimeLimit || f == SolveFailure::kStopped;
+}
+
 // Marks `out` failed for `f`, with `message` (kFold is the one reason that is kNoSteadyState).
 inline void Fail(CapsuleSolution* out, const Failure& f, std::string message) {
   out->status =
@@ -100,6 +105,7 @@ using capsule_internal::Fail;
 using capsule_internal::Failure;
 using capsule_internal::FiniteSolution;
 using capsule_internal::Intermediate;
+using capsule_internal::IsStop;
 using capsule_internal::MakeProblem;
 using capsule_internal::Problem;
 using capsule_internal::Seconds;
