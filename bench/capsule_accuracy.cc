@@ -51,8 +51,8 @@ void PrintRow(const char* preset, const char* method, double tolerance, const Ca
               static_cast<double>(explicit_run.operator_evaluations) / s.operator_evaluations);
 }
 
-// The direct probe from the sphere (CapsuleSolverOptions::direct_iterations) against the
-// continuation alone, standard preset. Every target is above initial_eps_step, so one
+// The direct probe from the sphere (CapsuleNewtonOptions::direct_iterations) against the
+// continuation alone, standard preset. Every target is above continuation.initial_eps_step, so one
 // continuation step reported means the probe was kept.
 void DirectAgainstContinuation() {
   const Case cases[] = {
@@ -70,7 +70,7 @@ void DirectAgainstContinuation() {
     CapsuleSolverOptions o;
     capfit::ApplyPreset("standard", &o, nullptr);
     const CapsuleSolution with = CapsuleSolver(o).Solve(c.p);
-    o.direct_iterations = 0;
+    o.newton.direct_iterations = 0;
     const CapsuleSolution without = CapsuleSolver(o).Solve(c.p);
     char difference[32] = "-";
     const bool same_nodes = with.map.strength == without.map.strength &&
@@ -103,9 +103,9 @@ void NewtonAgainstExplicit() {
     }
     PrintRow(preset, "explicit", e.residual, e, e);
     o.method = capfit::SteadyMethod::kNewton;
-    for (double tolerance : {e.residual, o.velocity_tolerance}) {
+    for (double tolerance : {e.residual, o.newton.velocity_tolerance}) {
       CapsuleSolverOptions on = o;
-      on.velocity_tolerance = tolerance;
+      on.newton.velocity_tolerance = tolerance;
       PrintRow(preset, "newton", tolerance, CapsuleSolver(on).Solve(p), e);
     }
   }
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     CapsuleSolution ref;
     if (!quick) {
       CapsuleSolverOptions o;
-      o.membrane_intervals = 96;
+      o.resolution.membrane_intervals = 96;
       o.tube.wall_h = 0.025;
       o.tube.wall_h_max = 0.25;
       CapsuleSolver solver(o);
@@ -156,15 +156,15 @@ int main(int argc, char** argv) {
       };
       if (s.status != capfit::SolveStatus::kSteady) {
         std::printf("| %s | %s | %d | %s | - | - | - | - | - | - | - | %.2f | %.2f |\n", c.name,
-                    preset.c_str(), o.membrane_intervals, capfit::ToString(s.status),
+                    preset.c_str(), o.resolution.membrane_intervals, capfit::ToString(s.status),
                     s.wall_seconds, warm.wall_seconds);
         continue;
       }
-      std::printf("| %s | %s | %d | %s | %.6f | %.1e | %.5f | %.1e | %.1e | %.1e | %.1e | %.2f | %.2f |\n",
-                  c.name, preset.c_str(), o.membrane_intervals, capfit::ToString(s.status), s.Lx,
-                  err(s.Lx, ref.Lx), s.Cr, err(s.Cr, ref.Cr), err(s.Lfr, ref.Lfr),
-                  err(s.T1max, ref.T1max), err(s.dp, ref.dp) / (ref.dp > 0 ? ref.dp : 1.0),
-                  s.wall_seconds, warm.wall_seconds);
+      std::printf(
+          "| %s | %s | %d | %s | %.6f | %.1e | %.5f | %.1e | %.1e | %.1e | %.1e | %.2f | %.2f |\n",
+          c.name, preset.c_str(), o.resolution.membrane_intervals, capfit::ToString(s.status), s.Lx,
+          err(s.Lx, ref.Lx), s.Cr, err(s.Cr, ref.Cr), err(s.Lfr, ref.Lfr), err(s.T1max, ref.T1max),
+          err(s.dp, ref.dp) / (ref.dp > 0 ? ref.dp : 1.0), s.wall_seconds, warm.wall_seconds);
     }
   }
   return 0;

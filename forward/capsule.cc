@@ -19,30 +19,71 @@ bool CapsuleParameters::IsValid(std::string* error) const {
   return true;
 }
 
-bool CapsuleSolverOptions::IsValid(std::string* error) const {
-  auto fail = [error](const char* what) {
-    if (error) *error = what;
-    return false;
-  };
+namespace {
+// Writes `what` to *error (when given) and returns false.
+bool Invalid(std::string* error, const char* what) {
+  if (error) *error = what;
+  return false;
+}
+}  // namespace
+
+bool CapsuleResolutionOptions::IsValid(std::string* error) const {
   if (membrane_intervals < 8 || membrane_intervals > 512)
-    return fail("membrane_intervals must be in [8, 512]");
+    return Invalid(error, "resolution.membrane_intervals must be in [8, 512]");
   if (max_membrane_intervals != 0 &&
       (max_membrane_intervals < membrane_intervals || max_membrane_intervals > 512))
-    return fail("max_membrane_intervals must be 0 or in [membrane_intervals, 512]");
-  if (!(velocity_tolerance > 0.0)) return fail("velocity_tolerance must be > 0");
-  if (max_newton_iterations < 1) return fail("max_newton_iterations must be >= 1");
-  if (direct_iterations < 0) return fail("direct_iterations must be >= 0");
+    return Invalid(error,
+                   "resolution.max_membrane_intervals must be 0 or in "
+                   "[membrane_intervals, 512]");
+  if (!(adapt_tail_fraction > 0.0 && adapt_tail_fraction <= 1.0))
+    return Invalid(error, "resolution.adapt_tail_fraction must be in (0, 1]");
+  if (max_remaps < 0) return Invalid(error, "resolution.max_remaps must be >= 0");
+  return true;
+}
+
+bool CapsuleAcceptanceOptions::IsValid(std::string* error) const {
+  if (!(max_geometry_tail > 0.0 && max_tension_tail > 0.0))
+    return Invalid(error, "acceptance.max_geometry_tail and max_tension_tail must be > 0");
+  if (!(max_lambda1 > 1.0 && max_length > 0.0))
+    return Invalid(error, "acceptance.max_lambda1 must be > 1 and max_length > 0");
+  return true;
+}
+
+bool CapsuleNewtonOptions::IsValid(std::string* error) const {
+  if (!(velocity_tolerance > 0.0)) return Invalid(error, "newton.velocity_tolerance must be > 0");
+  if (max_iterations < 1) return Invalid(error, "newton.max_iterations must be >= 1");
+  if (direct_iterations < 0) return Invalid(error, "newton.direct_iterations must be >= 0");
+  return true;
+}
+
+bool CapsuleContinuationOptions::IsValid(std::string* error) const {
   if (!(min_eps_step > 0.0 && min_eps_step <= initial_eps_step && initial_eps_step <= max_eps_step))
-    return fail("need 0 < min_eps_step <= initial_eps_step <= max_eps_step");
-  if (max_continuation_steps < 1) return fail("max_continuation_steps must be >= 1");
-  if (!(route_alpha > 0.0 && route_eps > 0.0 && route_first_eps > 0.0))
-    return fail("route_alpha, route_eps and route_first_eps must be > 0");
-  if (!(route_es_A > 0.0)) return fail("route_es_A must be > 0");
+    return Invalid(error,
+                   "continuation: need 0 < min_eps_step <= initial_eps_step <= max_eps_step");
+  if (max_steps < 1) return Invalid(error, "continuation.max_steps must be >= 1");
   if (!(max_start_radius > 0.0 && max_start_radius <= 1.0))
-    return fail("max_start_radius must be in (0, 1]");
-  if (!(explicit_step_factor > 0.0 && explicit_window > 0.0 && max_time_steps >= 1))
-    return fail("explicit_step_factor, explicit_window and max_time_steps must be > 0");
-  return tube.IsValid(error) && quadrature.IsValid(error);
+    return Invalid(error, "continuation.max_start_radius must be in (0, 1]");
+  return true;
+}
+
+bool CapsuleRouteOptions::IsValid(std::string* error) const {
+  if (!(alpha > 0.0 && parachute_eps > 0.0 && first_eps > 0.0))
+    return Invalid(error, "routes.alpha, parachute_eps and first_eps must be > 0");
+  if (!(es_A > 0.0)) return Invalid(error, "routes.es_A must be > 0");
+  return true;
+}
+
+bool CapsuleExplicitOptions::IsValid(std::string* error) const {
+  if (!(step_factor > 0.0 && window > 0.0 && max_time_steps >= 1))
+    return Invalid(error, "time_integration: step_factor, window and max_time_steps must be > 0");
+  return true;
+}
+
+bool CapsuleSolverOptions::IsValid(std::string* error) const {
+  if (!(max_wall_seconds > 0.0)) return Invalid(error, "max_wall_seconds must be > 0");
+  return resolution.IsValid(error) && acceptance.IsValid(error) && newton.IsValid(error) &&
+         continuation.IsValid(error) && routes.IsValid(error) && time_integration.IsValid(error) &&
+         tube.IsValid(error) && quadrature.IsValid(error);
 }
 
 namespace {
@@ -73,13 +114,14 @@ CapsuleSolver::CapsuleSolver(const CapsuleSolverOptions& options)
 CapsuleSolver::~CapsuleSolver() = default;
 
 CapsuleSolver::Impl* CapsuleSolver::ImplFor(int intervals) {
-  if (intervals == options_.membrane_intervals) return impl_.get();
-  if (intervals < options_.membrane_intervals || intervals > options_.max_membrane_intervals)
+  if (intervals == options_.resolution.membrane_intervals) return impl_.get();
+  if (intervals < options_.resolution.membrane_intervals ||
+      intervals > options_.resolution.max_membrane_intervals)
     return nullptr;
   for (const std::unique_ptr<Impl>& f : finer_)
     if (f->n() == intervals) return f.get();
   CapsuleSolverOptions o = options_;
-  o.membrane_intervals = intervals;
+  o.resolution.membrane_intervals = intervals;
   finer_.push_back(std::make_unique<Impl>(o));
   return finer_.back().get();
 }
@@ -133,10 +175,11 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     // A start is only an initial shape: when it leads nowhere, the continuation from the sphere
     // decides, so that a verdict does not depend on the path. A fold located on the start's own
     // branch (same parameters, eps continued from the start's) is one.
-    const bool fallback = warm && options_.cold_fallback && out.status != SolveStatus::kSteady &&
-                          !IsStop(out.failure) && !(same && out.failure == SolveFailure::kFold);
+    const bool fallback = warm && options_.routes.cold_fallback &&
+                          out.status != SolveStatus::kSteady && !IsStop(out.failure) &&
+                          !(same && out.failure == SolveFailure::kFold);
     // Without the fallback, a fold on the branch through another capsule's shape is unconfirmed.
-    if (warm && !same && !options_.cold_fallback && out.failure == SolveFailure::kFold) {
+    if (warm && !same && !options_.routes.cold_fallback && out.failure == SolveFailure::kFold) {
       out.status = SolveStatus::kNotConverged;
       out.failure = SolveFailure::kStalled;
       out.message =
@@ -144,20 +187,20 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     }
     if (!warm || fallback) {
       solver = base;
-      const bool squeezed =
-          newton && p.size > options_.max_start_radius && p.alpha < options_.route_alpha;
+      const bool squeezed = newton && p.size > options_.continuation.max_start_radius &&
+                            p.alpha < options_.routes.alpha;
       auto from_sphere = [&] {
         if (squeezed) return base->ViaPreInflation(p, 0.0);
         const Eigen::VectorXd Z = base->ColdStart(p.size);
         return newton ? base->Continue(pr, Z, 0.0) : base->Explicit(pr, Z);
       };
-      auto via_parachute = [&] { return base->ViaPreInflation(p, options_.route_eps); };
-      // (For a squeezed start from route_eps on, the two routes are the same solve.)
-      const bool route = newton && options_.parachute_route && p.alpha < options_.route_alpha &&
-                         !(squeezed && p.eps >= options_.route_eps);
+      auto via_parachute = [&] { return base->ViaPreInflation(p, options_.routes.parachute_eps); };
+      // (For a squeezed start from routes.parachute_eps on, the two routes are the same solve.)
+      const bool route = newton && options_.routes.parachute && p.alpha < options_.routes.alpha &&
+                         !(squeezed && p.eps >= options_.routes.parachute_eps);
       // In flow strong enough for a parachute the second route is tried first: the continuation
       // from the sphere then mostly stalls on the compressed branch, after a long search.
-      const bool parachute_first = route && p.eps >= options_.route_first_eps;
+      const bool parachute_first = route && p.eps >= options_.routes.first_eps;
       // Every route is tried before a failure is reported, also after a located fold: another
       // branch (a parachute reached through pre-inflation) may hold a steady shape. When all
       // fail, a fold (only ever found from the sphere) is the verdict, and otherwise the first
@@ -186,7 +229,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
         keep_handover();
       }
       const auto* es = std::get_if<EvansSkalakLaw>(&p.law);
-      if (newton && es && es->A < options_.route_es_A && out.status != SolveStatus::kSteady &&
+      if (newton && es && es->A < options_.routes.es_A && out.status != SolveStatus::kSteady &&
           !IsStop(out.failure)) {
         try_also(base->ViaStifferArea(p), "via a stiffer area modulus: ");
         keep_handover();
@@ -197,9 +240,10 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   // Resolution that adapts: a shape the nodes do not resolve is handed to a solver with more
   // intervals, which continues from it (re-sampled on its nodes, same node map), and from there
   // to p when it was a route's intermediate capsule.
-  for (int next; out.status != SolveStatus::kSteady && out.failure != SolveFailure::kFold &&
-                 !IsStop(out.failure) && solver->handover.valid &&
-                 (next = FinerIntervals(solver->n(), options_.max_membrane_intervals)) > 0;) {
+  for (int next;
+       out.status != SolveStatus::kSteady && out.failure != SolveFailure::kFold &&
+       !IsStop(out.failure) && solver->handover.valid &&
+       (next = FinerIntervals(solver->n(), options_.resolution.max_membrane_intervals)) > 0;) {
     const Impl::Handover h = solver->handover;
     // (N strictly grows, so this ends; a solver already used in this solve, the warm start's,
     // keeps its counters.)

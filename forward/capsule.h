@@ -94,89 +94,137 @@ enum class SteadyMethod {
   kExplicit,  // the paper's time integration from the inflated sphere (reference method)
 };
 
-struct CapsuleSolverOptions {
-  int membrane_intervals = 48;   // N; N + 1 material nodes (the standard preset)
-  // Resolution that adapts: a shape these nodes do not resolve (max_geometry_tail and
-  // max_tension_tail below) is handed to a solver with 1.5 times the intervals (a multiple of 8),
-  // up to this many, which continues from it. 0: membrane_intervals, no refinement.
+// The material nodes (capsule_shape.cc, material_map.h) and the adaptive resolution (capsule.cc).
+struct CapsuleResolutionOptions {
+  int membrane_intervals = 48;  // N; N + 1 material nodes (the standard preset)
+  // Resolution that adapts: a shape these nodes do not resolve (CapsuleAcceptanceOptions) is
+  // handed to a solver with 1.5 times the intervals (a multiple of 8), up to this many, which
+  // continues from it. 0: membrane_intervals, no refinement.
   int max_membrane_intervals = 0;
-  TubeOptions tube;
-  QuadratureOptions quadrature;
+  // Node clustering at a parachute's rim (material_map.h): after a converged continuation step
+  // whose spectral tails exceed adapt_tail_fraction of the acceptance thresholds, the material
+  // nodes are redistributed towards the rim (the rear curvature maximum) with a denser map and
+  // the step is re-converged; at most max_remaps times per solve, up to 1/g' of about 14 at
+  // N = 48.
+  bool adapt_nodes = true;
+  double adapt_tail_fraction = 0.2;
+  int max_remaps = 6;
+
+  bool IsValid(std::string* error) const;
+};
+
+// What a converged shape must satisfy to be reported steady (capsule_stability.cc,
+// capsule_residual.cc).
+struct CapsuleAcceptanceOptions {
+  // Resolution: the largest Chebyshev coefficient among the top third of modes, relative to the
+  // largest, of x and r (geometry) and of T1. Above these the shape is under-resolved (a parachute
+  // rim too sharp for N) and is not reported as steady. Calibrated on Sk, a/R = 0.8: a tension
+  // tail of 2e-3 went with a rear-curvature error below 1%, one of 2e-2 with 11% (the presets'
+  // tails and errors: docs/accuracy.md).
+  double max_geometry_tail = 5e-4;
+  double max_tension_tail = 5e-3;
+  // Linear stability where some tension is compressive (a membrane under tension everywhere was
+  // stable in every case checked): eigenvalues of the full Jacobian of the shape dynamics
+  // restricted to the volume and gauge constraints. A growing mode means the equilibrium would
+  // buckle away (the alpha = 0 rear), so it is not reported as steady.
+  bool check_stability = true;
+  // Bounds of the branch: a larger meridian stretch or length means it has run away.
+  double max_lambda1 = 6.0;
+  double max_length = 10.0;  // Lx, in R
+
+  bool IsValid(std::string* error) const;
+};
+
+// Pseudo-transient Newton (capsule_newton.cc).
+struct CapsuleNewtonOptions {
   // max |u - U e_x - kappa n| at a steady state, in V; the volume and gauge constraints are held
   // to max(1e-12, 1e-4 velocity_tolerance).
   double velocity_tolerance = 1e-8;
-  int max_newton_iterations = 60;    // per continuation step
-  // From the sphere, a target eps above initial_eps_step is first tried directly, with at most
-  // this many pseudo-transient Newton iterations (0: never); the shape is kept when resolved,
-  // under tension and on uniform nodes, otherwise the continuation below decides.
+  int max_iterations = 60;  // per continuation step
+  // From the sphere, a target eps above CapsuleContinuationOptions::initial_eps_step is first
+  // tried directly, with at most this many iterations (0: never); the shape is kept when
+  // resolved, under tension and on uniform nodes, otherwise the continuation decides.
   int direct_iterations = 40;
+
+  bool IsValid(std::string* error) const;
+};
+
+// Continuation in eps and along the branch's arclength (capsule_continuation.cc,
+// capsule_branch.cc).
+struct CapsuleContinuationOptions {
   double initial_eps_step = 0.01;
   double max_eps_step = 0.1;
   double min_eps_step = 5e-5;
-  int max_continuation_steps = 200;
-  double max_lambda1 = 6.0;          // a larger meridian stretch means no steady state
-  double max_length = 10.0;          // likewise for Lx, in R
-  double max_wall_seconds = 600.0;
-  // Polled with the wall-time limit (once per Newton iteration or time step): when it returns
-  // true the solve stops as kNotConverged, "stopped by request" (a fit's own time limit, or an
-  // interrupted batch). Empty: never.
-  std::function<bool()> stop;
+  int max_steps = 200;
+  // The continuation starts from the inflated sphere, or, for a capsule wider than this (in R),
+  // from the prolate spheroid of the same volume with this equatorial radius. With alpha below
+  // CapsuleRouteOptions::alpha, for the Newton method, that spheroid is far from any steady shape
+  // in weak flow (the film between capsule and wall is thin) and its first continuation step can
+  // stagnate: the capsule pre-inflated by that alpha is continued to eps instead, and its
+  // pre-inflation taken back there.
+  double max_start_radius = 0.95;
+
+  bool IsValid(std::string* error) const;
+};
+
+// The paths through parameter space tried before a failure is reported (capsule.cc,
+// capsule_continuation.cc).
+struct CapsuleRouteOptions {
   // Solve(p, start): when the continuation from start fails, solve again from the sphere (not
   // after a fold located on start's own branch, the time limit or a stop). A fit turns this off:
   // its optimiser treats the failure as an infeasible point and steps back, which is far cheaper
   // than a failing cold continuation.
   bool cold_fallback = true;
-  // The continuation starts from the inflated sphere, or, for a capsule wider than this (in R),
-  // from the prolate spheroid of the same volume with this equatorial radius. With alpha below
-  // route_alpha (below), for the Newton method, that spheroid is far from any steady shape in
-  // weak flow (the film between capsule and wall is thin) and its first continuation step can
-  // stagnate: the capsule pre-inflated by route_alpha is continued to eps instead, and its
-  // pre-inflation taken back to alpha there.
-  double max_start_radius = 0.95;
   // Without pre-inflation the rear is compressed in weak flow, and the continuation from the
-  // sphere can end on an unstable compressed equilibrium (see check_stability) or stall, while a
+  // sphere can end on an unstable compressed equilibrium (check_stability) or stall, while a
   // stable parachute exists (the paper's alpha = 0 capsule has a concave rear at eps = 0.012).
-  // When a solve from the sphere with alpha < route_alpha does not converge, it is tried again
-  // along a second route: the capsule pre-inflated by route_alpha (no compression) continued to
-  // max(eps, route_eps), a parachute; the pre-inflation taken back to alpha there; the
-  // continuation down to eps along the parachute branch. From route_first_eps on, this route is
-  // tried first (the parachute branch of an Sk capsule with alpha = 0 at a/R = 0.8 reaches down
-  // to eps = 0.02 at N = 48; below, the sphere's compressed branch is stable up to some eps).
-  bool parachute_route = true;
-  double route_alpha = 0.025;
-  double route_eps = 0.2;
-  double route_first_eps = 0.02;
+  // When a solve from the sphere with alpha below `alpha` does not converge, it is tried again
+  // along a second route: the capsule pre-inflated by `alpha` (no compression) continued to
+  // max(eps, parachute_eps), a parachute; the pre-inflation taken back to alpha there; the
+  // continuation down to eps along the parachute branch. From first_eps on, this route is tried
+  // first (the parachute branch of an Sk capsule with alpha = 0 at a/R = 0.8 reaches down to
+  // eps = 0.02 at N = 48; below, the sphere's compressed branch is stable up to some eps).
+  bool parachute = true;
+  double alpha = 0.025;
+  double parachute_eps = 0.2;
+  double first_eps = 0.02;
   // Evans-Skalak with a small area modulus: when the solve from the sphere does not converge for
-  // A < route_es_A, the law with A = route_es_A is solved at eps and A lowered from it there
-  // (the branch from the sphere of A = 1, alpha 2.5%, a/R 0.8 stalls near its rear inversion,
-  // eps 0.016 at the standard preset, while its parachute at eps 0.05 exists).
-  double route_es_A = 3.0;
-  SteadyMethod method = SteadyMethod::kNewton;
-  // Explicit method: Heun steps dt = explicit_step_factor * eps * (smallest node spacing), until
-  // the paper's criteria |dT1max/dt| < 1e-2 G_s Q/(pi R^3) and |d Delta p/dt| < 1e-2 G_s Q/(pi R^4)
-  // (in solver units |d dp/dt| < 1e-2/eps) hold over a window of explicit_window time units.
-  double explicit_step_factor = 0.5;
-  double explicit_window = 0.1;
+  // A < es_A, the law with A = es_A is solved at eps and A lowered from it there (the branch from
+  // the sphere of A = 1, alpha 2.5%, a/R 0.8 stalls near its rear inversion, eps 0.016 at the
+  // standard preset, while its parachute at eps 0.05 exists).
+  double es_A = 3.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+// SteadyMethod::kExplicit: Heun steps dt = step_factor * eps * (smallest node spacing), until the
+// paper's criteria |dT1max/dt| < 1e-2 G_s Q/(pi R^3) and |d Delta p/dt| < 1e-2 G_s Q/(pi R^4)
+// (in solver units |d dp/dt| < 1e-2/eps) hold over a window of `window` time units
+// (capsule_explicit.cc).
+struct CapsuleExplicitOptions {
+  double step_factor = 0.5;
+  double window = 0.1;
   int max_time_steps = 200000;
-  // Resolution check of a converged shape: the largest Chebyshev coefficient among the top third
-  // of modes, relative to the largest, of x and r (geometry) and of T1. Above these the shape is
-  // under-resolved (a parachute rim too sharp for N) and is not reported as steady. Calibrated on
-  // Sk, a/R = 0.8: a tension tail of 2e-3 went with a rear-curvature error below 1%, one of 2e-2
-  // with 11% (the presets' tails and errors: docs/accuracy.md).
-  double max_geometry_tail = 5e-4;
-  double max_tension_tail = 5e-3;
-  // Node clustering at a parachute's rim (material_map.h): after a converged continuation step
-  // whose spectral tails exceed adapt_tail_fraction of the thresholds above, the material nodes
-  // are redistributed towards the rim (the rear curvature maximum) with a denser map and the
-  // step is re-converged; at most max_remaps times per solve, up to 1/g' of about 14 at N = 48.
-  bool adapt_nodes = true;
-  double adapt_tail_fraction = 0.2;
-  int max_remaps = 6;
-  // Linear stability of a converged shape where some tension is compressive (a membrane under
-  // tension everywhere was stable in every case checked): eigenvalues of the full Jacobian of the
-  // shape dynamics restricted to the volume and gauge constraints. A growing mode means the
-  // equilibrium would buckle away (the alpha = 0 rear), so it is not reported as steady.
-  bool check_stability = true;
+
+  bool IsValid(std::string* error) const;
+};
+
+// One nested struct per component.
+struct CapsuleSolverOptions {
+  SteadyMethod method = SteadyMethod::kNewton;
+  TubeOptions tube;
+  QuadratureOptions quadrature;
+  CapsuleResolutionOptions resolution;
+  CapsuleAcceptanceOptions acceptance;
+  CapsuleNewtonOptions newton;
+  CapsuleContinuationOptions continuation;
+  CapsuleRouteOptions routes;
+  CapsuleExplicitOptions time_integration;
+  double max_wall_seconds = 600.0;
+  // Polled with the wall-time limit (once per Newton iteration or time step): when it returns
+  // true the solve stops as kNotConverged, "stopped by request" (a fit's own time limit, or an
+  // interrupted batch). Empty: never.
+  std::function<bool()> stop;
 
   bool IsValid(std::string* error) const;
 };

@@ -209,7 +209,8 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
       Eigen::VectorXd Z =
           last->Z + (next.Z - last->Z) * ((target - last->eps) / (next.eps - last->eps));
       Evaluation ev;
-      if (!Newton(pr, target, options.velocity_tolerance, 100.0, &Z, &ev, why, NewtonMode::kFull))
+      if (!Newton(pr, target, options.newton.velocity_tolerance, 100.0, &Z, &ev, why,
+                  NewtonMode::kFull))
         return unfollowed(*why);
       *last = {std::move(Z), target, std::move(ev)};
       return BranchEnd::kTarget;

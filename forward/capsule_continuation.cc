@@ -16,10 +16,10 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   CapsuleSolution out;
   const double target = pr.p.eps;
   // Intermediate continuation points need not be converged as tightly as the target.
-  const double loose = std::max(options.velocity_tolerance, 1e-5);
+  const double loose = std::max(options.newton.velocity_tolerance, 1e-5);
   double eps_c = eps_start;
-  double step =
-      std::copysign(std::min(options.initial_eps_step, std::abs(target - eps_c)), target - eps_c);
+  double step = std::copysign(
+      std::min(options.continuation.initial_eps_step, std::abs(target - eps_c)), target - eps_c);
   Eigen::VectorXd Z_prev;
   double eps_prev = -1.0;
   int remaps = 0;
@@ -35,8 +35,8 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     ev = std::move(trial);
     have_solution = true;
   };
-  if (eps_start == 0.0 && options.direct_iterations > 0 &&
-      std::abs(target) > options.initial_eps_step) {
+  if (eps_start == 0.0 && options.newton.direct_iterations > 0 &&
+      std::abs(target) > options.continuation.initial_eps_step) {
     // Straight to the target: the pseudo-transient iteration from the sphere follows the
     // capsule's relaxation in the flow, as the explicit method does, but with Newton's steps.
     // It is a probe (NewtonMode::kProbe), so that a failure costs a few evaluations. Its shape
@@ -55,7 +55,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     Evaluation trial;
     MaterialMap denser;
     Failure unresolved;
-    if (Newton(pr, target, options.velocity_tolerance, 0.5, &Zd, &trial, &why,
+    if (Newton(pr, target, options.newton.velocity_tolerance, 0.5, &Zd, &trial, &why,
                NewtonMode::kProbe) &&
         Resolved(Zd, trial, &unresolved) && !Compressed(trial.membrane) &&
         !DenserMap(trial, TailScore(Zd, trial), &denser)) {
@@ -68,7 +68,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       container_hi = hi_before;
     }
   }
-  while (!(have_solution && eps_c == target) && steps < options.max_continuation_steps) {
+  while (!(have_solution && eps_c == target) && steps < options.continuation.max_steps) {
     ++steps;
     const double eps_t =
         (step == 0.0 || std::abs(target - eps_c) <= std::abs(step)) ? target : eps_c + step;
@@ -80,8 +80,8 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     // From the sphere, a small pseudo-time step (the relaxation time of the capsule is O(1));
     // from a converged neighbour, almost pure Newton.
     const double dtau0 = have_solution || eps_start > 0.0 ? 100.0 : 0.5;
-    bool converged = Newton(pr, eps_t, eps_t == target ? options.velocity_tolerance : loose, dtau0,
-                            &Zt, &trial, &why, NewtonMode::kFull);
+    bool converged = Newton(pr, eps_t, eps_t == target ? options.newton.velocity_tolerance : loose,
+                            dtau0, &Zt, &trial, &why, NewtonMode::kFull);
     // The node clustering (AdaptNodes) needs the spectral tails to grow through its window step
     // by step. A step past the resolution limit that more than doubles them is too long: Newton
     // landed on a shape the nodes cannot follow (MR Psi = 1, a/R 0.8, N = 32, from eps 0.023 to
@@ -97,21 +97,21 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     }
     if (converged) {
       accept(Zt, eps_t, trial);
-      AdaptNodes(pr, eps_c, eps_c == target ? options.velocity_tolerance : loose, &Z, &ev, &Z_prev,
-                 &remaps);
+      AdaptNodes(pr, eps_c, eps_c == target ? options.newton.velocity_tolerance : loose, &Z, &ev,
+                 &Z_prev, &remaps);
       if (eps_c == target) break;
       // Aim at about five Newton iterations per step.
       const int used = iterations - before;
       step *= used <= 3 ? 2.0 : used <= 6 ? 1.3 : 0.7;
-      step = std::copysign(std::min(std::abs(step), options.max_eps_step), step);
+      step = std::copysign(std::min(std::abs(step), options.continuation.max_eps_step), step);
     } else {
       step *= 0.5;
-      if (std::abs(step) < options.min_eps_step || OutOfTime()) break;
+      if (std::abs(step) < options.continuation.min_eps_step || OutOfTime()) break;
     }
   }
   out.continuation_steps = steps;
   if (!(have_solution && eps_c == target)) {
-    if (steps >= options.max_continuation_steps)
+    if (steps >= options.continuation.max_steps)
       why.Set(SolveFailure::kStalled, "continuation step limit reached");
     if (OutOfTime()) {
       why = StopReason();
@@ -129,7 +129,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
         Z = std::move(last.Z);
         eps_c = target;
         ev = std::move(last.ev);
-        AdaptNodes(pr, eps_c, options.velocity_tolerance, &Z, &ev, &Z_prev, &remaps);
+        AdaptNodes(pr, eps_c, options.newton.velocity_tolerance, &Z, &ev, &Z_prev, &remaps);
       } else if (end == BranchEnd::kFold) {
         char buf[240];
         // Followed down in eps (from a parachute towards weak flow), a branch that turns back
@@ -158,7 +158,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     }
     const bool compressed = Compressed(ev.membrane);
     double rate = std::numeric_limits<double>::quiet_NaN();
-    if (options.check_stability && compressed) {
+    if (options.acceptance.check_stability && compressed) {
       if (!GrowthRate(pr, Z, eps_c, ev, &rate)) {
         Fail(&out, {SolveFailure::kSingular, ""},
              "converged, but the stability of the compressed shape could not be checked");
@@ -207,14 +207,14 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
 CapsuleSolution CapsuleSolver::Impl::ViaPreInflation(const CapsuleParameters& p,
                                                      double eps_detour) {
   CapsuleParameters q = p;
-  q.alpha = options.route_alpha;
+  q.alpha = options.routes.alpha;
   q.eps = std::max(p.eps, eps_detour);
   return Intermediate(Path(q, Continue(MakeProblem(q), ColdStart(p.size), 0.0), p));
 }
 
 CapsuleSolution CapsuleSolver::Impl::ViaStifferArea(const CapsuleParameters& p) {
   CapsuleParameters q = p;
-  q.law = EvansSkalakLaw{options.route_es_A};
+  q.law = EvansSkalakLaw{options.routes.es_A};
   return Intermediate(Path(q, Continue(MakeProblem(q), ColdStart(p.size), 0.0), p));
 }
 

@@ -22,15 +22,15 @@ CapsuleSolution CapsuleSolver::Impl::Explicit(const Problem& pr, Eigen::VectorXd
     const Eigen::Matrix2Xd X = NodesOf(Z);
     for (int j = 0; j < n; ++j) h_min = std::min(h_min, (X.col(j + 1) - X.col(j)).norm());
   }
-  const double dt = options.explicit_step_factor * eps * h_min;
-  const int window = std::max(1, static_cast<int>(std::ceil(options.explicit_window / dt)));
+  const double dt = options.time_integration.step_factor * eps * h_min;
+  const int window = std::max(1, static_cast<int>(std::ceil(options.time_integration.window / dt)));
   Evaluation ev, ev2;
   Eigen::VectorXd v1, v2;
   double U = 0.0, U2 = 0.0, t1_prev = 0.0, dp_prev = 0.0;
   auto pressure_drop = [&](const Evaluation& e) {
     return ContainerPressureDrop(container->container(), e.response * (-e.load / eps));
   };
-  for (int step = 0; step < options.max_time_steps; ++step) {
+  for (int step = 0; step < options.time_integration.max_time_steps; ++step) {
     if (OutOfTime()) {
       const Failure f = StopReason();
       Fail(&out, f, f.what + " before the steady criteria held");

@@ -253,7 +253,7 @@ struct CapsuleSolver::Impl {
   bool GeometricTerm(const Problem& pr, const Eigen::VectorXd& Z, double eps, const Evaluation& ev,
                      const Eigen::MatrixXd& J_frozen, Eigen::MatrixXd* E);
 
-  // Resolution check of a converged shape (CapsuleSolverOptions::max_geometry_tail).
+  // Resolution check of a converged shape (CapsuleAcceptanceOptions).
   bool Resolved(const Eigen::VectorXd& Z, const Evaluation& ev, Failure* why) const;
 
   // Largest real part of the eigenvalues of the shape dynamics dZ/dt = F(Z) linearised at a
@@ -263,7 +263,7 @@ struct CapsuleSolver::Impl {
   bool GrowthRate(const Problem& pr, const Eigen::VectorXd& Z, double eps, const Evaluation& ev,
                   double* rate);
 
-  // A tension below zero somewhere: the equilibrium may be unstable (check_stability).
+  // A tension below zero somewhere: the equilibrium may be unstable (acceptance.check_stability).
   static bool Compressed(const MembraneState& s) {
     return std::min(s.T1.minCoeff(), s.T2.minCoeff()) < 0.0;
   }
@@ -279,8 +279,8 @@ struct CapsuleSolver::Impl {
            std::abs(ev.F[q + 1]) <= constraints;
   }
 
-  // kFull: the solver's iteration, at most max_newton_iterations. kProbe: a cheap attempt that may
-  // fail, at most direct_iterations, with no measured shape sensitivity (2N operator
+  // kFull: the solver's iteration, at most newton.max_iterations. kProbe: a cheap attempt that may
+  // fail, at most newton.direct_iterations, with no measured shape sensitivity (2N operator
   // evaluations), given up at the first rejected step or residual that does not fall (the
   // successful probes of docs/accuracy.md fall at every iteration).
   enum class NewtonMode { kFull, kProbe };
@@ -328,10 +328,10 @@ struct CapsuleSolver::Impl {
   CapsuleSolution Continue(const Problem& pr, Eigen::VectorXd Z, double eps_start);
   CapsuleSolution Sphere(const Problem& pr);
   CapsuleSolution Explicit(const Problem& pr, Eigen::VectorXd Z);
-  // The capsule pre-inflated by route_alpha continued from the sphere to max(p.eps, eps_detour),
+  // The capsule pre-inflated by routes.alpha continued from the sphere to max(p.eps, eps_detour),
   // then along Path to p.
   CapsuleSolution ViaPreInflation(const CapsuleParameters& p, double eps_detour);
-  // The Evans-Skalak capsule with A = route_es_A solved at p.eps, then along Path to p.
+  // The Evans-Skalak capsule with A = routes.es_A solved at p.eps, then along Path to p.
   CapsuleSolution ViaStifferArea(const CapsuleParameters& p);
   // From the steady s of `from` (same law kind) to `to`: the pre-inflation and law parameter at
   // from.eps, then eps to to.eps; s's failure when it is not steady, or the first failing step.
@@ -340,16 +340,16 @@ struct CapsuleSolver::Impl {
 
   // The start of a continuation from eps = 0 on uniform nodes: the inflated sphere, or for a
   // capsule nearly as wide as the tube (whose sphere would touch the wall) the squeezed spheroid
-  // of its volume (CapsuleSolverOptions::max_start_radius). Forgets what earlier solves measured
-  // and the tube they lengthened, so that a solve from the sphere is the same in a reused solver
-  // as in a fresh one: where two equilibria lie close together (past a buckling onset,
+  // of its volume (CapsuleContinuationOptions::max_start_radius). Forgets what earlier solves
+  // measured and the tube they lengthened, so that a solve from the sphere is the same in a reused
+  // solver as in a fresh one: where two equilibria lie close together (past a buckling onset,
   // forward/critical.h) the Newton path decides which one is found.
   Eigen::VectorXd ColdStart(double size) {
     SetMap(MaterialMap{});
     ForgetSensitivities();
     container.reset();
     rejected_score = 0.0;
-    const double b = std::min(size, options.max_start_radius);
+    const double b = std::min(size, options.continuation.max_start_radius);
     return Pack(SpheroidNodes(size, b, sp), 2.0 * (1.0 - 0.5 * b * b), 0.0);
   }
 };

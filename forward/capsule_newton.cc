@@ -12,7 +12,7 @@ bool CapsuleSolver::Impl::Newton(const Problem& pr, double eps, double tolerance
                                  NewtonMode mode) {
   const int q = shape_unknowns(), m = q + 2;
   const int max_iterations =
-      mode == NewtonMode::kProbe ? options.direct_iterations : options.max_newton_iterations;
+      mode == NewtonMode::kProbe ? options.newton.direct_iterations : options.newton.max_iterations;
   if (!Evaluate(pr, *Z, eps, ev)) {
     *why = ev->error;
     return false;

@@ -58,14 +58,14 @@ bool CapsuleSolver::Impl::Evaluate(const Problem& pr, const Eigen::VectorXd& Z, 
   const Eigen::Matrix2Xd X = NodesOf(Z);
   ev->ok = false;
   if (!Load(pr, X, &ev->membrane, &ev->load, &ev->error)) return false;
-  if (ev->membrane.lambda1.maxCoeff() > options.max_lambda1) {
+  if (ev->membrane.lambda1.maxCoeff() > options.acceptance.max_lambda1) {
     ev->error.Set(SolveFailure::kOutOfBounds, "meridian stretch beyond max_lambda1");
     return false;
   }
   const MembraneBoundary m(X, sp);
   Extent(m, &ev->x_min, &ev->x_max);
   const double length = ev->x_max - ev->x_min;
-  if (!(length <= options.max_length)) {  // NaN too: the tube needs a length
+  if (!(length <= options.acceptance.max_length)) {  // NaN too: the tube needs a length
     if (std::isfinite(length))
       ev->error.Set(SolveFailure::kOutOfBounds, "capsule length beyond max_length");
     else

@@ -13,12 +13,14 @@ double capsule_internal::SpectralTail(const Eigen::VectorXd& c) {
 }
 
 CapsuleSolver::Impl::Impl(const CapsuleSolverOptions& o)
-    : options(o), sp(o.membrane_intervals), modes(std::max(4, (2 * o.membrane_intervals) / 3)) {
+    : options(o),
+      sp(o.resolution.membrane_intervals),
+      modes(std::max(4, (2 * o.resolution.membrane_intervals) / 3)) {
   // Shape unknowns: the Chebyshev coefficients a_0..a_M of x and b_1..b_(M-1) of r, M = 2N/3
   // (the 2/3 rule): the membrane mechanics and the integrals run on the N + 1 nodes, and the
   // residual is projected on the same M modes. Without this the collocation admits odd-even
   // (sawtooth) equilibria that the load hardly resists.
-  const int n = o.membrane_intervals, M = modes, q = 2 * M;
+  const int n = o.resolution.membrane_intervals, M = modes, q = 2 * M;
   basis = Eigen::MatrixXd::Zero(2 * (n + 1), q);
   project = Eigen::MatrixXd::Zero(q, 2 * (n + 1));
   for (int j = 0; j <= n; ++j) {
@@ -59,13 +61,15 @@ void CapsuleSolver::Impl::Tails(const Eigen::VectorXd& Z, const Evaluation& ev, 
 double CapsuleSolver::Impl::TailScore(const Eigen::VectorXd& Z, const Evaluation& ev) const {
   double geometry, tension;
   Tails(Z, ev, &geometry, &tension);
-  return std::max(geometry / options.max_geometry_tail, tension / options.max_tension_tail);
+  return std::max(geometry / options.acceptance.max_geometry_tail,
+                  tension / options.acceptance.max_tension_tail);
 }
 
 bool CapsuleSolver::Impl::DenserMap(const Evaluation& ev, double score, MaterialMap* map) const {
   static constexpr double kMaxStrength = 0.95;
-  if (!options.adapt_nodes) return false;
-  if (score <= options.adapt_tail_fraction || score <= 1.5 * rejected_score) return false;
+  if (!options.resolution.adapt_nodes) return false;
+  if (score <= options.resolution.adapt_tail_fraction || score <= 1.5 * rejected_score)
+    return false;
   const double s = sp.map().strength;
   if (s >= kMaxStrength) return false;
   // The map's own modes decay as q^k = (1 - width)^k: keep them below 1e-5 at the last shape
@@ -84,7 +88,7 @@ void CapsuleSolver::Impl::AdaptNodes(const Problem& pr, double eps, double toler
                                      int* remaps) {
   MaterialMap map;
   double score = TailScore(*Z, *ev);
-  while (*remaps < options.max_remaps && DenserMap(*ev, score, &map)) {
+  while (*remaps < options.resolution.max_remaps && DenserMap(*ev, score, &map)) {
     ++*remaps;
     const MaterialMap old = sp.map();
     Eigen::VectorXd Zr = Reexpress(*Z, map);

@@ -12,7 +12,9 @@ bool CapsuleSolver::Impl::Resolved(const Eigen::VectorXd& Z, const Evaluation& e
                                    Failure* why) const {
   double tail_g, tail_t;
   Tails(Z, ev, &tail_g, &tail_t);
-  if (tail_g <= options.max_geometry_tail && tail_t <= options.max_tension_tail) return true;
+  if (tail_g <= options.acceptance.max_geometry_tail &&
+      tail_t <= options.acceptance.max_tension_tail)
+    return true;
   char buf[320];
   const MaterialMap& map = sp.map();
   std::snprintf(buf, sizeof buf,

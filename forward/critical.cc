@@ -92,7 +92,7 @@ CriticalResult FindCriticalCapillary(const CapsuleSolverOptions& solver_options,
   p.eps = o.eps_start;
   if (!o.IsValid(&r.message) || !p.IsValid(&r.message)) return r;
   CapsuleSolverOptions branch_options = solver_options;
-  branch_options.parachute_route = false;
+  branch_options.routes.parachute = false;
   CapsuleSolver branch(branch_options);
   SlugBranch f;
   f.solver = &branch;

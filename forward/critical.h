@@ -11,7 +11,7 @@
 //  - the convex rear, compressed (no or little pre-inflation, the paper's section 4.1), loses its
 //    linear stability: there the branch crosses a second one, stable beyond, which the
 //    presets do not resolve far (docs/model.md). Brent then refines the root of the largest
-//    growth rate (CapsuleSolverOptions::check_stability), which is smooth in eps on the
+//    growth rate (CapsuleAcceptanceOptions::check_stability), which is smooth in eps on the
 //    compressed branch, and the result is refused when the rate jumps across the final bracket
 //    instead (a change of branch).
 #ifndef CAPFIT_FORWARD_CRITICAL_H_
@@ -55,7 +55,7 @@ struct CriticalResult {
 
 // p.eps is ignored. solver_options (resolution, limits, stop) apply to every solve, except that
 // the search stays on the branch from the sphere (no parachute route; a capsule wider than
-// max_start_radius still starts pre-inflated, capsule.h). Its solvers are its own.
+// continuation.max_start_radius still starts pre-inflated, capsule.h). Its solvers are its own.
 CriticalResult FindCriticalCapillary(const CapsuleSolverOptions& solver_options,
                                      CapsuleParameters p, const CriticalOptions& options = {});
 

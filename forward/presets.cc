@@ -44,8 +44,8 @@ bool ApplyPreset(const std::string& name, RigidSphereOptions* o, std::string* er
 bool ApplyPreset(const std::string& name, CapsuleSolverOptions* o, std::string* error) {
   Resolution r;
   if (!Lookup(name, &r, error)) return false;
-  o->membrane_intervals = r.membrane_intervals;
-  o->max_membrane_intervals = r.max_membrane_intervals;
+  o->resolution.membrane_intervals = r.membrane_intervals;
+  o->resolution.max_membrane_intervals = r.max_membrane_intervals;
   o->tube.wall_h = r.wall_h;
   o->tube.wall_h_max = r.wall_h_max;
   return true;

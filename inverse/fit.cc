@@ -773,7 +773,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     return out;
   }
   so.max_wall_seconds = std::min(so.max_wall_seconds, options.max_solve_seconds);
-  so.cold_fallback = false;
+  so.routes.cold_fallback = false;
   const ParameterLayout L = MakeLayout(capsule, law, options);
   for (size_t i = 0; i < L.specs.size(); ++i) {
     const FitParameter& spec = L.specs[i];

@@ -50,12 +50,12 @@ ProbePair SolveWithAndWithoutProbe(const CapsuleParameters& p, int n) {
   CapsuleSolverOptions o = Options(n);
   ProbePair out;
   out.with = CapsuleSolver(o).Solve(p);
-  o.direct_iterations = 0;
+  o.newton.direct_iterations = 0;
   out.without = CapsuleSolver(o).Solve(p);
   return out;
 }
 
-// From the sphere the target is first solved directly (CapsuleSolverOptions::direct_iterations).
+// From the sphere the target is first solved directly (CapsuleNewtonOptions::direct_iterations).
 // Kept, it is the continuation's shape on the same nodes: at a/R 0.8, eps 0.03 (a convex rear,
 // N = 48), both converged to 1e-8 V, the nodes agree to 4e-11 R (measured; 1e-8 asserted, the
 // velocity tolerance times a relaxation time of order 1), in 12 operator evaluations against 23.
@@ -134,7 +134,7 @@ TEST(Capsule, NeoHookeanBranchOutgrowsTheNodesBeforeAFold) {
 
 // The extremes of the parameter domain, at eps = 0.05 and N = 32: large pre-inflation (10%, 15%), a
 // small capsule (a/R = 0.5), a nearly area-incompressible Skalak membrane (C = 10), Evans-Skalak
-// with A = 10 and A = 1 (reached from A = 3 at eps, route_es_A: its branch from the sphere
+// with A = 10 and A = 1 (reached from A = 3 at eps, routes.es_A: its branch from the sphere
 // stalls at eps 0.02), extreme Mooney-Rivlin (Psi = 0) and neo-Hookean (Psi = 1). Each reaches a
 // steady, resolved shape with its volume kept; more pre-inflation makes the rear more convex, and
 // a stiffer area modulus keeps Lx closer to the sphere's 2a.
@@ -164,14 +164,14 @@ TEST(Capsule, StableAtTheExtremes) {
   EXPECT_LT(std::abs(out[4].Lx - 1.6), std::abs(out[9].Lx - 1.6));  // A = 10 vs A = 1
 }
 
-// A capsule as wide as the tube starts from a squeezed spheroid (max_start_radius) since its
-// inflated sphere would touch the wall. The start does not select the steady shape: at a/R = 0.98,
-// where the sphere start works too, both reach the same shape on the same (uniform) nodes
-// (measured |dLx| 4e-9, |dCr| 4e-7, relative dp 1e-7: the Newton tolerance's level).
+// A capsule as wide as the tube starts from a squeezed spheroid (continuation.max_start_radius)
+// since its inflated sphere would touch the wall. The start does not select the steady shape: at
+// a/R = 0.98, where the sphere start works too, both reach the same shape on the same (uniform)
+// nodes (measured |dLx| 4e-9, |dCr| 4e-7, relative dp 1e-7: the Newton tolerance's level).
 TEST(Capsule, SqueezedStartReachesTheSameShape) {
   const CapsuleParameters p = Skalak(0.025, 0.98, 0.03);
   CapsuleSolverOptions from_sphere = Options(48, false);
-  from_sphere.max_start_radius = 1.0;
+  from_sphere.continuation.max_start_radius = 1.0;
   CapsuleSolver sphere_solver(from_sphere), squeezed_solver(Options(48, false));
   const CapsuleSolution a = sphere_solver.Solve(p), b = squeezed_solver.Solve(p);
   ASSERT_EQ(a.status, SolveStatus::kSteady) << a.message;

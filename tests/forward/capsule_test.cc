@@ -109,7 +109,7 @@ TEST(Capsule, PreInflationDelaysParachute) {
 
 // Paper, section 4.2: an unstressed capsule (alpha = 0, a/R = 0.8) has a concave rear at
 // eps = 0.012. The branch from the sphere is compressed and buckles there (critical_test.cc); the
-// parachute is reached along the solver's second route (CapsuleSolverOptions::parachute_route),
+// parachute is reached along the solver's second route (CapsuleRouteOptions::parachute),
 // stable and resolved. At eps = 0.012 that takes N = 64 (`capfit solve --alpha 0 --eps 0.012
 // --preset fine`: Cr = -1.228); here eps = 0.05 at N = 32 (Cr = -1.239; -1.220 at N = 48).
 TEST(Capsule, UnstressedCapsuleHasAConcaveRear) {
@@ -231,7 +231,7 @@ TEST(Capsule, UnderResolvedShapeIsNotSteady) {
 TEST(Capsule, UnderResolvedShapeIsRefined) {
   CapsuleSolverOptions o;
   ASSERT_TRUE(ApplyPreset("fast", &o, nullptr));
-  ASSERT_EQ(o.max_membrane_intervals, 48);
+  ASSERT_EQ(o.resolution.max_membrane_intervals, 48);
   const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.025, 0.8, 0.6));
   ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
   EXPECT_EQ(s.membrane_intervals, 48);
@@ -295,7 +295,7 @@ TEST(Capsule, SolveFromTheSphereForgetsEarlierSolves) {
 // steady.
 TEST(Capsule, UnstableCompressedEquilibriumIsNotSteady) {
   CapsuleSolverOptions o = Options();
-  o.parachute_route = false;  // the check itself, not the second route
+  o.routes.parachute = false;  // the check itself, not the second route
   CapsuleSolver solver(o);
   const CapsuleSolution s = solver.Solve(Skalak(0.0, 0.8, 0.005));
   EXPECT_EQ(s.status, SolveStatus::kNotConverged);

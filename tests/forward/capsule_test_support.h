@@ -15,8 +15,8 @@ namespace test_support {
 
 inline CapsuleSolverOptions Options(int n = 32, bool adapt_nodes = true) {
   CapsuleSolverOptions o;
-  o.membrane_intervals = n;
-  o.adapt_nodes = adapt_nodes;
+  o.resolution.membrane_intervals = n;
+  o.resolution.adapt_nodes = adapt_nodes;
   return o;
 }
 

@@ -75,7 +75,7 @@ TEST(Verdict, DetourFoldIsNoVerdict) {
 // inversion is sharp, docs/model.md.)
 TEST(Verdict, SlugFoldIsLocatedButNoVerdict) {
   CapsuleSolverOptions o = Options(48);
-  o.parachute_route = false;
+  o.routes.parachute = false;
   const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.01, 0.85, 0.05));
   std::printf("fold at eps %.7f, last steady eps %.7f (%s)\n", s.fold_eps, s.eps,
               ToString(s.failure));

@@ -15,9 +15,9 @@ namespace {
 using test_support::FindCritical;
 
 // A capsule as wide as the tube without pre-inflation, started pre-inflated (capsule.h,
-// max_start_radius). The paper finds it convex at eps = 0.012 (figure 6a) and concave at 0.06
-// (figure 6b); its rear inverts at eps_c = 0.0204 at N = 32 (0.0209 with the fast preset's
-// coarser wall), 0.0203 at N = 48 and 64 (docs/accuracy.md).
+// continuation.max_start_radius). The paper finds it convex at eps = 0.012 (figure 6a) and
+// concave at 0.06 (figure 6b); its rear inverts at eps_c = 0.0204 at N = 32 (0.0209 with the
+// fast preset's coarser wall), 0.0203 at N = 48 and 64 (docs/accuracy.md).
 TEST(Critical, TubeWideUnstressedCapsuleIsASlugAtWeakFlow) {
   const CriticalResult r = FindCritical(0.0, 1.0, 32);
   EXPECT_EQ(r.transition, SlugLoss::kRearInversion);
@@ -32,7 +32,7 @@ TEST(Critical, TubeWideUnstressedCapsuleIsASlugAtWeakFlow) {
 // refused, not reported. N = 48 and 64 find the onset at 0.00138 (docs/accuracy.md).
 TEST(Critical, JumpBetweenBranchesIsNotAnOnset) {
   CapsuleSolverOptions o;
-  o.membrane_intervals = 32;
+  o.resolution.membrane_intervals = 32;
   CapsuleParameters p;
   p.alpha = 0.0;
   p.size = 0.9;

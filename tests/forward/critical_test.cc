@@ -20,7 +20,7 @@ TEST(Critical, BracketsTheSignChangeOfRearCurvature) {
   EXPECT_LE(r.eps_c, r.eps_hi);
   EXPECT_LT(r.eps_hi - r.eps_lo, 2e-4);
   CapsuleSolverOptions o;
-  o.membrane_intervals = 32;
+  o.resolution.membrane_intervals = 32;
   CapsuleSolver solver(o);
   CapsuleParameters p;
   p.alpha = 0.025;

@@ -21,7 +21,7 @@ CapsuleParameters Skalak(double C, double eps) {
 
 CapsuleSolverOptions Fast() {
   CapsuleSolverOptions o;
-  o.membrane_intervals = 32;
+  o.resolution.membrane_intervals = 32;
   return o;
 }
 

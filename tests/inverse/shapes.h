@@ -89,7 +89,7 @@ inline Eigen::Matrix2Xd Reversed(const Eigen::Matrix2Xd& p) { return p.rowwise()
 // rear) and 0.06 (parachute, x not monotone along the meridian); the callers check the status.
 inline std::vector<CapsuleSolution> ForwardSolverShapes() {
   CapsuleSolverOptions o;
-  o.membrane_intervals = 32;
+  o.resolution.membrane_intervals = 32;
   CapsuleSolver solver(o);
   CapsuleParameters p;
   p.law = SkalakLaw{1.0};
