@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "forward/capsule.h"
 
@@ -23,6 +27,32 @@ CapsuleSolverOptions Fast() {
   CapsuleSolverOptions o;
   o.resolution.membrane_intervals = 32;
   return o;
+}
+
+// Invalid options are refused before any work, as invalid_input, the message naming the
+// component's option; each component's check runs (one bad value per component).
+TEST(SolverFailure, InvalidOptionsNameTheirComponent) {
+  const std::vector<std::pair<std::function<void(CapsuleSolverOptions*)>, std::string>> bad = {
+      {[](CapsuleSolverOptions* o) { o->resolution.membrane_intervals = 4; }, "resolution."},
+      {[](CapsuleSolverOptions* o) { o->acceptance.max_tension_tail = 0.0; }, "acceptance."},
+      {[](CapsuleSolverOptions* o) { o->newton.velocity_tolerance = -1.0; }, "newton."},
+      {[](CapsuleSolverOptions* o) { o->continuation.min_eps_step = 1.0; }, "continuation"},
+      {[](CapsuleSolverOptions* o) { o->routes.es_A = 0.0; }, "routes."},
+      {[](CapsuleSolverOptions* o) { o->time_integration.window = 0.0; }, "time_integration"},
+      {[](CapsuleSolverOptions* o) { o->max_wall_seconds = 0.0; }, "max_wall_seconds"},
+  };
+  for (const auto& [spoil, name] : bad) {
+    CapsuleSolverOptions o = Fast();
+    std::string error;
+    ASSERT_TRUE(o.IsValid(&error)) << error;
+    spoil(&o);
+    EXPECT_FALSE(o.IsValid(&error));
+    EXPECT_NE(error.find(name), std::string::npos) << error;
+    CapsuleSolver solver(o);
+    const CapsuleSolution s = solver.Solve(Skalak(1.0, 0.05));
+    EXPECT_EQ(s.failure, SolveFailure::kInvalidInput) << s.message;
+    EXPECT_EQ(s.operator_evaluations, 0);
+  }
 }
 
 // C = 1e308 is a valid Skalak parameter (finite, >= 0), but its tensions overflow to infinity and
