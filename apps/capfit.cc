@@ -365,7 +365,7 @@ int Sweep(const SweepArgs& a) {
     } else {
       if (Interrupted()) return;
       branch.clear();
-      capfit::CapsuleSolver solver(options);  // one per branch: it keeps what it learnt
+      capfit::CapsuleSolver solver(options);  // one per branch: its tube cache and finer solvers
       capfit::CapsuleSolution previous;
       for (double eps : epss) {
         capfit::CapsuleParameters p = p0;

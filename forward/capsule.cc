@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <string>
+#include <tuple>
 
 #include "forward/capsule_impl.h"
 
@@ -102,12 +103,31 @@ int FinerIntervals(int n, int max) {
   return next > n ? next : 0;
 }
 
+bool SameTube(const TubeOptions& a, const TubeOptions& b) {
+  return std::tie(a.end_gap, a.wall_h, a.wall_h_max, a.wall_growth, a.disc_elements,
+                  a.nodes_per_element) == std::tie(b.end_gap, b.wall_h, b.wall_h_max, b.wall_growth,
+                                                   b.disc_elements, b.nodes_per_element);
+}
+
+bool SameQuadrature(const QuadratureOptions& a, const QuadratureOptions& b) {
+  return std::tie(a.far_points, a.far_ratio, a.near_points, a.near_ratio, a.max_depth,
+                  a.self_points, a.self_exponent) == std::tie(b.far_points, b.far_ratio,
+                                                              b.near_points, b.near_ratio,
+                                                              b.max_depth, b.self_points,
+                                                              b.self_exponent);
+}
+
 // The same capsule but perhaps for eps.
 bool SameCapsule(const CapsuleParameters& a, const CapsuleParameters& b) {
   return a.size == b.size && a.alpha == b.alpha && a.bending == b.bending && SameLaw(a.law, b.law);
 }
 
 }  // namespace
+
+bool CapsuleSolver::Impl::SameDiscretisation(const TubeOptions& t,
+                                             const QuadratureOptions& q) const {
+  return SameTube(t, options.tube) && SameQuadrature(q, options.quadrature);
+}
 
 CapsuleSolver::CapsuleSolver(const CapsuleSolverOptions& options)
     : options_(options), impl_(std::make_unique<Impl>(options)) {}
@@ -147,7 +167,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     s->start = t0;
     s->operator_evaluations = 0;
     s->iterations = 0;
-    s->geometric_iteration = -1000;
+    s->Adopt(nullptr);
     s->handover = {};
     used.push_back(s);
     return s;
@@ -170,6 +190,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     if (warm) {
       solver = begin(warm_solver);
       solver->SetMap(start.map);
+      solver->Adopt(start.warm.get());
       out = solver->Continue(pr, solver->Pack(start.nodes, start.U, 0.0), start.eps);
     }
     // A start is only an initial shape: when it leads nowhere, the continuation from the sphere
@@ -270,7 +291,10 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     out.failure = SolveFailure::kNonFinite;
     out.message = "converged, but a descriptor or node is not finite";
   }
-  if (out.status == SolveStatus::kSteady) out.failure = SolveFailure::kNone;
+  if (out.status == SolveStatus::kSteady) {
+    out.failure = SolveFailure::kNone;
+    out.warm = std::make_shared<const CapsuleWarmState>(solver->state);
+  }
   out.iterations = out.operator_evaluations = 0;
   for (const Impl* s : used) {
     out.iterations += s->iterations;

@@ -23,8 +23,8 @@
 //   J_frozen = du_P/dX + (1/eps) G dDelta f/dX   (G frozen at the current shape, dDelta f/dX by
 // finite differences of the O(N^2) membrane state); the shape sensitivity of the operator,
 // (1/eps)(dG/dX) Delta f, is measured by finite differences of the full residual only when the
-// iteration slows down, then kept (also for later warm solves; a solve from the sphere forgets
-// it) and corrected by Broyden secant updates.
+// iteration slows down, then kept (also for a warm solve from this one, CapsuleWarmState) and
+// corrected by Broyden secant updates.
 // Steps solve (J - M/dtau) delta = -F with M the identity on node coordinates, dtau growing by
 // switched evolution relaxation, so that far from the solution the iteration follows the physical
 // relaxation dX/dt = u - U e_x. From the inflated sphere, a probe straight to the target eps
@@ -54,11 +54,16 @@
 // (iterations, steps, wall time, CapsuleSolverOptions::stop); a residual, Newton step or
 // descriptor that is not finite is kNotConverged (kNonFinite), never a steady result.
 //
-// Thread safety: a CapsuleSolver caches its tube factorisation and is not safe to share between
+// State: a solve's result depends on its parameters, options and start only. What it learnt on
+// the way (the shape sensitivity, the tube factorisation) travels with the steady solution
+// (CapsuleSolution::warm) and is used again only when that solution is handed back as a start.
+//
+// Thread safety: a CapsuleSolver holds its working state and is not safe to share between
 // threads; use one solver per thread. Distinct solvers are independent and may run in parallel
 // (capfit fit --jobs and capfit sweep --jobs do): they share only constant tables built once on
-// first use (thread-safe static initialisation), GSL's error handler is switched off once,
-// process-wide, the same way (gsl_errors.h), and the GSL solvers they use are allocated per call.
+// first use (thread-safe static initialisation), the immutable tube factorisations of the warm
+// states handed between them, GSL's error handler, switched off once process-wide the same way
+// (gsl_errors.h), and nothing else (the GSL solvers they use are allocated per call).
 // Results do not depend on what other solvers run meanwhile, unless a solve reaches
 // max_wall_seconds (a loaded machine reaches it sooner).
 #ifndef CAPFIT_FORWARD_CAPSULE_H_
@@ -229,6 +234,15 @@ struct CapsuleSolverOptions {
   bool IsValid(std::string* error) const;
 };
 
+// What a steady solve leaves for a solve nearby besides its shape (a sweep's next eps, a fit's
+// next evaluation): the shape sensitivity its Newton iteration measured and corrected, the
+// stability check's sensitivity, the tube it was solved in (with its factorisation) and the last
+// rejected node remap. Carried by the solution and handed back with it as a start, so that a
+// solve depends on its parameters and its start only, never on what the solver did before.
+// Opaque (capsule_impl.h); empty for a solution read from a file or not steady, and ignored by a
+// solver with other tube or quadrature options.
+struct CapsuleWarmState;
+
 struct CapsuleSolution {
   SolveStatus status = SolveStatus::kNotConverged;
   SolveFailure failure = SolveFailure::kStalled;  // why not steady, typed (solve_status.h)
@@ -255,6 +269,7 @@ struct CapsuleSolution {
   int continuation_steps = 0;
   int membrane_intervals = 0;     // the N the result was computed with (adaptive resolution)
   double wall_seconds = 0.0;
+  std::shared_ptr<const CapsuleWarmState> warm;  // for Solve(p, *this); set when steady
 };
 
 class CapsuleSolver {
@@ -269,9 +284,10 @@ class CapsuleSolver {
   // From the inflated sphere, with continuation in eps.
   CapsuleSolution Solve(const CapsuleParameters& p);
   // From a neighbouring steady solution of the same kind of law: continuation in eps from
-  // start.eps, the start's shape the first guess, at the start's N (membrane_intervals up to
-  // max_membrane_intervals). When that continuation fails, the solve starts again from the
-  // sphere (cold_fallback). A start of another law kind or N, or not steady, is ignored.
+  // start.eps, the start's shape the first guess and its warm state the first sensitivity, at the
+  // start's N (resolution.membrane_intervals up to max_membrane_intervals). When that
+  // continuation fails, the solve starts again from the sphere (routes.cold_fallback). A start of
+  // another law kind or N, or not steady, is ignored.
   CapsuleSolution Solve(const CapsuleParameters& p, const CapsuleSolution& start);
 
   // The steady profile as a dense polyline: `points` points equally spaced in the spectral angle,

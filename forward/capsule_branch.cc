@@ -148,7 +148,7 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
       why->Set(SolveFailure::kSingular, "degenerate shape in the Jacobian");
       return false;
     }
-    geometric = correction;
+    state.geometric = correction;
     geometric_iteration = iterations;
     return true;
   };

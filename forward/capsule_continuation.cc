@@ -48,9 +48,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     // no_steady_state verdict, depends on that path and its node maps (docs/model.md).
     // What a probe may change: the Broyden-corrected sensitivity it leaves on success, and the
     // tube around the capsule when it lengthens by more than the tube's margin (EnsureContainer).
-    const Eigen::MatrixXd geometric_before = geometric;
-    const std::shared_ptr<ContainerSolver> container_before = container;
-    const double lo_before = container_lo, hi_before = container_hi;
+    const CapsuleWarmState before = state;
     Eigen::VectorXd Zd = Z;
     Evaluation trial;
     MaterialMap denser;
@@ -62,10 +60,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       steps = 1;
       accept(Zd, target, trial);
     } else {
-      geometric = geometric_before;
-      container = container_before;
-      container_lo = lo_before;
-      container_hi = hi_before;
+      state = before;
     }
   }
   while (!(have_solution && eps_c == target) && steps < options.continuation.max_steps) {

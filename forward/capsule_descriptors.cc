@@ -112,7 +112,7 @@ void CapsuleSolver::Impl::Describe(const Problem& pr, const Eigen::VectorXd& Z, 
   });
   out->Lm = 2.0 * half_length;
   out->dp_reciprocal = reciprocal / M_PI;
-  out->dp = ContainerPressureDrop(container->container(), ev.response * (-ev.load / eps));
+  out->dp = ContainerPressureDrop(state.container->container(), ev.response * (-ev.load / eps));
   out->volume_error = std::abs(ev.volume / pr.V0 - 1.0);
   out->residual = ev.velocity_residual;
 }

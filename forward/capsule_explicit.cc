@@ -28,7 +28,7 @@ CapsuleSolution CapsuleSolver::Impl::Explicit(const Problem& pr, Eigen::VectorXd
   Eigen::VectorXd v1, v2;
   double U = 0.0, U2 = 0.0, t1_prev = 0.0, dp_prev = 0.0;
   auto pressure_drop = [&](const Evaluation& e) {
-    return ContainerPressureDrop(container->container(), e.response * (-e.load / eps));
+    return ContainerPressureDrop(state.container->container(), e.response * (-e.load / eps));
   };
   for (int step = 0; step < options.time_integration.max_time_steps; ++step) {
     if (OutOfTime()) {

@@ -97,6 +97,30 @@ double SpectralTail(const Eigen::VectorXd& c);
 // Every number a steady solution reports is finite.
 bool FiniteSolution(const CapsuleSolution& s);
 
+// The sensitivity the last stability check measured (GrowthRate), and where: a check at a state
+// whose nodes and load/eps are within kReuse (relative) of it, in the same tube (its bounds
+// decide it) and on the same nodes (SetMap clears it), reuses it. The term is (dG/dX) load/eps
+// and so changes by O(kReuse) there. On an ES shape a reused rate differed from a fresh
+// measurement by 4.7e-5 of the rate at eps 1e-4 (relative) away and by 4.6e-4 at 1e-3
+// (Capsule.StabilityCheckReusesANearbySensitivity; a scratch sweep). Where the rate's sign is
+// what is sought (the buckling onset of forward/critical.h), the onset moves by at most about
+// kReuse in eps, below that search's tolerance (1e-4, or 1% of eps_c). A fit's forward
+// differences solve each profile at parameters 1e-4 (relative) apart, and every compressed
+// shape among them needs a check (4N/3 operator evaluations when measured).
+struct CheckedSensitivity {
+  static constexpr double kReuse = 1e-3;
+  Eigen::MatrixXd E;
+  Eigen::Matrix2Xd nodes;
+  Eigen::VectorXd load_over_eps;
+  double lo = 0.0, hi = 0.0;
+  bool Near(const Eigen::Matrix2Xd& X, const Eigen::VectorXd& f, double c_lo, double c_hi) const {
+    if (E.size() == 0 || c_lo != lo || c_hi != hi) return false;
+    const double scale = nodes.cwiseAbs().maxCoeff(), load = load_over_eps.cwiseAbs().maxCoeff();
+    return (X - nodes).cwiseAbs().maxCoeff() <= kReuse * scale &&
+           (f - load_over_eps).cwiseAbs().maxCoeff() <= kReuse * load;
+  }
+};
+
 }  // namespace capsule_internal
 
 using capsule_internal::Clock;
@@ -111,6 +135,22 @@ using capsule_internal::Problem;
 using capsule_internal::Seconds;
 using capsule_internal::SpectralTail;
 
+// What a steady solve leaves for the next solve nearby (capsule.h): the shape sensitivity its
+// Newton iteration measured and Broyden-corrected, the last stability check's sensitivity, the
+// tube it was solved in (shared, immutable: a discarded attempt restores it, a warm start reuses
+// its factorisation), and the tail score of the last rejected remap (so that a fit's many nearby
+// solves do not retry it). With the N and the discretisation it belongs to.
+struct CapsuleWarmState {
+  int intervals = 0;
+  TubeOptions tube;
+  QuadratureOptions quadrature;
+  Eigen::MatrixXd geometric;  // (dG/dX) load/eps, reused while shapes are close
+  capsule_internal::CheckedSensitivity checked;
+  std::shared_ptr<const ContainerSolver> container;
+  double container_lo = 0.0, container_hi = 0.0;
+  double rejected_score = 0.0;
+};
+
 struct CapsuleSolver::Impl {
   explicit Impl(const CapsuleSolverOptions& o);
 
@@ -119,39 +159,13 @@ struct CapsuleSolver::Impl {
   int modes;                // M
   Eigen::MatrixXd basis;    // stacked nodal (x_j, r_j) <- shape coefficients
   Eigen::MatrixXd project;  // shape/residual modes <- stacked nodal field (x even, r odd)
-  std::shared_ptr<ContainerSolver> container;  // shared: a discarded attempt restores it
-  double container_lo = 0.0, container_hi = 0.0;
+  // What this solve carries from its start and hands to the next (capsule.h, CapsuleWarmState):
+  // set at the beginning of every solve, from the start's or empty.
+  CapsuleWarmState state;
   int operator_evaluations = 0;
   int iterations = 0;
-  Eigen::MatrixXd geometric;        // last measured (dG/dX) load/eps, reused while shapes are close
-  int geometric_iteration = -1000;  // value of `iterations` when it was measured
+  int geometric_iteration = -1000;  // value of `iterations` when state.geometric was measured
   static constexpr int kRefreshInterval = 12;
-  // The sensitivity the last stability check measured (GrowthRate), and where: a check at a state
-  // whose nodes and load/eps are within kReuse (relative) of it, in the same tube (its bounds
-  // decide it) and on the same nodes (SetMap clears it), reuses it. The term is (dG/dX) load/eps
-  // and so changes by O(kReuse) there. On an ES shape a reused rate differed from a fresh
-  // measurement by 4.7e-5 of the rate at eps 1e-4 (relative) away and by 4.6e-4 at 1e-3
-  // (Capsule.StabilityCheckReusesANearbySensitivity; a scratch sweep). Where the rate's sign is
-  // what is sought (the buckling onset of forward/critical.h), the onset moves by at most about
-  // kReuse in eps, below that search's tolerance (1e-4, or 1% of eps_c). A fit's forward
-  // differences solve each profile at parameters 1e-4 (relative) apart, and every compressed
-  // shape among them needs a check (4N/3 operator evaluations when measured).
-  struct CheckedSensitivity {
-    static constexpr double kReuse = 1e-3;
-    Eigen::MatrixXd E;
-    Eigen::Matrix2Xd nodes;
-    Eigen::VectorXd load_over_eps;
-    double lo = 0.0, hi = 0.0;
-    bool Near(const Eigen::Matrix2Xd& X, const Eigen::VectorXd& f, double c_lo, double c_hi) const {
-      if (E.size() == 0 || c_lo != lo || c_hi != hi) return false;
-      const double scale = nodes.cwiseAbs().maxCoeff(), load = load_over_eps.cwiseAbs().maxCoeff();
-      return (X - nodes).cwiseAbs().maxCoeff() <= kReuse * scale &&
-             (f - load_over_eps).cwiseAbs().maxCoeff() <= kReuse * load;
-    }
-  } checked;
-  // TailScore at the last rejected remap, kept across warm solves (which adopt the start's
-  // nodes) so that a fit's many nearby solves do not retry it; reset by a solve from the sphere.
-  double rejected_score = 0.0;
   Clock::time_point start;
   // The last shape of the requested capsule that these nodes could not resolve (set by Continue
   // when it returns kUnderResolved, cleared by CapsuleSolver::Solve): where a solver with more
@@ -204,10 +218,25 @@ struct CapsuleSolver::Impl {
   }
 
   void ForgetSensitivities() {
-    geometric.resize(0, 0);
+    state.geometric.resize(0, 0);
     geometric_iteration = -1000;
-    checked = {};
+    state.checked = {};
   }
+
+  // Adopts the state a steady solution of this solver's kind left (its nodes' N and the same tube
+  // and quadrature options); starts empty otherwise.
+  void Adopt(const CapsuleWarmState* from) {
+    geometric_iteration = -1000;
+    if (from && from->intervals == n() && SameDiscretisation(from->tube, from->quadrature)) {
+      state = *from;
+      return;
+    }
+    state = {};
+    state.intervals = n();
+    state.tube = options.tube;
+    state.quadrature = options.quadrature;
+  }
+  bool SameDiscretisation(const TubeOptions& t, const QuadratureOptions& q) const;
 
   // The shape Z (on the current nodes) re-interpolated at the material angles of `map`'s nodes
   // and projected on the shape modes there; U and kappa unchanged.
@@ -340,15 +369,13 @@ struct CapsuleSolver::Impl {
 
   // The start of a continuation from eps = 0 on uniform nodes: the inflated sphere, or for a
   // capsule nearly as wide as the tube (whose sphere would touch the wall) the squeezed spheroid
-  // of its volume (CapsuleContinuationOptions::max_start_radius). Forgets what earlier solves
-  // measured and the tube they lengthened, so that a solve from the sphere is the same in a reused
-  // solver as in a fresh one: where two equilibria lie close together (past a buckling onset,
-  // forward/critical.h) the Newton path decides which one is found.
+  // of its volume (CapsuleContinuationOptions::max_start_radius). Starts with an empty state
+  // (no sensitivity, a new tube), so that a solve from the sphere, or a route's leg from it, is
+  // the same whatever preceded it: where two equilibria lie close together (past a buckling
+  // onset, forward/critical.h) the Newton path decides which one is found.
   Eigen::VectorXd ColdStart(double size) {
     SetMap(MaterialMap{});
-    ForgetSensitivities();
-    container.reset();
-    rejected_score = 0.0;
+    Adopt(nullptr);
     const double b = std::min(size, options.continuation.max_start_radius);
     return Pack(SpheroidNodes(size, b, sp), 2.0 * (1.0 - 0.5 * b * b), 0.0);
   }

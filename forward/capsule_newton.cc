@@ -17,7 +17,7 @@ bool CapsuleSolver::Impl::Newton(const Problem& pr, double eps, double tolerance
     *why = ev->error;
     return false;
   }
-  Eigen::MatrixXd correction = geometric.rows() == m ? geometric : Eigen::MatrixXd::Zero(m, m);
+  Eigen::MatrixXd correction = state.geometric.rows() == m ? state.geometric : Eigen::MatrixXd::Zero(m, m);
   Eigen::MatrixXd J;
   if (!FrozenJacobian(pr, *Z, eps, *ev, &J)) {
     why->Set(SolveFailure::kSingular, "degenerate shape in the Jacobian");
@@ -29,7 +29,7 @@ bool CapsuleSolver::Impl::Newton(const Problem& pr, double eps, double tolerance
     if (Converged(*ev, tolerance)) {
       // The Broyden-corrected shape sensitivity is the best guess for the next solve nearby
       // (a continuation step, or a fit's next evaluation).
-      geometric = correction;
+      state.geometric = correction;
       return true;
     }
     if (mode == NewtonMode::kProbe && it > 0 && ev->velocity_residual >= history.back()) {
@@ -42,11 +42,11 @@ bool CapsuleSolver::Impl::Newton(const Problem& pr, double eps, double tolerance
     // operator evaluations); Broyden updates track it in between.
     if (mode == NewtonMode::kFull && it >= 2 && ev->velocity_residual > 0.3 * history[it - 2] &&
         iterations - geometric_iteration >= kRefreshInterval) {
-      if (!GeometricTerm(pr, *Z, eps, *ev, J, &geometric)) {
+      if (!GeometricTerm(pr, *Z, eps, *ev, J, &state.geometric)) {
         why->Set(SolveFailure::kSingular, "degenerate shape in the Jacobian");
         return false;
       }
-      correction = geometric;
+      correction = state.geometric;
       geometric_iteration = iterations;
     }
     if (it >= 12 && ev->velocity_residual > history[it - 12] / 3.0) {

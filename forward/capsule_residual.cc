@@ -28,11 +28,11 @@ void CapsuleSolver::Impl::Extent(const MembraneBoundary& m, double* lo, double* 
 }
 
 void CapsuleSolver::Impl::EnsureContainer(double lo, double hi) {
-  if (container && lo >= container_lo && hi <= container_hi) return;
-  container_lo = lo - 0.5;
-  container_hi = hi + 0.5;
-  container = std::make_shared<ContainerSolver>(
-      MakeTubeContainer(container_lo, container_hi, options.tube), options.quadrature);
+  if (state.container && lo >= state.container_lo && hi <= state.container_hi) return;
+  state.container_lo = lo - 0.5;
+  state.container_hi = hi + 0.5;
+  state.container = std::make_shared<const ContainerSolver>(
+      MakeTubeContainer(state.container_lo, state.container_hi, options.tube), options.quadrature);
 }
 
 bool CapsuleSolver::Impl::Load(const Problem& pr, const Eigen::Matrix2Xd& X, MembraneState* s,
@@ -85,13 +85,13 @@ bool CapsuleSolver::Impl::Evaluate(const Problem& pr, const Eigen::VectorXd& Z, 
     node.push_back(j);
   }
   std::vector<Eigen::Vector2d> ctargets;
-  for (const Target& t : container->targets()) ctargets.push_back(t.x);
+  for (const Target& t : state.container->targets()) ctargets.push_back(t.x);
   const QuadratureOptions& quad = options.quadrature;
   const Eigen::MatrixXd S_MM = AssembleMembraneSingleLayer(targets, node, m, quad);
   const Eigen::MatrixXd S_CM = AssembleMembraneSingleLayer(ctargets, {}, m, quad);
   const Eigen::MatrixXd S_MC =
-      AssembleSingleLayer(PointTargets(targets), container->container().boundary, quad);
-  ev->response = container->Solve(S_CM);
+      AssembleSingleLayer(PointTargets(targets), state.container->container().boundary, quad);
+  ev->response = state.container->Solve(S_CM);
   ev->G = S_MM + S_MC * ev->response;
   ++operator_evaluations;
   // u = u_P - G f with the fluid traction f = -load/eps.

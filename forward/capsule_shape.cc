@@ -68,7 +68,7 @@ double CapsuleSolver::Impl::TailScore(const Eigen::VectorXd& Z, const Evaluation
 bool CapsuleSolver::Impl::DenserMap(const Evaluation& ev, double score, MaterialMap* map) const {
   static constexpr double kMaxStrength = 0.95;
   if (!options.resolution.adapt_nodes) return false;
-  if (score <= options.resolution.adapt_tail_fraction || score <= 1.5 * rejected_score)
+  if (score <= options.resolution.adapt_tail_fraction || score <= 1.5 * state.rejected_score)
     return false;
   const double s = sp.map().strength;
   if (s >= kMaxStrength) return false;
@@ -100,7 +100,7 @@ void CapsuleSolver::Impl::AdaptNodes(const Problem& pr, double eps, double toler
     const double new_score = converged ? TailScore(Zr, trial) : score;
     if (!converged || new_score > 0.9 * score) {
       SetMap(old);
-      rejected_score = score;
+      state.rejected_score = score;
       return;
     }
     *Z = Zr;

@@ -32,15 +32,16 @@ bool CapsuleSolver::Impl::GrowthRate(const Problem& pr, const Eigen::VectorXd& Z
   if (!FrozenJacobian(pr, Z, eps, ev, &J)) return false;
   const Eigen::Matrix2Xd X = NodesOf(Z);
   const Eigen::VectorXd load_over_eps = ev.load / eps;
-  if (checked.Near(X, load_over_eps, container_lo, container_hi)) {
-    E = checked.E;
+  if (state.checked.Near(X, load_over_eps, state.container_lo, state.container_hi)) {
+    E = state.checked.E;
   } else {
-    const double lo = container_lo, hi = container_hi;
+    const double lo = state.container_lo, hi = state.container_hi;
     if (!GeometricTerm(pr, Z, eps, ev, J, &E)) return false;
     // Not kept when a perturbed shape lengthened the tube: E then mixes two tubes.
-    if (container_lo == lo && container_hi == hi) checked = {E, X, load_over_eps, lo, hi};
+    if (state.container_lo == lo && state.container_hi == hi)
+      state.checked = {E, X, load_over_eps, lo, hi};
   }
-  geometric = E;
+  state.geometric = E;
   geometric_iteration = iterations;
   const Eigen::MatrixXd Jt = J + E;
   const int d = shape_unknowns();

@@ -288,6 +288,47 @@ TEST(Capsule, SolveFromTheSphereForgetsEarlierSolves) {
   EXPECT_EQ(d.max_growth_rate, e.max_growth_rate);
 }
 
+// A warm start depends on its start only (CapsuleWarmState): from the same steady solution, a
+// solver that has solved other capsules in between, and a fresh one, reach the same shape node
+// for node with the same operator evaluations. The start's state is used: from the start
+// stripped of it (its Broyden-corrected sensitivity) Newton takes other steps to the same shape.
+// And a state from another tube discretisation is ignored (the same solve as from the stripped
+// start).
+TEST(Capsule, WarmStartDependsOnItsStartOnly) {
+  CapsuleSolver first(Options());
+  const CapsuleSolution a = first.Solve(Skalak(0.025, 0.8, 0.05));
+  ASSERT_EQ(a.status, SolveStatus::kSteady) << a.message;
+  ASSERT_NE(a.warm, nullptr);
+  const CapsuleParameters p = Skalak(0.025, 0.8, 0.055);
+  ASSERT_EQ(first.Solve(Skalak(0.1, 0.8, 0.1)).status, SolveStatus::kSteady);
+  const CapsuleSolution reused = first.Solve(p, a);
+  CapsuleSolver other(Options());
+  const CapsuleSolution fresh = other.Solve(p, a);
+  ASSERT_EQ(reused.status, SolveStatus::kSteady) << reused.message;
+  ASSERT_EQ(fresh.status, SolveStatus::kSteady) << fresh.message;
+  EXPECT_EQ(reused.operator_evaluations, fresh.operator_evaluations);
+  EXPECT_EQ((reused.nodes - fresh.nodes).cwiseAbs().maxCoeff(), 0.0);
+
+  CapsuleSolution stripped = a;
+  stripped.warm.reset();
+  const CapsuleSolution cold_state = CapsuleSolver(Options()).Solve(p, stripped);
+  ASSERT_EQ(cold_state.status, SolveStatus::kSteady) << cold_state.message;
+  // Both converged to the velocity tolerance 1e-8 V: the same shape to about that level, by
+  // other iterates.
+  const double moved = (cold_state.nodes - fresh.nodes).cwiseAbs().maxCoeff();
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LT(moved, 1e-6);
+
+  CapsuleSolverOptions coarse_wall = Options();
+  coarse_wall.tube.wall_h *= 2.0;
+  CapsuleSolver coarse(coarse_wall);
+  const CapsuleSolution other_tube = coarse.Solve(p, a), other_tube_stripped =
+                                                            coarse.Solve(p, stripped);
+  ASSERT_EQ(other_tube.status, SolveStatus::kSteady) << other_tube.message;
+  EXPECT_EQ(other_tube.operator_evaluations, other_tube_stripped.operator_evaluations);
+  EXPECT_EQ((other_tube.nodes - other_tube_stripped.nodes).cwiseAbs().maxCoeff(), 0.0);
+}
+
 // Without pre-inflation the rear is compressed (paper section 4.1): at a/R = 0.8, eps = 0.005 the
 // iteration converges to a convex-rear equilibrium with negative rear tension, whose linearised
 // shape dynamics has growing modes (largest rate measured 17.9 V/R at N = 32), while the
