@@ -124,6 +124,17 @@ bool SameCapsule(const CapsuleParameters& a, const CapsuleParameters& b) {
 
 }  // namespace
 
+bool CapsuleSolver::Impl::Handover::BetterThan(const Handover& other,
+                                               const CapsuleParameters& target) const {
+  if (!valid) return false;
+  if (!other.valid) return true;
+  const auto at_target = [&target](const Handover& h) {
+    return SameCapsule(h.p, target) && h.eps == target.eps;
+  };
+  if (at_target(*this) != at_target(other)) return at_target(*this);
+  return score < other.score;
+}
+
 bool CapsuleSolver::Impl::SameDiscretisation(const TubeOptions& t,
                                              const QuadratureOptions& q) const {
   return SameTube(t, options.tube) && SameQuadrature(q, options.quadrature);
@@ -224,8 +235,8 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       const bool parachute_first = route && p.eps >= options_.routes.first_eps;
       // Every route is tried before a failure is reported, also after a located fold: another
       // branch (a parachute reached through pre-inflation) may hold a steady shape. When all
-      // fail, a fold (only ever found from the sphere) is the verdict, and otherwise the first
-      // under-resolved shape is where more resolution takes over (below).
+      // fail, a fold (only ever found from the sphere) is the verdict, and otherwise the best
+      // under-resolved shape (Handover::BetterThan) is where more resolution takes over (below).
       Impl::Handover handover;
       const auto try_also = [&](CapsuleSolution other, const std::string& name) {
         if (other.status == SolveStatus::kSteady) {
@@ -239,7 +250,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
           out.message = std::move(other.message);
       };
       const auto keep_handover = [&] {
-        if (!handover.valid) handover = base->handover;
+        if (base->handover.BetterThan(handover, p)) handover = base->handover;
       };
       out = parachute_first ? via_parachute() : from_sphere();
       keep_handover();

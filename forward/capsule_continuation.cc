@@ -118,7 +118,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       const BranchEnd end =
           FollowBranch(pr, loose, Z_prev, eps_prev, &last, &remaps, &fold_eps, &why);
       if (end == BranchEnd::kFailed && why.reason == SolveFailure::kUnderResolved)
-        HandOver(pr, last.Z, last.eps);
+        HandOver(pr, last.Z, last.eps, TailScore(last.Z, last.ev));
       out.fold_eps = fold_eps;
       if (end == BranchEnd::kTarget) {
         Z = std::move(last.Z);
@@ -147,7 +147,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     Failure why_not;
     if (!Resolved(Z, ev, &why_not)) {
       Fail(&out, why_not, "converged but " + why_not.what);
-      HandOver(pr, Z, eps_c);
+      HandOver(pr, Z, eps_c, TailScore(Z, ev));
       out.eps = eps_prev >= 0.0 ? eps_prev : 0.0;  // the target itself is not a usable result
       return out;
     }
@@ -188,7 +188,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   const double score = have_solution ? TailScore(Z, ev) : 0.0;
   if (score > 1.0 && !IsStop(why.reason)) {
     out.failure = SolveFailure::kUnderResolved;
-    HandOver(pr, Z, eps_c);
+    HandOver(pr, Z, eps_c, score);
     std::snprintf(buf, sizeof buf,
                   "; the last steady shape is under-resolved (spectral tails %.3g times the "
                   "thresholds): a finer preset may go further",

@@ -167,18 +167,23 @@ struct CapsuleSolver::Impl {
   int geometric_iteration = -1000;  // value of `iterations` when state.geometric was measured
   static constexpr int kRefreshInterval = 12;
   Clock::time_point start;
-  // The last shape of the requested capsule that these nodes could not resolve (set by Continue
-  // when it returns kUnderResolved, cleared by CapsuleSolver::Solve): where a solver with more
-  // intervals takes over.
+  // The last shape that these nodes could not resolve (set by Continue when it returns
+  // kUnderResolved, cleared by CapsuleSolver::Solve): where a solver with more intervals takes
+  // over. `score` is its TailScore.
   struct Handover {
     bool valid = false;
     CapsuleParameters p;
     Eigen::Matrix2Xd nodes;
     MaterialMap map;
     double U = 0.0, eps = 0.0;
+    double score = 0.0;
+    // Of two shapes the routes handed over for `target`, the one more resolution most likely
+    // makes steady: a shape of the target itself before an intermediate one, then the one
+    // nearer the resolution limit.
+    bool BetterThan(const Handover& other, const CapsuleParameters& target) const;
   } handover;
-  void HandOver(const Problem& pr, const Eigen::VectorXd& Z, double eps) {
-    handover = {true, pr.p, NodesOf(Z), sp.map(), Z[shape_unknowns()], eps};
+  void HandOver(const Problem& pr, const Eigen::VectorXd& Z, double eps, double score) {
+    handover = {true, pr.p, NodesOf(Z), sp.map(), Z[shape_unknowns()], eps, score};
   }
 
   int n() const { return sp.intervals(); }

@@ -23,20 +23,22 @@ using test_support::Skalak;
 using test_support::SolveSteady;
 
 // Paper, section 4.1: an unstressed Sk capsule (alpha = 0, a/R = 0.8) reaches a steady shape up to
-// eps = 0.6. Its parachute rim (curvature about 50/R) takes the extra preset (N = 96; the fine
-// preset flags it under-resolved, docs/model.md); measured Cr = -1.210, Lx = 1.966, 112 s. Not run
-// under AddressSanitizer, where it takes over ten minutes (the code it runs is that of the other
-// tests at N = 32 to 64); the wall-time limit is raised so that a loaded machine cannot fail it.
+// eps = 0.6. Its parachute rim (curvature about 50/R) needs N = 96: the standard preset refines
+// to it from 48 (measured Cr = -1.168, Lx = 1.966, 59 s; the extra preset, N = 96 from the
+// start, Cr = -1.210, docs/accuracy.md). Not run under AddressSanitizer, where it takes over ten
+// minutes (the code it runs is that of the other tests at N = 32 to 64); the wall-time limit is
+// raised so that a loaded machine cannot fail it.
 TEST(Capsule, UnstressedCapsuleIsSteadyAtLargeFlow) {
 #ifdef __SANITIZE_ADDRESS__
   GTEST_SKIP() << "over ten minutes under AddressSanitizer";
 #endif
   CapsuleSolverOptions o;
-  ASSERT_TRUE(ApplyPreset("extra", &o, nullptr));
+  ASSERT_TRUE(ApplyPreset("standard", &o, nullptr));
   o.max_wall_seconds = 3600.0;
   const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.0, 0.8, 0.6));
   ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
   EXPECT_LT(s.volume_error, 1e-10);
+  EXPECT_EQ(s.membrane_intervals, 96);
   EXPECT_LT(s.Cr, -1.0);
   EXPECT_GT(s.Lx - s.Lfr, 0.0);
   EXPECT_FALSE(s.max_growth_rate > 0.0);

@@ -51,6 +51,23 @@ TEST(Verdict, SkalakSweepIsSteadyAtEveryFlowStrength) {
   }
 }
 
+// The paper's unstressed capsule in weak flow (section 4.1, figure 3a: alpha 0, a/R 0.8,
+// eps 0.012) is a parachute with a concave rear. Its compressed rear is stable (a growing mode
+// would make it unstable; measured rate -3.1 V/R). At N = 48 both routes end under-resolved: the
+// continuation from the sphere on uniform nodes (tension tail 1.6e-2) and the parachute reached
+// through pre-inflation, with clustered nodes (5.8e-3, the threshold 5e-3); the refinement takes
+// over from the better one and is steady at N = 72. Reference: the extra preset (N = 96),
+// Cr -1.2345; measured: standard -1.2272 (N = 72), fine -1.2280 (N = 64), so 1% (the issue's
+// tolerance against the fine preset).
+TEST(Verdict, UnstressedCapsuleIsAParachuteInWeakFlow) {
+  const CapsuleSolution s = CapsuleSolver(Preset("standard")).Solve(Skalak(0.0, 0.8, 0.012));
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_EQ(s.membrane_intervals, 72);
+  EXPECT_NEAR(s.Cr, -1.2345, 0.01 * 1.2345);
+  ASSERT_TRUE(std::isfinite(s.max_growth_rate));  // compressed somewhere, so checked
+  EXPECT_LT(s.max_growth_rate, 0.0);
+}
+
 // A tube-wide capsule with little pre-inflation (NH, alpha 1%, a/R 1, eps 0.02) used to be
 // no_steady_state: the parachute route (pre-inflated to 2.5% and continued to eps 0.2) folds at
 // eps 0.09, and that detour's fold was reported as the verdict at eps 0.02. A detour's failure is
