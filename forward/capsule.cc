@@ -128,10 +128,12 @@ bool CapsuleSolver::Impl::Handover::BetterThan(const Handover& other,
                                                const CapsuleParameters& target) const {
   if (!valid) return false;
   if (!other.valid) return true;
-  const auto at_target = [&target](const Handover& h) {
-    return SameCapsule(h.p, target) && h.eps == target.eps;
+  // 0: the target itself; 1: a route's intermediate capsule at the target's eps (a step of the
+  // path in alpha or the law parameter); 2: another eps.
+  const auto rank = [&target](const Handover& h) {
+    return h.eps != target.eps ? 2 : SameCapsule(h.p, target) ? 0 : 1;
   };
-  if (at_target(*this) != at_target(other)) return at_target(*this);
+  if (rank(*this) != rank(other)) return rank(*this) < rank(other);
   return score < other.score;
 }
 

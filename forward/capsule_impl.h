@@ -178,8 +178,8 @@ struct CapsuleSolver::Impl {
     double U = 0.0, eps = 0.0;
     double score = 0.0;
     // Of two shapes the routes handed over for `target`, the one more resolution most likely
-    // makes steady: a shape of the target itself before an intermediate one, then the one
-    // nearer the resolution limit.
+    // makes steady: a shape of the target itself, then one of a route's intermediate capsule at
+    // the target's eps, then any other; among equals, the one nearer the resolution limit.
     bool BetterThan(const Handover& other, const CapsuleParameters& target) const;
   } handover;
   void HandOver(const Problem& pr, const Eigen::VectorXd& Z, double eps, double score) {
