@@ -70,7 +70,7 @@ bool CapsuleContinuationOptions::IsValid(std::string* error) const {
 bool CapsuleRouteOptions::IsValid(std::string* error) const {
   if (!(alpha > 0.0 && parachute_eps > 0.0 && first_eps > 0.0))
     return Invalid(error, "routes.alpha, parachute_eps and first_eps must be > 0");
-  if (!(es_A > 0.0)) return Invalid(error, "routes.es_A must be > 0");
+  if (!(es_A > 0.0 && es_eps > 0.0)) return Invalid(error, "routes.es_A and es_eps must be > 0");
   return true;
 }
 

@@ -196,8 +196,13 @@ struct CapsuleRouteOptions {
   // Evans-Skalak with a small area modulus: when the solve from the sphere does not converge for
   // A < es_A, the law with A = es_A is solved at eps and A lowered from it there (the branch from
   // the sphere of A = 1, alpha 2.5%, a/R 0.8 stalls near its rear inversion, eps 0.016 at the
-  // standard preset, while its parachute at eps 0.05 exists).
+  // standard preset, while its parachute at eps 0.05 exists). Below es_eps, when lowering A at
+  // eps fails, A is lowered at es_eps and eps continued down from there: near the rear inversion
+  // the path in A fails (A = 1, alpha 2.5%, a/R 0.8: at eps 0.02, and at 0.2 past A = 1.8,
+  // where the parachute is too sharp for N = 72), while at eps 0.05 it reaches A = 1 and the
+  // parachute branch continues down to eps 0.014 (measured, standard preset).
   double es_A = 3.0;
+  double es_eps = 0.05;
 
   bool IsValid(std::string* error) const;
 };

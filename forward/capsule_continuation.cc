@@ -208,9 +208,23 @@ CapsuleSolution CapsuleSolver::Impl::ViaPreInflation(const CapsuleParameters& p,
 }
 
 CapsuleSolution CapsuleSolver::Impl::ViaStifferArea(const CapsuleParameters& p) {
-  CapsuleParameters q = p;
-  q.law = EvansSkalakLaw{options.routes.es_A};
-  return Intermediate(Path(q, Continue(MakeProblem(q), ColdStart(p.size), 0.0), p));
+  // A = es_A solved at `eps` from the sphere, A lowered there, then eps continued to p.eps.
+  const auto via = [&](double eps) {
+    CapsuleParameters q = p;
+    q.law = EvansSkalakLaw{options.routes.es_A};
+    q.eps = eps;
+    return Intermediate(Path(q, Continue(MakeProblem(q), ColdStart(p.size), 0.0), p));
+  };
+  CapsuleSolution s = via(p.eps);
+  const double waypoint = options.routes.es_eps;
+  if (s.status == SolveStatus::kSteady || IsStop(s.failure) || p.eps >= waypoint) return s;
+  CapsuleSolution t = via(waypoint);
+  if (t.status != SolveStatus::kSteady) {
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "; with A lowered at eps %.3g: ", waypoint);
+    t.message = s.message + buf + t.message;
+  }
+  return t;
 }
 
 CapsuleSolution CapsuleSolver::Impl::Path(const CapsuleParameters& from, CapsuleSolution s,

@@ -68,6 +68,23 @@ TEST(Verdict, UnstressedCapsuleIsAParachuteInWeakFlow) {
   EXPECT_LT(s.max_growth_rate, 0.0);
 }
 
+// Evans-Skalak with K_s = G_s (A = 1, alpha 2.5%, a/R 0.8) at eps 0.02: the branch from the sphere
+// stalls near its rear inversion (eps 0.016), and lowering A from 3 at eps 0.02 fails too; A
+// lowered at routes.es_eps = 0.05 reaches the parachute, whose branch continues down to 0.02.
+// Reference: the fine preset (N = 64), Cr -1.2599, Lx 1.49021; measured at the standard preset
+// (N = 48) Cr -1.2651 (0.4%), Lx 1.490219; asserted: 1% (the tolerance) and 1e-4 R.
+TEST(Verdict, SoftAreaParachuteIsReachedFromAbove) {
+  CapsuleParameters p;
+  p.law = EvansSkalakLaw{1.0};
+  p.alpha = 0.025;
+  p.size = 0.8;
+  p.eps = 0.02;
+  const CapsuleSolution s = CapsuleSolver(Preset("standard")).Solve(p);
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_NEAR(s.Cr, -1.2599, 0.01 * 1.2599);
+  EXPECT_NEAR(s.Lx, 1.49021, 1e-4);
+}
+
 // A tube-wide capsule with little pre-inflation (NH, alpha 1%, a/R 1, eps 0.02) used to be
 // no_steady_state: the parachute route (pre-inflated to 2.5% and continued to eps 0.2) folds at
 // eps 0.09, and that detour's fold was reported as the verdict at eps 0.02. A detour's failure is
