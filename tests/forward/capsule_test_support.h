@@ -20,13 +20,17 @@ inline CapsuleSolverOptions Options(int n = 32, bool adapt_nodes = true) {
   return o;
 }
 
-inline CapsuleParameters Skalak(double alpha, double size, double eps) {
+inline CapsuleParameters Capsule(const MembraneLaw& law, double alpha, double size, double eps) {
   CapsuleParameters p;
-  p.law = SkalakLaw{1.0};
+  p.law = law;
   p.alpha = alpha;
   p.size = size;
   p.eps = eps;
   return p;
+}
+
+inline CapsuleParameters Skalak(double alpha, double size, double eps) {
+  return Capsule(SkalakLaw{1.0}, alpha, size, eps);
 }
 
 inline CapsuleSolution SolveSteady(const CapsuleParameters& p, int n = 32,

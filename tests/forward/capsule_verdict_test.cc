@@ -15,6 +15,7 @@
 namespace capfit {
 namespace {
 
+using test_support::Capsule;
 using test_support::Options;
 using test_support::Skalak;
 
@@ -74,12 +75,8 @@ TEST(Verdict, UnstressedCapsuleIsAParachuteInWeakFlow) {
 // Reference: the fine preset (N = 64), Cr -1.2599, Lx 1.49021; measured at the standard preset
 // (N = 48) Cr -1.2651 (0.4%), Lx 1.490219; asserted: 1% (the tolerance) and 1e-4 R.
 TEST(Verdict, SoftAreaParachuteIsReachedFromAbove) {
-  CapsuleParameters p;
-  p.law = EvansSkalakLaw{1.0};
-  p.alpha = 0.025;
-  p.size = 0.8;
-  p.eps = 0.02;
-  const CapsuleSolution s = CapsuleSolver(Preset("standard")).Solve(p);
+  const CapsuleSolution s =
+      CapsuleSolver(Preset("standard")).Solve(Capsule(EvansSkalakLaw{1.0}, 0.025, 0.8, 0.02));
   ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
   EXPECT_NEAR(s.Cr, -1.2599, 0.01 * 1.2599);
   EXPECT_NEAR(s.Lx, 1.49021, 1e-4);
@@ -90,12 +87,8 @@ TEST(Verdict, SoftAreaParachuteIsReachedFromAbove) {
 // eps 0.09, and that detour's fold was reported as the verdict at eps 0.02. A detour's failure is
 // no verdict: the other route finds the steady shape (a convex slug, Cr > 0: measured 0.244).
 TEST(Verdict, DetourFoldIsNoVerdict) {
-  CapsuleParameters p;
-  p.law = MooneyRivlinLaw{1.0};
-  p.alpha = 0.01;
-  p.size = 1.0;
-  p.eps = 0.02;
-  const CapsuleSolution s = CapsuleSolver(Preset("standard")).Solve(p);
+  const CapsuleSolution s =
+      CapsuleSolver(Preset("standard")).Solve(Capsule(MooneyRivlinLaw{1.0}, 0.01, 1.0, 0.02));
   ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
   EXPECT_GT(s.Cr, 0.0);
 }
