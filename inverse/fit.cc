@@ -244,7 +244,17 @@ class FitResidual {
                 [&](size_t a, size_t b) { return EpsOf(all, a) < EpsOf(all, b); });
       const CapsuleSolution* start = nullptr;
       for (size_t i : order) {
-        solve(i, last_[i].status == SolveStatus::kSteady || !start ? last_[i] : *start);
+        // Another profile's solution seeds the shape only: its warm state (capsule.h) was
+        // measured at another eps on another solver, and inheriting it changed the node maps of
+        // the continuation: data/examples/sk_c1_a095's eps = 0.375 profile then came out
+        // under-resolved at the fast preset, and no law could be fitted.
+        if (last_[i].status == SolveStatus::kSteady || !start) {
+          solve(i, last_[i]);
+        } else {
+          CapsuleSolution shape = *start;
+          shape.warm.reset();
+          solve(i, shape);
+        }
         if (!failure[i].empty()) break;
         start = &out[i].model;
       }
