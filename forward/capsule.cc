@@ -1,6 +1,5 @@
 #include <algorithm>
 #include <string>
-#include <tuple>
 
 #include "forward/capsule_impl.h"
 
@@ -103,20 +102,6 @@ int FinerIntervals(int n, int max) {
   return next > n ? next : 0;
 }
 
-bool SameTube(const TubeOptions& a, const TubeOptions& b) {
-  return std::tie(a.end_gap, a.wall_h, a.wall_h_max, a.wall_growth, a.disc_elements,
-                  a.nodes_per_element) == std::tie(b.end_gap, b.wall_h, b.wall_h_max, b.wall_growth,
-                                                   b.disc_elements, b.nodes_per_element);
-}
-
-bool SameQuadrature(const QuadratureOptions& a, const QuadratureOptions& b) {
-  return std::tie(a.far_points, a.far_ratio, a.near_points, a.near_ratio, a.max_depth,
-                  a.self_points, a.self_exponent) == std::tie(b.far_points, b.far_ratio,
-                                                              b.near_points, b.near_ratio,
-                                                              b.max_depth, b.self_points,
-                                                              b.self_exponent);
-}
-
 // The same capsule but perhaps for eps.
 bool SameCapsule(const CapsuleParameters& a, const CapsuleParameters& b) {
   return a.size == b.size && a.alpha == b.alpha && a.bending == b.bending && SameLaw(a.law, b.law);
@@ -135,11 +120,6 @@ bool CapsuleSolver::Impl::Handover::BetterThan(const Handover& other,
   };
   if (rank(*this) != rank(other)) return rank(*this) < rank(other);
   return score < other.score;
-}
-
-bool CapsuleSolver::Impl::SameDiscretisation(const TubeOptions& t,
-                                             const QuadratureOptions& q) const {
-  return SameTube(t, options.tube) && SameQuadrature(q, options.quadrature);
 }
 
 CapsuleSolver::CapsuleSolver(const CapsuleSolverOptions& options)

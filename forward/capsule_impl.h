@@ -232,7 +232,8 @@ struct CapsuleSolver::Impl {
   // and quadrature options); starts empty otherwise.
   void Adopt(const CapsuleWarmState* from) {
     geometric_iteration = -1000;
-    if (from && from->intervals == n() && SameDiscretisation(from->tube, from->quadrature)) {
+    if (from && from->intervals == n() && from->tube == options.tube &&
+        from->quadrature == options.quadrature) {
       state = *from;
       return;
     }
@@ -241,7 +242,6 @@ struct CapsuleSolver::Impl {
     state.tube = options.tube;
     state.quadrature = options.quadrature;
   }
-  bool SameDiscretisation(const TubeOptions& t, const QuadratureOptions& q) const;
 
   // The shape Z (on the current nodes) re-interpolated at the material angles of `map`'s nodes
   // and projected on the shape modes there; U and kappa unchanged.

@@ -2,10 +2,18 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 #include "forward/element_quadrature.h"
 
 namespace capfit {
+
+bool QuadratureOptions::operator==(const QuadratureOptions& o) const {
+  return std::tie(far_points, far_ratio, near_points, near_ratio, max_depth, self_points,
+                  self_exponent) == std::tie(o.far_points, o.far_ratio, o.near_points,
+                                             o.near_ratio, o.max_depth, o.self_points,
+                                             o.self_exponent);
+}
 
 bool QuadratureOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* what) {

@@ -40,6 +40,10 @@ struct QuadratureOptions {
   int self_exponent = 5;
 
   bool IsValid(std::string* error) const;
+  // Every field equal (a capsule solve reuses a warm start's operators only then). A field added
+  // above is compared in layer_assembly.cc.
+  bool operator==(const QuadratureOptions& o) const;
+  bool operator!=(const QuadratureOptions& o) const { return !(*this == o); }
 };
 
 // A point where a layer potential is evaluated. When it is a collocation node of a boundary,

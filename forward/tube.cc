@@ -3,8 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 namespace capfit {
+
+bool TubeOptions::operator==(const TubeOptions& o) const {
+  return std::tie(end_gap, wall_h, wall_h_max, wall_growth, disc_elements, nodes_per_element) ==
+         std::tie(o.end_gap, o.wall_h, o.wall_h_max, o.wall_growth, o.disc_elements,
+                  o.nodes_per_element);
+}
 
 bool TubeOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* what) {

@@ -44,6 +44,10 @@ struct TubeOptions {
   int nodes_per_element = 3;
 
   bool IsValid(std::string* error) const;
+  // Every field equal: the same tube discretisation (a capsule solve reuses a warm start's tube
+  // factorisation only then). A field added above is compared in tube.cc.
+  bool operator==(const TubeOptions& o) const;
+  bool operator!=(const TubeOptions& o) const { return !(*this == o); }
 };
 
 struct TubeContainer {

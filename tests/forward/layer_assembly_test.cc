@@ -114,5 +114,30 @@ TEST(LayerAssembly, RejectsInvalidOptions) {
   EXPECT_THROW(AssembleSingleLayer(NodeTargets(sphere), sphere, o), std::invalid_argument);
 }
 
+// Equal options are equal in every field: a change to any one makes them differ (a capsule solve
+// reuses a warm start's tube factorisation and sensitivities only under equal options).
+TEST(LayerAssembly, OptionsCompareEveryField) {
+  const QuadratureOptions q;
+  EXPECT_TRUE(q == QuadratureOptions{});
+  for (int field = 0; field < 7; ++field) {
+    QuadratureOptions o;
+    int* ints[] = {&o.far_points, &o.near_points, &o.max_depth, &o.self_points, &o.self_exponent};
+    double* doubles[] = {&o.far_ratio, &o.near_ratio};
+    if (field < 5) ++*ints[field];
+    else *doubles[field - 5] *= 1.5;
+    EXPECT_TRUE(o != q) << "field " << field;
+  }
+  const TubeOptions t;
+  EXPECT_TRUE(t == TubeOptions{});
+  for (int field = 0; field < 6; ++field) {
+    TubeOptions o;
+    double* doubles[] = {&o.end_gap, &o.wall_h, &o.wall_h_max, &o.wall_growth};
+    int* ints[] = {&o.disc_elements, &o.nodes_per_element};
+    if (field < 4) *doubles[field] *= 1.5;
+    else ++*ints[field - 4];
+    EXPECT_TRUE(o != t) << "field " << field;
+  }
+}
+
 }  // namespace
 }  // namespace capfit
