@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 namespace capfit {
 namespace {
@@ -57,12 +58,18 @@ double Horner(const std::array<double, kSeriesTerms>& c, double m) {
 
 }  // namespace
 
-double EllipticDBSeries(double m) {
-  static const std::array<double, kSeriesTerms> b = MakeDBSeries();
-  double sum = 0.0;
-  for (int i = kSeriesTerms - 1; i >= 0; --i) sum = sum * m + b[i];
-  return sum;
+namespace {
+const Series& SeriesCoefficients() {
+  static const Series series = MakeSeries();
+  return series;
 }
+const std::array<double, kSeriesTerms>& DBCoefficients() {
+  static const std::array<double, kSeriesTerms> b = MakeDBSeries();
+  return b;
+}
+}  // namespace
+
+double EllipticDBSeries(double m) { return Horner(DBCoefficients(), m); }
 
 CompleteElliptic EvaluateCompleteEllipticGsl(double m, double mc) {
   SilenceGslErrors();
@@ -75,17 +82,22 @@ CompleteElliptic EvaluateCompleteEllipticGsl(double m, double mc) {
   return r;
 }
 
-CompleteElliptic EvaluateCompleteElliptic(double m, double mc) {
+namespace {
+CompleteElliptic SeriesElliptic(double m) {
+  const Series& series = SeriesCoefficients();
   CompleteElliptic r;
-  if (m < kEllipticSeriesBelow) {
-    static const Series series = MakeSeries();
-    r.K = Horner(series.K, m);
-    r.E = Horner(series.E, m);
-    r.D = Horner(series.D, m);
-    r.B = r.K - r.D;
-    r.DB = EllipticDBSeries(m);
-    return r;
-  }
+  r.K = Horner(series.K, m);
+  r.E = Horner(series.E, m);
+  r.D = Horner(series.D, m);
+  r.B = r.K - r.D;
+  r.DB = EllipticDBSeries(m);
+  return r;
+}
+}  // namespace
+
+CompleteElliptic EvaluateCompleteElliptic(double m, double mc) {
+  if (m < kEllipticSeriesBelow) return SeriesElliptic(m);
+  CompleteElliptic r;
   // AGM from (1, sqrt(mc)): K = pi/(2 a_inf), E = K (1 - sum_n 2^(n-1) c_n^2), c_0^2 = m.
   double a = 1.0, b = std::sqrt(mc), sum = 0.5 * m, power = 0.5;
   // Quadratic convergence: once |c| <= 1e-9 a, one more step brings it below 1e-18 a (a test of
@@ -107,6 +119,61 @@ CompleteElliptic EvaluateCompleteElliptic(double m, double mc) {
   r.B = r.K - r.D;
   r.DB = (r.D - r.B) / m;
   return r;
+}
+
+void EvaluateCompleteElliptics(const Eigen::ArrayXd& m, const Eigen::ArrayXd& mc,
+                               CompleteElliptics* out) {
+  const Eigen::Index n = m.size();
+  // The AGM of EvaluateCompleteElliptic on all entries; an entry that has converged takes further
+  // steps unchanged (c is then zero or an ulp of a, whose square vanishes against 1).
+  Eigen::ArrayXd a = Eigen::ArrayXd::Ones(n), b = mc.sqrt(), sum = 0.5 * m, c(n), an(n);
+  double power = 0.5;
+  bool last = false;
+  for (int it = 0; it < 40; ++it) {
+    c = 0.5 * (a - b);
+    power *= 2.0;
+    sum += power * c.square();
+    an = 0.5 * (a + b);
+    b = (a * b).sqrt();
+    a = an;
+    if (last) break;
+    last = (c.abs() <= 1e-9 * a).all();
+  }
+  out->K = M_PI_2 / a;
+  out->E = out->K * (1.0 - sum);
+  out->D = (out->K - out->E) / m;
+  out->B = out->K - out->D;
+  out->DB = (out->D - out->B) / m;
+  // The entries near the axis from the series, gathered so that the sums run on arrays too.
+  std::vector<Eigen::Index> near;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (m[i] < kEllipticSeriesBelow) near.push_back(i);
+  if (near.empty()) return;
+  const Series& series = SeriesCoefficients();
+  const Eigen::Index k = static_cast<Eigen::Index>(near.size());
+  Eigen::ArrayXd x(k);
+  for (Eigen::Index i = 0; i < k; ++i) x[i] = m[near[i]];
+  Eigen::ArrayXd K(k), E(k), D(k), DB(k);
+  const auto horner = [&x](const std::array<double, kSeriesTerms>& coefficients,
+                           Eigen::ArrayXd* sum) {
+    sum->setConstant(coefficients[kSeriesTerms - 1]);
+    for (int i = kSeriesTerms - 2; i >= 0; --i) {
+      *sum *= x;
+      *sum += coefficients[i];
+    }
+  };
+  horner(series.K, &K);
+  horner(series.E, &E);
+  horner(series.D, &D);
+  horner(DBCoefficients(), &DB);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Eigen::Index j = near[i];
+    out->K[j] = K[i];
+    out->E[j] = E[i];
+    out->D[j] = D[i];
+    out->B[j] = K[i] - D[i];
+    out->DB[j] = DB[i];
+  }
 }
 
 }  // namespace capfit

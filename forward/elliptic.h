@@ -18,8 +18,16 @@
 //    take DB from the same series, which `SeriesMatchesClosedFormInOverlap` checks against the
 //    closed form on 0.05 <= m <= 0.3.
 // DB has no GSL form; EvaluateCompleteEllipticGsl sums its series below kEllipticSeriesBelow too.
+//
+// EvaluateCompleteElliptics is EvaluateCompleteElliptic for many parameters at once (the far-field
+// samples of a layer assembly): the AGM runs on whole arrays, until every entry has converged, so
+// that it vectorises; entries below kEllipticSeriesBelow are gathered and their series summed on
+// arrays too. A converged AGM step changes nothing at double precision, so the entries agree with
+// the one-at-a-time values to round-off (a few ulp; a test holds them to 1e-14 relative).
 #ifndef CAPFIT_FORWARD_ELLIPTIC_H_
 #define CAPFIT_FORWARD_ELLIPTIC_H_
+
+#include <Eigen/Core>
 
 namespace capfit {
 
@@ -33,6 +41,15 @@ inline constexpr double kEllipticSeriesBelow = 0.1;
 // Requires 0 <= m < 1, mc = 1 - m > 0. Thread safe.
 CompleteElliptic EvaluateCompleteElliptic(double m, double mc);
 CompleteElliptic EvaluateCompleteEllipticGsl(double m, double mc);
+
+struct CompleteElliptics {
+  Eigen::ArrayXd K, E, D, B, DB;
+};
+
+// Entry by entry as EvaluateCompleteElliptic(m[i], mc[i]); *out's arrays are resized to m.size()
+// (reusing their storage when the size is unchanged).
+void EvaluateCompleteElliptics(const Eigen::ArrayXd& m, const Eigen::ArrayXd& mc,
+                               CompleteElliptics* out);
 
 // DB from the series only (any m < 0.5); exposed for the test that compares both branches.
 double EllipticDBSeries(double m);

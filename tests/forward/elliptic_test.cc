@@ -77,5 +77,36 @@ TEST(Elliptic, RingLimit) {
   }
 }
 
+// The array evaluation (the far-field samples of a layer assembly) against the one-at-a-time one,
+// entry by entry, over the parameters the kernels meet: both branches in one call, the switch at
+// kEllipticSeriesBelow, and mc down to 1e-16 beside mc near 1 (where the AGM takes the most and
+// the fewest steps, so that converged entries take further steps). A converged AGM step changes
+// nothing at double precision, but the compiler fuses multiply-adds (FMA, CAPFIT_ARCH) in the
+// scalar and the array loops differently: a few ulp apart (5 ulp seen at x86-64-v3), so 1e-14
+// relative (DB, a difference over m, 1e-13).
+TEST(Elliptic, ArraysMatchOneAtATime) {
+  std::vector<double> ms, mcs;
+  for (double m : {0.0, 1e-10, 0.03, 0.0999999, 0.1, 0.1000001, 0.3, 0.6, 0.9}) {
+    ms.push_back(m);
+    mcs.push_back(1.0 - m);
+  }
+  for (double mc : {1e-3, 1e-8, 1e-16}) {
+    ms.push_back(1.0 - mc);
+    mcs.push_back(mc);
+  }
+  const Eigen::ArrayXd m = Eigen::Map<const Eigen::ArrayXd>(ms.data(), ms.size());
+  const Eigen::ArrayXd mc = Eigen::Map<const Eigen::ArrayXd>(mcs.data(), mcs.size());
+  CompleteElliptics all;
+  EvaluateCompleteElliptics(m, mc, &all);
+  for (Eigen::Index i = 0; i < m.size(); ++i) {
+    const CompleteElliptic one = EvaluateCompleteElliptic(m[i], mc[i]);
+    EXPECT_NEAR(all.K[i], one.K, 1e-14 * one.K) << m[i];
+    EXPECT_NEAR(all.E[i], one.E, 1e-14 * one.E) << m[i];
+    EXPECT_NEAR(all.D[i], one.D, 1e-14 * one.D) << m[i];
+    EXPECT_NEAR(all.B[i], one.B, 1e-14 * one.B) << m[i];
+    EXPECT_NEAR(all.DB[i], one.DB, 1e-13 * std::abs(one.DB)) << m[i];
+  }
+}
+
 }  // namespace
 }  // namespace capfit
