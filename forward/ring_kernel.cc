@@ -35,6 +35,23 @@ Eigen::Matrix2d RingStokeslet(const Eigen::Vector2d& field, const Eigen::Vector2
   return M;
 }
 
+void EvaluateRingStokeslets(const Eigen::Vector2d& field, const RingSources& sources,
+                            RingStokeslets* out) {
+  const double x0 = field.x(), s0 = field.y();
+  const Eigen::ArrayXd& s = sources.sigma;
+  const Eigen::ArrayXd xh = sources.x - x0, ds = s - s0, dd = xh.square() + ds.square();
+  const Eigen::ArrayXd rho2 = dd + 4.0 * s0 * s;
+  EvaluateCompleteElliptics(4.0 * s0 * s / rho2, dd / rho2, &out->elliptic);
+  const CompleteElliptics& el = out->elliptic;
+  // The expressions of RingStokeslet, with c = 4 sigma/rho times the weight.
+  const Eigen::ArrayXd w = ds.square() / dd, c = 4.0 * s * sources.weight / rho2.sqrt();
+  const Eigen::ArrayXd e_dd = ds * el.E / dd;
+  out->xx = c * (el.K + (1.0 - w) * el.E);
+  out->xs = c * xh * (e_dd + 2.0 * s0 * el.D / rho2);
+  out->sx = c * xh * (e_dd - 2.0 * s * el.D / rho2);
+  out->ss = c * (4.0 * s0 * s / rho2) * ((2.0 - w) * el.DB - (1.0 - w) * el.D);
+}
+
 Eigen::Vector2d DiscDoubleLayer(const Eigen::Vector2d& field, const Eigen::Vector2d& source) {
   // In the plane of the disc the kernel vanishes identically (also at the field point itself).
   if (source.x() == field.x()) return Eigen::Vector2d::Zero();

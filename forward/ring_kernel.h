@@ -27,10 +27,26 @@
 
 #include <Eigen/Core>
 
+#include "forward/elliptic.h"
+
 namespace capfit {
 
 // field = (x0, sigma0), source ring = (x, sigma); both sigma >= 0, field != source.
 Eigen::Matrix2d RingStokeslet(const Eigen::Vector2d& field, const Eigen::Vector2d& source);
+
+// RingStokeslet from one field point to many source rings at once, each scaled by its weight:
+// the far-field samples of a layer assembly, evaluated on arrays (EvaluateCompleteElliptics) so
+// that they vectorise. Entry i of xx, xs, sx, ss is M(field, (x[i], sigma[i])) * weight[i], the
+// same as RingStokeslet to round-off (tested). The arrays are reused between calls.
+struct RingSources {
+  Eigen::ArrayXd x, sigma, weight;
+};
+struct RingStokeslets {
+  Eigen::ArrayXd xx, xs, sx, ss;
+  CompleteElliptics elliptic;  // workspace
+};
+void EvaluateRingStokeslets(const Eigen::Vector2d& field, const RingSources& sources,
+                            RingStokeslets* out);
 
 Eigen::Vector2d DiscDoubleLayer(const Eigen::Vector2d& field, const Eigen::Vector2d& source);
 

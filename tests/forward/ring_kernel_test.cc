@@ -121,5 +121,27 @@ TEST(DiscDoubleLayer, MatchesAzimuthalQuadratureOfStressTensor) {
   }
 }
 
+// The batched evaluation (EvaluateRingStokeslets, the far samples of the assemblies) against
+// RingStokeslet times the weight, source by source: sources near and far from the field point, on
+// the axis (the series branch) and off it, in one call. Both evaluate the same expressions, the
+// elliptic part to 1e-14 (Elliptic.ArraysMatchOneAtATime): 1e-13 of the largest entry.
+TEST(RingStokeslet, BatchMatchesOneAtATime) {
+  const Eigen::Vector2d field(0.1, 0.9);
+  RingSources sources;
+  sources.x = (Eigen::ArrayXd(7) << 0.34, -0.2, -2.0, 0.2, 5.0, 0.1, 0.1 + 1e-4).finished();
+  sources.sigma = (Eigen::ArrayXd(7) << 1.48, 0.7, 0.3, 1e-7, 0.5, 0.0, 0.9).finished();
+  sources.weight = (Eigen::ArrayXd(7) << 1.0, 0.5, 2.0, 0.1, 1.0, 0.3, 1e-3).finished();
+  RingStokeslets batch;
+  EvaluateRingStokeslets(field, sources, &batch);
+  for (Eigen::Index i = 0; i < sources.x.size(); ++i) {
+    const Eigen::Matrix2d one =
+        RingStokeslet(field, Eigen::Vector2d(sources.x[i], sources.sigma[i])) * sources.weight[i];
+    Eigen::Matrix2d got;
+    got << batch.xx[i], batch.xs[i], batch.sx[i], batch.ss[i];
+    EXPECT_LE((got - one).cwiseAbs().maxCoeff(), 1e-13 * one.cwiseAbs().maxCoeff())
+        << "source " << i << "\n" << got << "\nvs\n" << one;
+  }
+}
+
 }  // namespace
 }  // namespace capfit
