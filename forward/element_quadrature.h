@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <vector>
 
 #include "forward/boundary.h"
 #include "forward/layer_assembly.h"
@@ -15,11 +16,19 @@
 
 namespace capfit {
 
+// A policy is a kernel: Eval(field, source) one sample, EvalWeighted(field, sources, out) the
+// weighted samples of many sources at once (out[i] = Eval(field, source i) * weight i).
 struct StokesletPolicy {
   static constexpr int kCols = 2;
   using Block = Eigen::Matrix<double, 2, kCols>;
   static Block Eval(const Eigen::Vector2d& field, const Eigen::Vector2d& src) {
     return RingStokeslet(field, src);
+  }
+  static void EvalWeighted(const Eigen::Vector2d& field, const RingSources& sources,
+                           RingStokeslets* scratch, Block* out) {
+    EvaluateRingStokeslets(field, sources, scratch);
+    for (Eigen::Index i = 0; i < sources.x.size(); ++i)
+      out[i] << scratch->xx[i], scratch->xs[i], scratch->sx[i], scratch->ss[i];
   }
 };
 
@@ -29,7 +38,39 @@ struct DiscDoubleLayerPolicy {
   static Block Eval(const Eigen::Vector2d& field, const Eigen::Vector2d& src) {
     return DiscDoubleLayer(field, src);
   }
+  static void EvalWeighted(const Eigen::Vector2d& field, const RingSources& sources,
+                           RingStokeslets*, Block* out) {
+    for (Eigen::Index i = 0; i < sources.x.size(); ++i)
+      out[i] = Eval(field, Eigen::Vector2d(sources.x[i], sources.sigma[i])) * sources.weight[i];
+  }
 };
+
+// The far rule applies: the target x0 is far_ratio element lengths beyond the element (measured
+// from its midpoint `mid`, less half its length `len`). Assemblies that batch the far samples
+// (EvalWeighted) use the same test.
+inline bool IsFar(const QuadratureOptions& o, const Eigen::Vector2d& x0, const Eigen::Vector2d& mid,
+                  double len) {
+  return (x0 - mid).norm() - 0.5 * len >= o.far_ratio * len;
+}
+
+// The far rule's samples of `elements` (each `per_element` consecutive entries of `position` and
+// `weight`) in one batch, in that order, for EvalWeighted.
+inline void GatherFarSamples(const std::vector<int>& elements, int per_element,
+                             const std::vector<Eigen::Vector2d>& position,
+                             const std::vector<double>& weight, RingSources* out) {
+  const Eigen::Index count = static_cast<Eigen::Index>(elements.size()) * per_element;
+  out->x.resize(count);
+  out->sigma.resize(count);
+  out->weight.resize(count);
+  Eigen::Index l = 0;
+  for (int e : elements)
+    for (int k = 0; k < per_element; ++k, ++l) {
+      const int q = e * per_element + k;
+      out->x[l] = position[q].x();
+      out->sigma[l] = position[q].y();
+      out->weight[l] = weight[q];
+    }
+}
 
 // Integrates over element `el` for the field point x0. t_self in [-1, 1] is the parameter of x0
 // when it lies on the element (NaN otherwise). sink(t, weighted_block) receives the samples.
@@ -48,7 +89,7 @@ class ElementQuadrature {
     }
     const CurvePoint mid = el.Eval(0.0);
     const double len = 2.0 * mid.dx.norm();
-    if ((x0 - mid.x).norm() - 0.5 * len >= o_.far_ratio * len) {
+    if (IsFar(o_, x0, mid.x, len)) {
       Piece(el, x0, -1.0, 1.0, GaussLegendre(o_.far_points));
     } else {
       Bisect(el, x0, -1.0, 1.0, 0);

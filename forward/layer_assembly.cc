@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "forward/element_quadrature.h"
+#include "forward/ring_kernel.h"
 
 namespace capfit {
 
@@ -64,7 +65,7 @@ Eigen::MatrixXd Assemble(const std::vector<Target>& targets, const Boundary& sou
   if (!options.IsValid(&error)) throw std::invalid_argument("QuadratureOptions: " + error);
   using Block = typename Policy::Block;
   constexpr int kCols = Policy::kCols;
-  const int p = source.nodes_per_element();
+  const int p = source.nodes_per_element(), ne = source.num_elements();
   Eigen::MatrixXd A(2 * targets.size(), kCols * source.num_nodes());
   Block blocks[kMaxNodes];
   double phi[kMaxNodes];
@@ -74,13 +75,53 @@ Eigen::MatrixXd Assemble(const std::vector<Target>& targets, const Boundary& sou
     for (int j = 0; j < p; ++j) blocks[j] += k * phi[j];
   };
   ElementQuadrature<Policy, decltype(sink)> quadrature(options, sink);
+  // The far rule's samples are the same for every target: positions, weights and basis values
+  // once per element, the kernel evaluated per target on all its far samples together.
+  const GaussRule& far = GaussLegendre(options.far_points);
+  const int qe = options.far_points;
+  std::vector<Eigen::Vector2d> mid(ne), sample(ne * qe);
+  std::vector<double> len(ne), weight(ne * qe);
+  Eigen::MatrixXd basis(p, ne * qe);
+  for (int e = 0; e < ne; ++e) {
+    const MeridianElement& el = source.element(e);
+    const CurvePoint m = el.Eval(0.0);
+    mid[e] = m.x;
+    len[e] = 2.0 * m.dx.norm();
+    for (int k = 0; k < qe; ++k) {
+      const CurvePoint pt = el.Eval(far.nodes[k]);
+      sample[e * qe + k] = pt.x;
+      weight[e * qe + k] = pt.dx.norm() * far.weights[k];
+      source.Basis(far.nodes[k], phi);
+      for (int j = 0; j < p; ++j) basis(j, e * qe + k) = phi[j];
+    }
+  }
   const double scale = 1.0 / (8.0 * M_PI);
+  std::vector<int> far_elements;
+  RingSources sources;
+  RingStokeslets scratch;
+  std::vector<Block> kernel(ne * qe);
   for (std::size_t i = 0; i < targets.size(); ++i) {
-    for (int e = 0; e < source.num_elements(); ++e) {
+    far_elements.clear();
+    for (int e = 0; e < ne; ++e) {
+      const double t_self = SelfParameter(targets[i], source, e);
+      if (std::isnan(t_self) && IsFar(options, targets[i].x, mid[e], len[e])) {
+        far_elements.push_back(e);
+        continue;
+      }
       for (int j = 0; j < p; ++j) blocks[j].setZero();
-      quadrature.Integrate(source.element(e), targets[i].x, SelfParameter(targets[i], source, e));
+      quadrature.Integrate(source.element(e), targets[i].x, t_self);
       for (int j = 0; j < p; ++j)
         A.template block<2, kCols>(2 * i, kCols * (e * p + j)) = scale * blocks[j];
+    }
+    GatherFarSamples(far_elements, qe, sample, weight, &sources);
+    Policy::EvalWeighted(targets[i].x, sources, &scratch, kernel.data());
+    for (int f = 0; f < static_cast<int>(far_elements.size()); ++f) {
+      const int e = far_elements[f];
+      for (int j = 0; j < p; ++j) {
+        Block b = Block::Zero();
+        for (int k = 0; k < qe; ++k) b += kernel[f * qe + k] * basis(j, e * qe + k);
+        A.template block<2, kCols>(2 * i, kCols * (e * p + j)) = scale * b;
+      }
     }
   }
   return A;

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "forward/element_quadrature.h"
+#include "forward/ring_kernel.h"
 
 namespace capfit {
 namespace {
@@ -172,8 +174,8 @@ Eigen::MatrixXd AssembleMembraneSingleLayer(const std::vector<Eigen::Vector2d>& 
                  card_odd.row(e * qe + k).data());
     }
   }
-  Eigen::MatrixXd samples_x = Eigen::MatrixXd::Zero(2 * T, Q);  // kernel column for f_x
-  Eigen::MatrixXd samples_r = Eigen::MatrixXd::Zero(2 * T, Q);  // kernel column for f_r
+  RowMajor samples_x(2 * T, Q);  // kernel column for f_x (rows zeroed where not all are far)
+  RowMajor samples_r(2 * T, Q);  // kernel column for f_r
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * T, 2 * (n + 1));
   std::vector<double> even(n + 1), odd(n + 1);
   int row = 0;
@@ -186,25 +188,38 @@ Eigen::MatrixXd AssembleMembraneSingleLayer(const std::vector<Eigen::Vector2d>& 
     }
   };
   ElementQuadrature<StokesletPolicy, decltype(sink)> quadrature(options, sink);
+  // A target's far samples are gathered and evaluated together (EvaluateRingStokeslets).
+  std::vector<int> far_elements;
+  RingSources sources;
+  RingStokeslets kernel;
   for (int i = 0; i < T; ++i) {
     row = 2 * i;
     const int node = target_node.empty() ? -1 : target_node[i];
+    far_elements.clear();
     for (int e = 0; e < n; ++e) {
       element = static_cast<const SpectralElement*>(&m.element(e));
       const double t_self = node == e ? -1.0 : node == e + 1 ? 1.0 : std::nan("");
-      const bool is_far = std::isnan(t_self) &&
-                          (targets[i] - emid[e]).norm() - 0.5 * elen[e] >= options.far_ratio * elen[e];
-      if (!is_far) {
+      const bool is_far = std::isnan(t_self) && IsFar(options, targets[i], emid[e], elen[e]);
+      if (is_far)
+        far_elements.push_back(e);
+      else
         quadrature.Integrate(*element, targets[i], t_self);
-        continue;
-      }
-      for (int k = 0; k < qe; ++k) {
-        const int q = e * qe + k;
-        const Eigen::Matrix2d K = RingStokeslet(targets[i], sx[q]) * sw[q];
-        samples_x.block<2, 1>(row, q) = K.col(0);
-        samples_r.block<2, 1>(row, q) = K.col(1);
-      }
     }
+    const int count = static_cast<int>(far_elements.size()) * qe;
+    if (count < Q) {
+      samples_x.middleRows<2>(row).setZero();
+      samples_r.middleRows<2>(row).setZero();
+    }
+    GatherFarSamples(far_elements, qe, sx, sw, &sources);
+    EvaluateRingStokeslets(targets[i], sources, &kernel);
+    for (int f = 0; f < static_cast<int>(far_elements.size()); ++f)
+      for (int k = 0; k < qe; ++k) {
+        const int q = far_elements[f] * qe + k, l = f * qe + k;
+        samples_x(row, q) = kernel.xx[l];
+        samples_x(row + 1, q) = kernel.sx[l];
+        samples_r(row, q) = kernel.xs[l];
+        samples_r(row + 1, q) = kernel.ss[l];
+      }
   }
   const Eigen::MatrixXd far_x = samples_x * card_even, far_r = samples_r * card_odd;
   for (int j = 0; j <= n; ++j) {
