@@ -16,6 +16,34 @@ option(CAPFIT_SANITIZE "Build everything with AddressSanitizer and UndefinedBeha
 option(CAPFIT_FUZZ "Build the libFuzzer targets of the readers (tests/fuzz; needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The instruction set. AVX2 with FMA (x86-64-v3, every x86 server since about 2015) makes a capsule
+# solve 1.5 times faster than the compiler's baseline x86-64 (the kernels' arrays and Eigen's
+# products; docs/scaling.md, bench/bim_benchmark): the default where the build host runs it.
+# A binary for other machines takes their level (-DCAPFIT_ARCH=native, or "" for the compiler's
+# default, e.g. for older cluster nodes). AVX-512 (native on some hosts) adds little and makes GCC
+# 12 warn inside Eigen.
+if(NOT DEFINED CAPFIT_ARCH)
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS -march=x86-64-v3)
+  check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+                        CAPFIT_HOST_RUNS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  set(capfit_default_arch "")
+  if(CAPFIT_HOST_RUNS_X86_64_V3)
+    set(capfit_default_arch x86-64-v3)
+  endif()
+endif()
+set(CAPFIT_ARCH "${capfit_default_arch}" CACHE STRING
+    "-march value for every target ('' for the compiler's default)")
+if(CAPFIT_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=${CAPFIT_ARCH}" CAPFIT_ARCH_SUPPORTED_${CAPFIT_ARCH})
+  if(NOT CAPFIT_ARCH_SUPPORTED_${CAPFIT_ARCH})
+    message(FATAL_ERROR "the compiler does not take -march=${CAPFIT_ARCH} (CAPFIT_ARCH)")
+  endif()
+  add_compile_options(-march=${CAPFIT_ARCH})
+endif()
+message(STATUS "capfit: -march=${CAPFIT_ARCH} (CAPFIT_ARCH)")
 # Sanitizer reports abort the program (no recovery), so that a test or a fuzzer fails on them.
 set(CAPFIT_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
                            -fno-omit-frame-pointer)

@@ -10,3 +10,8 @@ target_include_directories(capfit_inverse PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(capfit_inverse PUBLIC capfit::forward Eigen3::Eigen GSL::gsl
                       PRIVATE Ceres::ceres NLopt::nlopt)
 target_compile_features(capfit_inverse PUBLIC cxx_std_17)
+# The segment predicates (segments.h) test orientation determinants for exact zero and sign: each
+# product must round once. With FMA (CAPFIT_ARCH) the compiler would fuse one product of the
+# difference and not the other, so collinear pixel points would seem to cross.
+set_source_files_properties(profile_geometry.cc profile_metrics.cc PROPERTIES
+                            COMPILE_OPTIONS -ffp-contract=off)

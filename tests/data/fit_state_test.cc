@@ -91,8 +91,8 @@ FittedCapsule Sample() {
   f.critical.eps_parachute = 0.06;
   f.critical.alpha_low = 0.01 / 3.0;
   f.critical.alpha_high = std::numeric_limits<double>::quiet_NaN();  // above the table
-  f.critical.alphas = Eigen::Vector3d(0.01, 0.025, 0.05);
-  f.critical.eps_c = Eigen::Vector3d(0.02 / 3.0, 0.031, 0.07);
+  f.critical.alphas = Eigen::VectorXd{{0.01, 0.025, 0.05}};
+  f.critical.eps_c = Eigen::VectorXd{{0.02 / 3.0, 0.031, 0.07}};
   f.critical.wall_seconds = 4.0 / 3.0;
 
   LawFit sk;

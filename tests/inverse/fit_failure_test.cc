@@ -157,7 +157,7 @@ TEST(FitFailure, MapsSolveFailures) {
                          SolveFailure::kSingular, SolveFailure::kInvalidInput})
     EXPECT_EQ(EvaluationFailureOf(f), EvaluationFailure::kNotConverged) << ToString(f);
   for (int k = 0; k < kSolveFailureKinds; ++k) {
-    SolveFailure parsed;
+    SolveFailure parsed = SolveFailure::kNone;
     ASSERT_TRUE(ParseSolveFailure(ToString(static_cast<SolveFailure>(k)), &parsed)) << k;
     EXPECT_EQ(static_cast<int>(parsed), k);
   }
