@@ -166,8 +166,9 @@ int SolveCapsule(const SolveArgs& args) {
                 s.Cf, s.Cr);
     std::printf("T1f %.6f  T1r %.6f  T1max %.6f  lambda1_max %.6f\n", s.T1f, s.T1r, s.T1max,
                 s.lambda1_max);
-    std::printf("U/V %.8f  dp %.8f  volume error %.1e  (%d iterations, %.2f s)\nunits: %s\n", s.U,
-                s.dp, s.volume_error, s.iterations, s.wall_seconds, capfit::kUnitsNote);
+    std::printf("U/V %.8f  dp %.8f  volume error %.1e  (%d iterations, %.2f s: %s)\nunits: %s\n",
+                s.U, s.dp, s.volume_error, s.iterations, s.wall_seconds,
+                s.cost.BriefReport().c_str(), capfit::kUnitsNote);
   } else {
     std::printf("status %s: %s\n", capfit::ToString(s.status), s.message.c_str());
   }

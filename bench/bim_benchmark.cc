@@ -3,6 +3,8 @@
 #include <benchmark/benchmark.h>
 #include <gsl/gsl_sf_ellint.h>
 
+#include <string>
+
 #include "forward/capsule.h"
 #include "forward/elliptic.h"
 #include "forward/presets.h"
@@ -39,6 +41,22 @@ void BM_RingStokeslet(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RingStokeslet);
+
+// The same kernel on a batch of 64 sources (the far samples of an assembly row), per source.
+void BM_RingStokesletBatch(benchmark::State& state) {
+  const Eigen::Vector2d field(0.1, 0.9);
+  RingSources sources;
+  sources.x = Eigen::ArrayXd::LinSpaced(64, -2.0, 2.0);
+  sources.sigma = Eigen::ArrayXd::LinSpaced(64, 0.05, 0.7);
+  sources.weight = Eigen::ArrayXd::Ones(64);
+  RingStokeslets out;
+  for (auto _ : state) {
+    EvaluateRingStokeslets(field, sources, &out);
+    benchmark::DoNotOptimize(out.xx.data());
+  }
+  state.SetItemsProcessed(state.iterations() * sources.x.size());
+}
+BENCHMARK(BM_RingStokesletBatch);
 
 // Assembly of the container-container single layer (the block factored once per solve setup).
 void BM_AssembleContainer(benchmark::State& state) {
@@ -85,14 +103,24 @@ CapsuleParameters ReferenceCapsule(double eps) {
   return p;
 }
 
+// The counters of a capsule solve: its iterations and operator evaluations, and each component's
+// share of its wall time (forward/solve_cost.h), in percent.
+void CountSolve(const CapsuleSolution& s, benchmark::State* state) {
+  state->counters["iterations"] = s.iterations;
+  state->counters["operator_evaluations"] = s.operator_evaluations;
+  state->counters["sensitivity_evaluations"] = s.cost.sensitivity_evaluations;
+  const double total = s.cost.Total();
+  for (int c = 0; c < kSolveComponents; ++c)
+    state->counters[std::string("%") + ToString(static_cast<SolveComponent>(c))] =
+        100.0 * s.cost.seconds[c] / total;
+}
+
 void BM_CapsuleFromSphere(benchmark::State& state) {
   CapsuleSolverOptions o;
   ApplyPreset("standard", &o, nullptr);
   for (auto _ : state) {
     CapsuleSolver solver(o);
-    const CapsuleSolution s = solver.Solve(ReferenceCapsule(0.06));
-    state.counters["iterations"] = s.iterations;
-    state.counters["operator_evaluations"] = s.operator_evaluations;
+    CountSolve(solver.Solve(ReferenceCapsule(0.06)), &state);
   }
 }
 BENCHMARK(BM_CapsuleFromSphere)->Unit(benchmark::kSecond)->Iterations(1);
@@ -103,8 +131,7 @@ void BM_CapsuleFromNeighbour(benchmark::State& state) {
   CapsuleSolver solver(o);
   const CapsuleSolution start = solver.Solve(ReferenceCapsule(0.055));
   for (auto _ : state) {
-    const CapsuleSolution s = solver.Solve(ReferenceCapsule(0.06), start);
-    state.counters["iterations"] = s.iterations;
+    CountSolve(solver.Solve(ReferenceCapsule(0.06), start), &state);
   }
 }
 BENCHMARK(BM_CapsuleFromNeighbour)->Unit(benchmark::kSecond)->Iterations(3);

@@ -85,6 +85,10 @@ nlohmann::json ToJson(const CapsuleSolution& s) {
   j["continuation_steps"] = s.continuation_steps;
   j["membrane_intervals"] = s.membrane_intervals;
   j["wall_seconds"] = s.wall_seconds;
+  nlohmann::json& cost = j["cost_seconds"];  // wall_seconds by component (forward/solve_cost.h)
+  for (int c = 0; c < kSolveComponents; ++c)
+    cost[ToString(static_cast<SolveComponent>(c))] = s.cost.seconds[c];
+  j["sensitivity_evaluations"] = s.cost.sensitivity_evaluations;
   j["units"] = kUnitsNote;
   return j;
 }

@@ -12,6 +12,7 @@ add_library(capfit_forward
   critical.cc
   convergence.cc
   presets.cc
+  solve_cost.cc
   elliptic.cc
   layer_assembly.cc
   material_map.cc

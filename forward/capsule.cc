@@ -153,11 +153,13 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     out.parameters = p;
     return out;
   }
-  // Every solver this solve uses, each started once: the wall clock is the solve's.
+  // Every solver this solve uses, each started once: the wall clock and its meter are the solve's.
   std::vector<Impl*> used;
+  CostMeter meter;
   const auto begin = [&](Impl* s) {
     if (std::find(used.begin(), used.end(), s) != used.end()) return s;
     s->start = t0;
+    s->meter = &meter;
     s->operator_evaluations = 0;
     s->iterations = 0;
     s->Adopt(nullptr);
@@ -289,10 +291,12 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     out.warm = std::make_shared<const CapsuleWarmState>(solver->state);
   }
   out.iterations = out.operator_evaluations = 0;
-  for (const Impl* s : used) {
+  for (Impl* s : used) {
     out.iterations += s->iterations;
     out.operator_evaluations += s->operator_evaluations;
+    s->meter = nullptr;
   }
+  out.cost = meter.Read();
   out.wall_seconds = Seconds(t0);
   return out;
 }

@@ -79,6 +79,7 @@
 #include "forward/layer_assembly.h"
 #include "forward/membrane.h"
 #include "forward/meridian_spectral.h"
+#include "forward/solve_cost.h"
 #include "forward/solve_status.h"
 #include "forward/tube.h"
 
@@ -274,6 +275,7 @@ struct CapsuleSolution {
   int continuation_steps = 0;
   int membrane_intervals = 0;     // the N the result was computed with (adaptive resolution)
   double wall_seconds = 0.0;
+  SolveCost cost;                                // wall_seconds by component of the method
   std::shared_ptr<const CapsuleWarmState> warm;  // for Solve(p, *this); set when steady
 };
 

@@ -54,7 +54,11 @@ bool CapsuleSolver::Impl::BranchTangent(const Problem& pr, const BranchPoint& at
       Bordered(J + correction, EpsDerivative(project, at.ev, at.eps), tz0, te0, w2);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(B.rows());
   rhs[B.rows() - 1] = 1.0;
-  const Eigen::VectorXd t = B.partialPivLu().solve(rhs);
+  Eigen::VectorXd t;
+  {
+    const auto timer = Time(SolveComponent::kLinearSolve);
+    t = B.partialPivLu().solve(rhs);
+  }
   if (!t.allFinite()) return false;
   const double norm =
       std::sqrt(t.head(t.size() - 1).squaredNorm() + w2 * t[t.size() - 1] * t[t.size() - 1]);
@@ -93,7 +97,11 @@ bool CapsuleSolver::Impl::ArclengthCorrect(const Problem& pr, double tolerance,
     rhs.head(q + 2) = -y->ev.F;
     rhs[q + 2] = -(tz.dot(y->Z - Zp) + w2 * te * (y->eps - ep));
     ++iterations;
-    Eigen::VectorXd step = Bordered(J + *correction, Fe, tz, te, w2).partialPivLu().solve(rhs);
+    Eigen::VectorXd step;
+    {
+      const auto timer = Time(SolveComponent::kLinearSolve);
+      step = Bordered(J + *correction, Fe, tz, te, w2).partialPivLu().solve(rhs);
+    }
     if (!step.allFinite()) {
       why->Set(SolveFailure::kSingular, "singular bordered Newton system");
       return false;

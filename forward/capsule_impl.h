@@ -20,6 +20,7 @@
 
 #include "forward/capsule.h"
 #include "forward/membrane_boundary.h"
+#include "forward/solve_cost.h"
 
 namespace capfit {
 namespace capsule_internal {
@@ -164,6 +165,9 @@ struct CapsuleSolver::Impl {
   CapsuleWarmState state;
   int operator_evaluations = 0;
   int iterations = 0;
+  // The meter of the solve under way (set by CapsuleSolver::Solve for every solver it uses).
+  CostMeter* meter = nullptr;
+  CostMeter::Scope Time(SolveComponent c) const { return CostMeter::Scope(meter, c); }
   int geometric_iteration = -1000;  // value of `iterations` when state.geometric was measured
   static constexpr int kRefreshInterval = 12;
   Clock::time_point start;

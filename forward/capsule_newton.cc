@@ -60,7 +60,11 @@ bool CapsuleSolver::Impl::Newton(const Problem& pr, double eps, double tolerance
     ++iterations;
     Eigen::MatrixXd A = J + correction;
     A.topLeftCorner(q, q).diagonal().array() -= 1.0 / dtau;
-    Eigen::VectorXd step = A.partialPivLu().solve(-ev->F);
+    Eigen::VectorXd step;
+    {
+      const auto timer = Time(SolveComponent::kLinearSolve);
+      step = A.partialPivLu().solve(-ev->F);
+    }
     if (!step.allFinite()) {
       why->Set(SolveFailure::kSingular, "singular Newton system");
       return false;

@@ -29,6 +29,7 @@ void CapsuleSolver::Impl::Extent(const MembraneBoundary& m, double* lo, double* 
 
 void CapsuleSolver::Impl::EnsureContainer(double lo, double hi) {
   if (state.container && lo >= state.container_lo && hi <= state.container_hi) return;
+  const auto timer = Time(SolveComponent::kContainer);
   state.container_lo = lo - 0.5;
   state.container_hi = hi + 0.5;
   state.container = std::make_shared<const ContainerSolver>(
@@ -37,6 +38,7 @@ void CapsuleSolver::Impl::EnsureContainer(double lo, double hi) {
 
 bool CapsuleSolver::Impl::Load(const Problem& pr, const Eigen::Matrix2Xd& X, MembraneState* s,
                                Eigen::VectorXd* load, Failure* error) const {
+  const auto timer = Time(SolveComponent::kMembrane);
   std::string what;
   MembraneFailure kind;
   if (!ComputeMembraneState(X, pr.model, sp, s, &what, &kind)) {
@@ -87,12 +89,18 @@ bool CapsuleSolver::Impl::Evaluate(const Problem& pr, const Eigen::VectorXd& Z, 
   std::vector<Eigen::Vector2d> ctargets;
   for (const Target& t : state.container->targets()) ctargets.push_back(t.x);
   const QuadratureOptions& quad = options.quadrature;
-  const Eigen::MatrixXd S_MM = AssembleMembraneSingleLayer(targets, node, m, quad);
-  const Eigen::MatrixXd S_CM = AssembleMembraneSingleLayer(ctargets, {}, m, quad);
-  const Eigen::MatrixXd S_MC =
-      AssembleSingleLayer(PointTargets(targets), state.container->container().boundary, quad);
-  ev->response = state.container->Solve(S_CM);
-  ev->G = S_MM + S_MC * ev->response;
+  Eigen::MatrixXd S_MM, S_CM, S_MC;
+  {
+    const auto timer = Time(SolveComponent::kBoundaryIntegrals);
+    S_MM = AssembleMembraneSingleLayer(targets, node, m, quad);
+    S_CM = AssembleMembraneSingleLayer(ctargets, {}, m, quad);
+    S_MC = AssembleSingleLayer(PointTargets(targets), state.container->container().boundary, quad);
+  }
+  {
+    const auto timer = Time(SolveComponent::kContainer);
+    ev->response = state.container->Solve(S_CM);
+    ev->G = S_MM + S_MC * ev->response;
+  }
   ++operator_evaluations;
   // u = u_P - G f with the fluid traction f = -load/eps.
   ev->velocity = ev->G * ev->load / eps;
@@ -119,6 +127,7 @@ bool CapsuleSolver::Impl::Evaluate(const Problem& pr, const Eigen::VectorXd& Z, 
 
 bool CapsuleSolver::Impl::FrozenJacobian(const Problem& pr, const Eigen::VectorXd& Z, double eps,
                                          const Evaluation& ev, Eigen::MatrixXd* J) const {
+  const auto timer = Time(SolveComponent::kJacobian);
   const int n = this->n(), q = shape_unknowns(), m = q + 2;
   const Eigen::Matrix2Xd X = NodesOf(Z);
   Eigen::MatrixXd dv = Eigen::MatrixXd::Zero(2 * (n + 1), m);  // nodal residual per unknown
@@ -146,6 +155,7 @@ bool CapsuleSolver::Impl::FrozenJacobian(const Problem& pr, const Eigen::VectorX
 bool CapsuleSolver::Impl::GeometricTerm(const Problem& pr, const Eigen::VectorXd& Z, double eps,
                                         const Evaluation& ev, const Eigen::MatrixXd& J_frozen,
                                         Eigen::MatrixXd* E) {
+  const auto timer = Time(SolveComponent::kJacobian);
   const int m = shape_unknowns() + 2;
   const double h = 1e-7 * pr.p.size;
   *E = Eigen::MatrixXd::Zero(m, m);
@@ -153,6 +163,7 @@ bool CapsuleSolver::Impl::GeometricTerm(const Problem& pr, const Eigen::VectorXd
   for (int c = 0; c < shape_unknowns(); ++c) {
     Eigen::VectorXd Zp = Z;
     Zp[c] += h;
+    if (meter) meter->CountSensitivityEvaluation();
     if (!Evaluate(pr, Zp, eps, &e2)) return false;
     E->col(c) = (e2.F - ev.F) / h - J_frozen.col(c);
   }

@@ -43,6 +43,7 @@ bool CapsuleSolver::Impl::GrowthRate(const Problem& pr, const Eigen::VectorXd& Z
   }
   state.geometric = E;
   geometric_iteration = iterations;
+  const auto timer = Time(SolveComponent::kStability);
   const Eigen::MatrixXd Jt = J + E;
   const int d = shape_unknowns();
   const Eigen::MatrixXd Jxx = Jt.topLeftCorner(d, d), Jxa = Jt.topRightCorner(d, 2);

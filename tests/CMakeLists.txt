@@ -10,6 +10,7 @@ capfit_add_test(forward_tests LABEL unit
     forward/material_map_test.cc
     forward/membrane_test.cc
     forward/membrane_boundary_test.cc
+    forward/solve_cost_test.cc
   LIBS capfit::forward)
 target_include_directories(forward_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(forward_tests PRIVATE

@@ -197,6 +197,7 @@ TEST(Capsule, StabilityCheckReusesANearbySensitivity) {
   const CapsuleSolution near = solver.Solve(p, first);
   ASSERT_EQ(near.status, SolveStatus::kSteady) << near.message;
   EXPECT_LT(near.operator_evaluations, measurement);
+  EXPECT_EQ(near.cost.sensitivity_evaluations, 0);
   const CapsuleSolution fresh = CapsuleSolver(Options()).Solve(p);
   ASSERT_EQ(fresh.status, SolveStatus::kSteady) << fresh.message;
   EXPECT_NEAR(near.max_growth_rate, fresh.max_growth_rate, 5e-4 * std::abs(fresh.max_growth_rate));
@@ -204,10 +205,33 @@ TEST(Capsule, StabilityCheckReusesANearbySensitivity) {
   const CapsuleSolution farther = solver.Solve(p, near);
   ASSERT_EQ(farther.status, SolveStatus::kSteady) << farther.message;
   EXPECT_GE(farther.operator_evaluations, measurement);
+  EXPECT_GE(farther.cost.sensitivity_evaluations, measurement);
   const CapsuleSolution farther_fresh = CapsuleSolver(Options()).Solve(p);
   ASSERT_TRUE(std::isfinite(farther.max_growth_rate));  // the check ran
   EXPECT_NEAR(farther.max_growth_rate, farther_fresh.max_growth_rate,
               1e-5 * std::abs(farther_fresh.max_growth_rate));
+}
+
+// The solve's wall time by component (forward/solve_cost.h) covers the whole solve, with a share
+// for each part the compressed Evans-Skalak shape above needs: mechanics, the boundary integrals,
+// the tube, the Jacobian, the Newton systems and its stability check.
+TEST(Capsule, CostCoversTheSolve) {
+  CapsuleParameters p;
+  p.law = EvansSkalakLaw{2.35};
+  p.alpha = 0.025;
+  p.size = 0.83;
+  p.eps = 0.0286;
+  const CapsuleSolution s = CapsuleSolver(Options()).Solve(p);
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  ASSERT_TRUE(std::isfinite(s.max_growth_rate));  // the check ran
+  for (int c = 0; c < kSolveComponents; ++c)
+    EXPECT_GT(s.cost.seconds[c], 0.0) << ToString(static_cast<SolveComponent>(c));
+  // The meter runs inside the solve's clock: its total is the wall time less what precedes it
+  // (argument checks) and follows it (the sums of the counters), microseconds.
+  EXPECT_LE(s.cost.Total(), s.wall_seconds);
+  EXPECT_GE(s.cost.Total(), 0.99 * s.wall_seconds);
+  EXPECT_GT(s.cost.sensitivity_evaluations, 0);
+  EXPECT_LT(s.cost.sensitivity_evaluations, s.operator_evaluations);
 }
 
 // A parachute too sharp for the nodes is reported, not printed as steady (at eps = 0.6 the
