@@ -9,10 +9,13 @@
 //
 // Then the direct start from the sphere against the continuation alone.
 //
+// With --krylov: the matrix-free Newton steps against the measured full Jacobian on hard cases.
+//
 // Sample runs:
 //   build/bench/capsule_accuracy            # full table (several minutes)
 //   build/bench/capsule_accuracy --quick    # one case, fast preset: the CTest smoke run
 //   build/bench/capsule_accuracy --methods  # Newton against explicit (a few minutes)
+//   build/bench/capsule_accuracy --krylov   # matrix-free against measured Jacobian (3 min)
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -86,6 +89,42 @@ void DirectAgainstContinuation() {
   }
 }
 
+// The Newton steps where the frozen-operator Jacobian converges slowly: matrix-free with the full
+// Jacobian (GMRES, newton.krylov_iterations = 12) against the measured full Jacobian (the default),
+// standard preset, on the hard cases (parachutes, unstressed and soft-area membranes).
+void KrylovAgainstMeasured() {
+  const Case cases[] = {
+      {"Sk C=1, alpha 0, a/R 0.8, eps 0.012", Make(capfit::SkalakLaw{1.0}, 0.0, 0.8, 0.012)},
+      {"Sk C=1, alpha 0, a/R 0.8, eps 0.6", Make(capfit::SkalakLaw{1.0}, 0.0, 0.8, 0.6)},
+      {"Sk C=1, alpha 2.5%, a/R 0.8, eps 0.6", Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.6)},
+      {"ES A=1, alpha 2.5%, a/R 0.8, eps 0.02",
+       Make(capfit::EvansSkalakLaw{1.0}, 0.025, 0.8, 0.02)},
+      {"ES A=1, alpha 2.5%, a/R 0.8, eps 0.05",
+       Make(capfit::EvansSkalakLaw{1.0}, 0.025, 0.8, 0.05)},
+      {"ES A=3, alpha 3%, a/R 0.83, eps 0.375",
+       Make(capfit::EvansSkalakLaw{3.0}, 0.03, 0.83, 0.375)},
+      {"Sk C=1, alpha 3%, a/R 0.83, eps 0.375", Make(capfit::SkalakLaw{1.0}, 0.03, 0.83, 0.375)},
+  };
+  std::printf(
+      "\nMatrix-free full Jacobian (GMRES) against the measured one (standard preset)\n\n"
+      "| case | status | N | s | evaluations (sensitivity) | measured: status | N | s | "
+      "evaluations (sensitivity) | Lx difference |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Case& c : cases) {
+    CapsuleSolverOptions o;
+    capfit::ApplyPreset("standard", &o, nullptr);
+    const CapsuleSolution measured = CapsuleSolver(o).Solve(c.p);
+    o.newton.krylov_iterations = 12;
+    const CapsuleSolution krylov = CapsuleSolver(o).Solve(c.p);
+    std::printf("| %s | %s | %d | %.1f | %d (%d) | %s | %d | %.1f | %d (%d) | %.1e |\n", c.name,
+                capfit::ToString(krylov.status), krylov.membrane_intervals, krylov.wall_seconds,
+                krylov.operator_evaluations, krylov.cost.sensitivity_evaluations,
+                capfit::ToString(measured.status), measured.membrane_intervals,
+                measured.wall_seconds, measured.operator_evaluations,
+                measured.cost.sensitivity_evaluations, std::abs(krylov.Lx - measured.Lx));
+  }
+}
+
 void NewtonAgainstExplicit() {
   const CapsuleParameters p = Make(capfit::SkalakLaw{1.0}, 0.025, 0.8, 0.03);
   std::printf("Sk C=1, alpha 2.5%%, a/R 0.8, eps 0.03, from the inflated sphere\n\n"
@@ -114,6 +153,10 @@ void NewtonAgainstExplicit() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "--krylov") == 0) {
+    KrylovAgainstMeasured();
+    return 0;
+  }
   if (argc > 1 && std::strcmp(argv[1], "--methods") == 0) {
     NewtonAgainstExplicit();
     DirectAgainstContinuation();

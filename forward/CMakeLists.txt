@@ -5,6 +5,7 @@ add_library(capfit_forward
   capsule_continuation.cc
   capsule_descriptors.cc
   capsule_explicit.cc
+  capsule_krylov.cc
   capsule_newton.cc
   capsule_residual.cc
   capsule_shape.cc

@@ -151,6 +151,15 @@ struct CapsuleNewtonOptions {
   // tried directly, with at most this many iterations (0: never); the shape is kept when
   // resolved, under tension and on uniform nodes, otherwise the continuation decides.
   int direct_iterations = 40;
+  // Where the frozen-operator Jacobian converges slowly, the Newton steps need the full Jacobian.
+  // 0 (the default): measured by finite differences (4N/3 operator evaluations, at most every
+  // 12 iterations, Broyden updates in between). > 0: matrix-free, by GMRES with at most
+  // krylov_iterations products (one operator evaluation each) to krylov_tolerance relative to
+  // the quasi-Newton step's preconditioned residual: 1.3 to 2.3 times faster on parachutes, but
+  // a solve at the edge of resolution can end on another node map or branch (docs/numerics.md,
+  // "The Jacobian"), so not the default yet.
+  int krylov_iterations = 0;
+  double krylov_tolerance = 0.05;
 
   bool IsValid(std::string* error) const;
 };

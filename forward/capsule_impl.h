@@ -3,6 +3,7 @@
 //   capsule_shape.cc         shape unknowns, node maps and spectral tails (the 2/3 rule)
 //   capsule_residual.cc      the steady residual and its frozen-operator Jacobian (eq. 2.20)
 //   capsule_newton.cc        pseudo-transient Newton
+//   capsule_krylov.cc        its matrix-free steps with the full Jacobian (GMRES)
 //   capsule_stability.cc     the resolution and linear-stability checks of a converged shape
 //   capsule_continuation.cc  continuation in eps and the routes through parameter space
 //   capsule_descriptors.cc   the profile descriptors (the paper's figure 2) and the sphere
@@ -12,6 +13,7 @@
 #define CAPFIT_FORWARD_CAPSULE_IMPL_H_
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <chrono>
 #include <limits>
 #include <memory>
@@ -328,10 +330,18 @@ struct CapsuleSolver::Impl {
   // the node velocity dX/dt in the capsule frame) and zero on U, kappa and the constraints; dtau
   // grows by switched evolution relaxation, dtau_(k+1) = dtau_k |F_k| / |F_(k+1)|, so the
   // iteration follows the physical relaxation towards the steady shape while far from it and
-  // becomes Newton near it. J is the frozen-operator Jacobian with Broyden corrections, and in
-  // kFull mode, when the convergence is slow, the measured shape sensitivity.
+  // becomes Newton near it. J is the frozen-operator Jacobian with Broyden corrections; in kFull
+  // mode, once the convergence is slow, the steps use the full Jacobian (KrylovStep).
   bool Newton(const Problem& pr, double eps, double tolerance, double dtau, Eigen::VectorXd* Z,
               Evaluation* ev, Failure* why, NewtonMode mode);
+
+  // The Newton step (J - M/dtau) step = -F with the full Jacobian J, matrix-free: GMRES on
+  // forward differences of the residual, preconditioned by the quasi-Newton matrix `quasi` (the
+  // frozen-operator Jacobian with its Broyden correction, shifted likewise) and started from its
+  // step, *step. False, with *step unchanged, when a product cannot be evaluated.
+  bool KrylovStep(const Problem& pr, double eps, const Eigen::VectorXd& Z, const Evaluation& ev,
+                  const Eigen::PartialPivLU<Eigen::MatrixXd>& quasi, double dtau,
+                  Eigen::VectorXd* step);
 
   // A converged point of the steady branch, on the current nodes.
   struct BranchPoint {

@@ -25,6 +25,7 @@ bool CapsuleSolver::Impl::Newton(const Problem& pr, double eps, double tolerance
   }
   auto velocity_norm = [q](const Evaluation& e) { return e.F.head(q).norm(); };
   std::vector<double> history;
+  bool krylov = false;
   for (int it = 0; it < max_iterations; ++it) {
     if (Converged(*ev, tolerance)) {
       // The Broyden-corrected shape sensitivity is the best guess for the next solve nearby
@@ -37,11 +38,14 @@ bool CapsuleSolver::Impl::Newton(const Problem& pr, double eps, double tolerance
       return false;
     }
     history.push_back(ev->velocity_residual);
-    // Slow convergence: the frozen operator misses too much; measure what it misses.
-    // Refreshed at most every kRefreshInterval iterations of the whole solve (it costs 2N
-    // operator evaluations); Broyden updates track it in between.
-    if (mode == NewtonMode::kFull && it >= 2 && ev->velocity_residual > 0.3 * history[it - 2] &&
-        iterations - geometric_iteration >= kRefreshInterval) {
+    // Slow convergence: the frozen operator misses too much. From then on the steps take the
+    // full Jacobian matrix-free (KrylovStep), or, with newton.krylov_iterations = 0, the
+    // measured shape sensitivity, refreshed at most every kRefreshInterval iterations of the
+    // whole solve (4N/3 operator evaluations); Broyden updates track it in between.
+    const bool slow =
+        mode == NewtonMode::kFull && it >= 2 && ev->velocity_residual > 0.3 * history[it - 2];
+    if (slow && options.newton.krylov_iterations > 0) krylov = true;
+    if (slow && !krylov && iterations - geometric_iteration >= kRefreshInterval) {
       if (!GeometricTerm(pr, *Z, eps, *ev, J, &state.geometric)) {
         why->Set(SolveFailure::kSingular, "degenerate shape in the Jacobian");
         return false;
@@ -61,10 +65,13 @@ bool CapsuleSolver::Impl::Newton(const Problem& pr, double eps, double tolerance
     Eigen::MatrixXd A = J + correction;
     A.topLeftCorner(q, q).diagonal().array() -= 1.0 / dtau;
     Eigen::VectorXd step;
+    Eigen::PartialPivLU<Eigen::MatrixXd> quasi;
     {
       const auto timer = Time(SolveComponent::kLinearSolve);
-      step = A.partialPivLu().solve(-ev->F);
+      quasi.compute(A);
+      step = quasi.solve(-ev->F);
     }
+    if (krylov) KrylovStep(pr, eps, *Z, *ev, quasi, dtau, &step);
     if (!step.allFinite()) {
       why->Set(SolveFailure::kSingular, "singular Newton system");
       return false;

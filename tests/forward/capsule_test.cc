@@ -19,6 +19,7 @@
 namespace capfit {
 namespace {
 
+using test_support::Capsule;
 using test_support::Options;
 using test_support::Skalak;
 using test_support::SolveSteady;
@@ -172,6 +173,12 @@ TEST(Capsule, WarmStartIsCheaper) {
   EXPECT_EQ(b.continuation_steps, 1);
 }
 
+// An Evans-Skalak shape with a compressed membrane, stable: every solve of it runs the stability
+// check.
+CapsuleParameters CompressedEvansSkalak() {
+  return Capsule(EvansSkalakLaw{2.35}, 0.025, 0.83, 0.0286);
+}
+
 // A stability check next to the solver's previous one reuses that check's measured shape
 // sensitivity, as a fit's forward differences ask for (capsule.cc, CheckedSensitivity). The ES
 // fit of data/examples/sk_c1_a083 ends near A = 2.35, alpha 2.5%, a/R 0.83, where its eps =
@@ -183,11 +190,7 @@ TEST(Capsule, WarmStartIsCheaper) {
 // (1 + 1e-2), beyond the radius, the check measures again: the rate is a fresh solver's, to
 // 1e-5 relative (the two shapes agree to the velocity tolerance).
 TEST(Capsule, StabilityCheckReusesANearbySensitivity) {
-  CapsuleParameters p;
-  p.law = EvansSkalakLaw{2.35};
-  p.alpha = 0.025;
-  p.size = 0.83;
-  p.eps = 0.0286;
+  CapsuleParameters p = CompressedEvansSkalak();
   CapsuleSolver solver(Options());
   const CapsuleSolution first = solver.Solve(p);
   ASSERT_EQ(first.status, SolveStatus::kSteady) << first.message;
@@ -212,16 +215,36 @@ TEST(Capsule, StabilityCheckReusesANearbySensitivity) {
               1e-5 * std::abs(farther_fresh.max_growth_rate));
 }
 
+// The matrix-free Newton steps (newton.krylov_iterations > 0) reach the steady shape the measured
+// full Jacobian (krylov_iterations = 0, the default) reaches, with fewer operator evaluations: the
+// unstressed parachute at eps 0.05 (N = 32), whose continuation converges slowly on the compressed
+// branch. Both converge to 1e-8 V on the same node map here; the descriptors agree to that order
+// (1e-6 allows for the condition of the shape on the residual).
+TEST(Capsule, KrylovStepsReachTheSameShape) {
+  const CapsuleParameters p = Skalak(0.0, 0.8, 0.05);
+  CapsuleSolverOptions o = Options();
+  ASSERT_EQ(o.newton.krylov_iterations, 0);  // the default: measured
+  const CapsuleSolution measured = CapsuleSolver(o).Solve(p);
+  o.newton.krylov_iterations = 12;
+  const CapsuleSolution krylov = CapsuleSolver(o).Solve(p);
+  ASSERT_EQ(measured.status, SolveStatus::kSteady) << measured.message;
+  ASSERT_EQ(krylov.status, SolveStatus::kSteady) << krylov.message;
+  EXPECT_NEAR(krylov.Lx, measured.Lx, 1e-6);
+  EXPECT_NEAR(krylov.Cr, measured.Cr, 1e-6);
+  EXPECT_NEAR(krylov.dp, measured.dp, 1e-6 * measured.dp);
+  EXPECT_GT(krylov.cost.sensitivity_evaluations, 0);  // GMRES ran
+  EXPECT_LT(krylov.operator_evaluations, measured.operator_evaluations);
+  std::printf("evaluations: measured %d (%d sensitivity), matrix-free %d (%d); Lx %.9f %.9f\n",
+              measured.operator_evaluations, measured.cost.sensitivity_evaluations,
+              krylov.operator_evaluations, krylov.cost.sensitivity_evaluations, measured.Lx,
+              krylov.Lx);
+}
+
 // The solve's wall time by component (forward/solve_cost.h) covers the whole solve, with a share
 // for each part the compressed Evans-Skalak shape above needs: mechanics, the boundary integrals,
 // the tube, the Jacobian, the Newton systems and its stability check.
 TEST(Capsule, CostCoversTheSolve) {
-  CapsuleParameters p;
-  p.law = EvansSkalakLaw{2.35};
-  p.alpha = 0.025;
-  p.size = 0.83;
-  p.eps = 0.0286;
-  const CapsuleSolution s = CapsuleSolver(Options()).Solve(p);
+  const CapsuleSolution s = CapsuleSolver(Options()).Solve(CompressedEvansSkalak());
   ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
   ASSERT_TRUE(std::isfinite(s.max_growth_rate));  // the check ran
   for (int c = 0; c < kSolveComponents; ++c)
