@@ -53,24 +53,51 @@ inline bool IsFar(const QuadratureOptions& o, const Eigen::Vector2d& x0, const E
   return (x0 - mid).norm() - 0.5 * len >= o.far_ratio * len;
 }
 
-// The far rule's samples of `elements` (each `per_element` consecutive entries of `position` and
-// `weight`) in one batch, in that order, for EvalWeighted.
-inline void GatherFarSamples(const std::vector<int>& elements, int per_element,
-                             const std::vector<Eigen::Vector2d>& position,
-                             const std::vector<double>& weight, RingSources* out) {
-  const Eigen::Index count = static_cast<Eigen::Index>(elements.size()) * per_element;
-  out->x.resize(count);
-  out->sigma.resize(count);
-  out->weight.resize(count);
-  Eigen::Index l = 0;
-  for (int e : elements)
-    for (int k = 0; k < per_element; ++k, ++l) {
-      const int q = e * per_element + k;
-      out->x[l] = position[q].x();
-      out->sigma[l] = position[q].y();
-      out->weight[l] = weight[q];
+// The far rule's samples of every element of a boundary, the same for every target: each
+// element's midpoint and length (for IsFar), and at each rule point its position and weight
+// |x'(t)| w, element e's at [e * points, (e + 1) * points).
+struct FarRuleSamples {
+  int points = 0;
+  std::vector<Eigen::Vector2d> mid, x;
+  std::vector<double> len, weight;
+
+  // `elements` with element(e) for e < count (a Boundary or a MembraneBoundary).
+  template <class Elements>
+  FarRuleSamples(const Elements& elements, int count, const GaussRule& rule)
+      : points(static_cast<int>(rule.nodes.size())),
+        mid(count),
+        x(count * points),
+        len(count),
+        weight(count * points) {
+    for (int e = 0; e < count; ++e) {
+      const MeridianElement& el = elements.element(e);
+      const CurvePoint m = el.Eval(0.0);
+      mid[e] = m.x;
+      len[e] = 2.0 * m.dx.norm();
+      for (int k = 0; k < points; ++k) {
+        const CurvePoint p = el.Eval(rule.nodes[k]);
+        x[e * points + k] = p.x;
+        weight[e * points + k] = p.dx.norm() * rule.weights[k];
+      }
     }
-}
+  }
+
+  // The samples of `far_elements`, in that order, as one batch for EvalWeighted.
+  void Gather(const std::vector<int>& far_elements, RingSources* out) const {
+    const Eigen::Index count = static_cast<Eigen::Index>(far_elements.size()) * points;
+    out->x.resize(count);
+    out->sigma.resize(count);
+    out->weight.resize(count);
+    Eigen::Index l = 0;
+    for (int e : far_elements)
+      for (int k = 0; k < points; ++k, ++l) {
+        const int q = e * points + k;
+        out->x[l] = x[q].x();
+        out->sigma[l] = x[q].y();
+        out->weight[l] = weight[q];
+      }
+  }
+};
 
 // Integrates over element `el` for the field point x0. t_self in [-1, 1] is the parameter of x0
 // when it lies on the element (NaN otherwise). sink(t, weighted_block) receives the samples.

@@ -75,25 +75,16 @@ Eigen::MatrixXd Assemble(const std::vector<Target>& targets, const Boundary& sou
     for (int j = 0; j < p; ++j) blocks[j] += k * phi[j];
   };
   ElementQuadrature<Policy, decltype(sink)> quadrature(options, sink);
-  // The far rule's samples are the same for every target: positions, weights and basis values
-  // once per element, the kernel evaluated per target on all its far samples together.
-  const GaussRule& far = GaussLegendre(options.far_points);
-  const int qe = options.far_points;
-  std::vector<Eigen::Vector2d> mid(ne), sample(ne * qe);
-  std::vector<double> len(ne), weight(ne * qe);
-  Eigen::MatrixXd basis(p, ne * qe);
-  for (int e = 0; e < ne; ++e) {
-    const MeridianElement& el = source.element(e);
-    const CurvePoint m = el.Eval(0.0);
-    mid[e] = m.x;
-    len[e] = 2.0 * m.dx.norm();
-    for (int k = 0; k < qe; ++k) {
-      const CurvePoint pt = el.Eval(far.nodes[k]);
-      sample[e * qe + k] = pt.x;
-      weight[e * qe + k] = pt.dx.norm() * far.weights[k];
-      source.Basis(far.nodes[k], phi);
-      for (int j = 0; j < p; ++j) basis(j, e * qe + k) = phi[j];
-    }
+  // The far rule's samples are the same for every target, and its basis values (local to the
+  // element) the same on every element; the kernel is evaluated per target on all its far
+  // samples together.
+  const GaussRule& rule = GaussLegendre(options.far_points);
+  const FarRuleSamples far(source, ne, rule);
+  const int qe = far.points;
+  Eigen::MatrixXd basis(p, qe);
+  for (int k = 0; k < qe; ++k) {
+    source.Basis(rule.nodes[k], phi);
+    for (int j = 0; j < p; ++j) basis(j, k) = phi[j];
   }
   const double scale = 1.0 / (8.0 * M_PI);
   std::vector<int> far_elements;
@@ -104,7 +95,7 @@ Eigen::MatrixXd Assemble(const std::vector<Target>& targets, const Boundary& sou
     far_elements.clear();
     for (int e = 0; e < ne; ++e) {
       const double t_self = SelfParameter(targets[i], source, e);
-      if (std::isnan(t_self) && IsFar(options, targets[i].x, mid[e], len[e])) {
+      if (std::isnan(t_self) && IsFar(options, targets[i].x, far.mid[e], far.len[e])) {
         far_elements.push_back(e);
         continue;
       }
@@ -113,13 +104,13 @@ Eigen::MatrixXd Assemble(const std::vector<Target>& targets, const Boundary& sou
       for (int j = 0; j < p; ++j)
         A.template block<2, kCols>(2 * i, kCols * (e * p + j)) = scale * blocks[j];
     }
-    GatherFarSamples(far_elements, qe, sample, weight, &sources);
+    far.Gather(far_elements, &sources);
     Policy::EvalWeighted(targets[i].x, sources, &scratch, kernel.data());
     for (int f = 0; f < static_cast<int>(far_elements.size()); ++f) {
       const int e = far_elements[f];
       for (int j = 0; j < p; ++j) {
         Block b = Block::Zero();
-        for (int k = 0; k < qe; ++k) b += kernel[f * qe + k] * basis(j, e * qe + k);
+        for (int k = 0; k < qe; ++k) b += kernel[f * qe + k] * basis(j, k);
         A.template block<2, kCols>(2 * i, kCols * (e * p + j)) = scale * b;
       }
     }

@@ -153,26 +153,16 @@ Eigen::MatrixXd AssembleMembraneSingleLayer(const std::vector<Eigen::Vector2d>& 
   // Far elements use the same far_points samples for every target: their positions, weights and
   // cardinal rows are computed once, the kernel samples are collected per target, and the
   // spreading onto the nodes becomes two matrix products (the O(N) cost per sample otherwise).
-  const GaussRule& far = GaussLegendre(options.far_points);
-  const int qe = options.far_points, Q = n * qe;
-  std::vector<Eigen::Vector2d> sx(Q);
-  std::vector<double> sw(Q);
+  const GaussRule& rule = GaussLegendre(options.far_points);
+  const FarRuleSamples far(m, n, rule);
+  const int qe = far.points, Q = n * qe;
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   RowMajor card_even(Q, n + 1), card_odd(Q, n + 1);  // rows written by Cardinal
-  std::vector<double> elen(n);
-  std::vector<Eigen::Vector2d> emid(n);
   for (int e = 0; e < n; ++e) {
     const auto& el = static_cast<const SpectralElement&>(m.element(e));
-    const CurvePoint mid = el.Eval(0.0);
-    emid[e] = mid.x;
-    elen[e] = 2.0 * mid.dx.norm();
-    for (int k = 0; k < qe; ++k) {
-      const CurvePoint p = el.Eval(far.nodes[k]);
-      sx[e * qe + k] = p.x;
-      sw[e * qe + k] = p.dx.norm() * far.weights[k];
-      m.Cardinal(el.theta(far.nodes[k]), card_even.row(e * qe + k).data(),
+    for (int k = 0; k < qe; ++k)
+      m.Cardinal(el.theta(rule.nodes[k]), card_even.row(e * qe + k).data(),
                  card_odd.row(e * qe + k).data());
-    }
   }
   RowMajor samples_x(2 * T, Q);  // kernel column for f_x (rows zeroed where not all are far)
   RowMajor samples_r(2 * T, Q);  // kernel column for f_r
@@ -199,7 +189,7 @@ Eigen::MatrixXd AssembleMembraneSingleLayer(const std::vector<Eigen::Vector2d>& 
     for (int e = 0; e < n; ++e) {
       element = static_cast<const SpectralElement*>(&m.element(e));
       const double t_self = node == e ? -1.0 : node == e + 1 ? 1.0 : std::nan("");
-      const bool is_far = std::isnan(t_self) && IsFar(options, targets[i], emid[e], elen[e]);
+      const bool is_far = std::isnan(t_self) && IsFar(options, targets[i], far.mid[e], far.len[e]);
       if (is_far)
         far_elements.push_back(e);
       else
@@ -210,7 +200,7 @@ Eigen::MatrixXd AssembleMembraneSingleLayer(const std::vector<Eigen::Vector2d>& 
       samples_x.middleRows<2>(row).setZero();
       samples_r.middleRows<2>(row).setZero();
     }
-    GatherFarSamples(far_elements, qe, sx, sw, &sources);
+    far.Gather(far_elements, &sources);
     EvaluateRingStokeslets(targets[i], sources, &kernel);
     for (int f = 0; f < static_cast<int>(far_elements.size()); ++f)
       for (int k = 0; k < qe; ++k) {
