@@ -284,6 +284,10 @@ struct CapsuleSolver::Impl {
 
   bool Evaluate(const Problem& pr, const Eigen::VectorXd& Z, double eps, Evaluation* ev);
 
+  // The forward-difference step of the shape derivatives (FrozenJacobian, GeometricTerm,
+  // KrylovStep), in R.
+  static double DifferenceStep(const Problem& pr) { return 1e-7 * pr.p.size; }
+
   // Jacobian with G frozen: P (du_P/dX + (1/eps) G dload/dX) B, exact volume and gauge rows.
   bool FrozenJacobian(const Problem& pr, const Eigen::VectorXd& Z, double eps, const Evaluation& ev,
                       Eigen::MatrixXd* J) const;
@@ -331,7 +335,8 @@ struct CapsuleSolver::Impl {
   // grows by switched evolution relaxation, dtau_(k+1) = dtau_k |F_k| / |F_(k+1)|, so the
   // iteration follows the physical relaxation towards the steady shape while far from it and
   // becomes Newton near it. J is the frozen-operator Jacobian with Broyden corrections; in kFull
-  // mode, once the convergence is slow, the steps use the full Jacobian (KrylovStep).
+  // mode, once the convergence is slow, the measured shape sensitivity too (GeometricTerm), or
+  // with newton.krylov_iterations > 0 the full Jacobian matrix-free (KrylovStep).
   bool Newton(const Problem& pr, double eps, double tolerance, double dtau, Eigen::VectorXd* Z,
               Evaluation* ev, Failure* why, NewtonMode mode);
 

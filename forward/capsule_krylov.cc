@@ -31,7 +31,7 @@ bool CapsuleSolver::Impl::KrylovStep(const Problem& pr, double eps, const Eigen:
       Eigen::VectorXd out = Eigen::VectorXd::Zero(v.size());
       const double norm = v.norm();
       if (failed_ || norm == 0.0) return out;
-      const double h = 1e-7 * pr_.p.size;  // as the measured sensitivity's columns
+      const double h = DifferenceStep(pr_);
       if (solver_->meter) solver_->meter->CountSensitivityEvaluation();
       if (!solver_->Evaluate(pr_, Z_ + (h / norm) * v, eps_, &trial_)) {
         failed_ = true;

@@ -131,7 +131,7 @@ bool CapsuleSolver::Impl::FrozenJacobian(const Problem& pr, const Eigen::VectorX
   const int n = this->n(), q = shape_unknowns(), m = q + 2;
   const Eigen::Matrix2Xd X = NodesOf(Z);
   Eigen::MatrixXd dv = Eigen::MatrixXd::Zero(2 * (n + 1), m);  // nodal residual per unknown
-  const double h = 1e-7 * pr.p.size;
+  const double h = DifferenceStep(pr);
   MembraneState s;
   Eigen::VectorXd load;
   for (int c = 0; c < q; ++c) {
@@ -157,7 +157,7 @@ bool CapsuleSolver::Impl::GeometricTerm(const Problem& pr, const Eigen::VectorXd
                                         Eigen::MatrixXd* E) {
   const auto timer = Time(SolveComponent::kJacobian);
   const int m = shape_unknowns() + 2;
-  const double h = 1e-7 * pr.p.size;
+  const double h = DifferenceStep(pr);
   *E = Eigen::MatrixXd::Zero(m, m);
   Evaluation e2;
   for (int c = 0; c < shape_unknowns(); ++c) {

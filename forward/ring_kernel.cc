@@ -40,8 +40,8 @@ void EvaluateRingStokeslets(const Eigen::Vector2d& field, const RingSources& sou
   const double x0 = field.x(), s0 = field.y();
   const Eigen::ArrayXd& s = sources.sigma;
   const Eigen::ArrayXd xh = sources.x - x0, ds = s - s0, dd = xh.square() + ds.square();
-  const Eigen::ArrayXd rho2 = dd + 4.0 * s0 * s;
-  EvaluateCompleteElliptics(4.0 * s0 * s / rho2, dd / rho2, &out->elliptic);
+  const Eigen::ArrayXd rho2 = dd + 4.0 * s0 * s, m = 4.0 * s0 * s / rho2;
+  EvaluateCompleteElliptics(m, dd / rho2, &out->elliptic);
   const CompleteElliptics& el = out->elliptic;
   // The expressions of RingStokeslet, with c = 4 sigma/rho times the weight.
   const Eigen::ArrayXd w = ds.square() / dd, c = 4.0 * s * sources.weight / rho2.sqrt();
@@ -49,7 +49,7 @@ void EvaluateRingStokeslets(const Eigen::Vector2d& field, const RingSources& sou
   out->xx = c * (el.K + (1.0 - w) * el.E);
   out->xs = c * xh * (e_dd + 2.0 * s0 * el.D / rho2);
   out->sx = c * xh * (e_dd - 2.0 * s * el.D / rho2);
-  out->ss = c * (4.0 * s0 * s / rho2) * ((2.0 - w) * el.DB - (1.0 - w) * el.D);
+  out->ss = c * m * ((2.0 - w) * el.DB - (1.0 - w) * el.D);
 }
 
 Eigen::Vector2d DiscDoubleLayer(const Eigen::Vector2d& field, const Eigen::Vector2d& source) {
