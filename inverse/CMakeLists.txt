@@ -3,6 +3,10 @@ add_library(capfit_inverse
   atlas.cc
   critical_route.cc
   fit.cc
+  fit_backends.cc
+  fit_layout.cc
+  fit_residual.cc
+  fit_start.cc
   profile_geometry.cc
   profile_metrics.cc)
 add_library(capfit::inverse ALIAS capfit_inverse)

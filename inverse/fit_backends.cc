@@ -1,0 +1,223 @@
+#include "inverse/fit_backends.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <nlopt.hpp>
+#include <sstream>
+
+#include "inverse/profile_metrics.h"
+
+namespace capfit {
+namespace fit_internal {
+namespace {
+
+// Ceres's view of the residual; exceptions become a failed evaluation.
+struct CeresResidual {
+  FitResidual* residual;
+  bool operator()(double const* const* parameters, double* residuals) const {
+    try {
+      return residual->Evaluate(parameters[0], residuals);
+    } catch (...) {
+      return false;
+    }
+  }
+};
+
+// Ends the Ceres iterations once the fit must halt (the residual then fails at once, so the
+// remaining iterations would only shrink the trust region).
+class HaltCallback : public ceres::IterationCallback {
+ public:
+  explicit HaltCallback(const HaltCheck* halt) : halt_(halt) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return (*halt_)() == Halt::kNone ? ceres::SOLVER_CONTINUE : ceres::SOLVER_ABORT;
+  }
+
+ private:
+  const HaltCheck* halt_;
+};
+
+// Seconds left before the deadline (the optimisers' own time limits); large when there is none.
+double SecondsLeft(const HaltCheck& halt) {
+  if (halt.deadline == Clock::time_point::max()) return 1e9;
+  // At least 1 ms: NLopt reads a zero maxtime as no limit.
+  return std::max(1e-3, std::chrono::duration<double>(halt.deadline - Clock::now()).count());
+}
+
+// NLopt's objective: 1/2 |r|^2 for the point distances, else the sum over profiles of the
+// squared metric. An infeasible point gets a large finite value (DIRECT and BOBYQA need a
+// number); an exception is kept and the optimisation force-stopped (nothing crosses the C
+// callback).
+struct NloptObjective {
+  FitResidual* residual;
+  const MeasuredCapsule* capsule;
+  ProfileMetric metric;
+  std::vector<double> r;
+  std::exception_ptr error;
+  nlopt::opt* opt = nullptr;
+  const HaltCheck* halt = nullptr;  // force-stops the stage once the fit must halt
+  static constexpr double kInfeasible = 1e12;
+
+  static double Call(unsigned n, const double* x, double* grad, void* data) {
+    (void)n;
+    (void)grad;  // derivative-free algorithms only
+    auto* self = static_cast<NloptObjective*>(data);
+    try {
+      return self->Value(x);
+    } catch (...) {
+      self->error = std::current_exception();
+      self->opt->force_stop();
+      return kInfeasible;
+    }
+  }
+
+  double Value(const double* x) {
+    if ((*halt)() != Halt::kNone) {
+      opt->force_stop();
+      return kInfeasible;
+    }
+    r.resize(residual->points());
+    std::vector<ProfileFit> fits;
+    if (!residual->Evaluate(x, r.data(),
+                            metric == ProfileMetric::kRmsClosestPoint ? nullptr : &fits))
+      return kInfeasible;
+    if (metric == ProfileMetric::kRmsClosestPoint)
+      return 0.5 * Eigen::Map<Eigen::VectorXd>(r.data(), r.size()).squaredNorm();
+    double sum = 0.0;
+    ProfileDistanceOptions po;
+    po.metric = metric;
+    for (size_t i = 0; i < fits.size(); ++i) {
+      const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(fits[i].model, kCurvePoints);
+      const ProfileDistance d = ComputeProfileDistance(capsule->profiles[i].points, curve, po);
+      if (d.status != ProfileStatus::kOk || !std::isfinite(d.value)) return kInfeasible;
+      sum += d.value * d.value;
+    }
+    return sum;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<ceres::Problem> MakeCeresProblem(FitResidual* residual, const ParameterLayout& L,
+                                                 std::vector<double>* x) {
+  ceres::NumericDiffOptions diff;
+  // Forward differences (k + 1 solves per Jacobian rather than 2k + 1): a step of 1e-4 relative
+  // keeps their O(h) error well below the data's noise and well above the solver's 1e-8.
+  diff.relative_step_size = 1e-4;
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<CeresResidual, ceres::FORWARD>(
+      new CeresResidual{residual}, ceres::TAKE_OWNERSHIP, diff);
+  cost->AddParameterBlock(static_cast<int>(x->size()));
+  cost->SetNumResiduals(residual->points());
+  ceres::Problem::Options po;
+  auto problem = std::make_unique<ceres::Problem>(po);
+  problem->AddResidualBlock(cost, nullptr, x->data());
+  for (size_t k = 0; k < L.free.size(); ++k) {
+    problem->SetParameterLowerBound(x->data(), static_cast<int>(k), L.specs[L.free[k]].lower);
+    problem->SetParameterUpperBound(x->data(), static_cast<int>(k), L.specs[L.free[k]].upper);
+  }
+  return problem;
+}
+
+// The covariance (J^T J)^+ of the fit's parameters at x, from one Jacobian of the problem's
+// residuals: the pseudo-inverse through the thin SVD J = U S V^T, V S^-2 V^T, dropping the
+// singular values below 1e-7 of the largest (a reciprocal condition number of J^T J below
+// 1e-14), as ceres::Covariance does with DENSE_SVD and null_space_rank = -1. False when the
+// Jacobian cannot be evaluated (a forward solve fails at a perturbed point, or the fit was halted
+// meanwhile): Ceres 2.1's covariance goes on with an empty Jacobian then and reads past it.
+bool ParameterCovariance(ceres::Problem* problem, Eigen::MatrixXd* covariance) {
+  ceres::CRSMatrix jacobian;
+  if (!problem->Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &jacobian) ||
+      jacobian.num_rows == 0 || jacobian.num_cols == 0)
+    return false;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(jacobian.num_rows, jacobian.num_cols);
+  for (int row = 0; row < jacobian.num_rows; ++row)
+    for (int i = jacobian.rows[row]; i < jacobian.rows[row + 1]; ++i)
+      J(row, jacobian.cols[i]) = jacobian.values[i];
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  Eigen::VectorXd inverse_squares = Eigen::VectorXd::Zero(s.size());
+  for (Eigen::Index i = 0; i < s.size() && s[i] >= 1e-7 * s[0]; ++i)
+    inverse_squares[i] = 1.0 / (s[i] * s[i]);
+  *covariance = svd.matrixV() * inverse_squares.asDiagonal() * svd.matrixV().transpose();
+  return true;
+}
+
+bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& halt,
+              std::string* message) {
+  ceres::Solver::Options so;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.initial_trust_region_radius = 0.1;  // the default 1e4 jumps to the bounds at once
+  so.max_solver_time_in_seconds = SecondsLeft(halt);
+  HaltCallback callback(&halt);
+  so.callbacks.push_back(&callback);
+  so.function_tolerance = 1e-6;
+  so.parameter_tolerance = 1e-5;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, problem, &summary);
+  *message = "ceres: " + summary.message + " (" + std::to_string(summary.iterations.size()) +
+             " iterations)";
+  return summary.IsSolutionUsable() && summary.termination_type != ceres::NO_CONVERGENCE;
+}
+
+// The global stage runs on `coarse` (the fast preset: its shapes are within 1e-3 R of the
+// standard ones, docs/accuracy.md, far below what separates the global stage's samples), the
+// local one on `residual`.
+bool RunNlopt(FitResidual* residual, FitResidual* coarse, const MeasuredCapsule& capsule,
+              const ParameterLayout& L, const FitOptions& o, const HaltCheck& halt,
+              std::vector<double>* x, std::string* message) {
+  const unsigned n = static_cast<unsigned>(x->size());
+  std::vector<double> lo(n), hi(n);
+  for (unsigned k = 0; k < n; ++k) {
+    lo[k] = L.specs[L.free[k]].lower;
+    hi[k] = L.specs[L.free[k]].upper;
+  }
+  NloptObjective objective{residual, &capsule, o.metric, {}, nullptr, nullptr, &halt};
+  double best = NloptObjective::kInfeasible;
+  std::ostringstream log;
+  const auto stage = [&](nlopt::algorithm algorithm, int evaluations, const char* name) {
+    nlopt::opt opt(algorithm, n);
+    best = NloptObjective::kInfeasible;  // each stage's objective on its own resolution
+    objective.opt = &opt;
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_min_objective(&NloptObjective::Call, &objective);
+    opt.set_maxeval(evaluations);
+    opt.set_maxtime(SecondsLeft(halt));
+    opt.set_xtol_rel(1e-5);
+    std::vector<double> trial = *x;
+    double value = NloptObjective::kInfeasible;
+    nlopt::result result = nlopt::FAILURE;
+    try {
+      result = opt.optimize(trial, value);
+    } catch (const std::exception& e) {
+      log << name << ": " << e.what() << "; ";
+      return false;
+    }
+    if (objective.error) std::rethrow_exception(objective.error);
+    log << name << ": result " << static_cast<int>(result) << ", objective " << value << "; ";
+    if (value < best) {
+      best = value;
+      *x = trial;
+    }
+    return result > 0;
+  };
+  if (o.global_evaluations > 0) {
+    objective.residual = coarse;
+    stage(nlopt::GN_DIRECT_L, o.global_evaluations, "DIRECT-L");
+    objective.residual = residual;
+  }
+  const bool ok = stage(nlopt::LN_BOBYQA, 10 * o.max_iterations, "BOBYQA");
+  *message = "nlopt: " + log.str();
+  return ok && best < NloptObjective::kInfeasible;
+}
+
+}  // namespace fit_internal
+}  // namespace capfit

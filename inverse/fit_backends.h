@@ -1,0 +1,46 @@
+#ifndef CAPFIT_INVERSE_FIT_BACKENDS_H_
+#define CAPFIT_INVERSE_FIT_BACKENDS_H_
+
+// The optimisers of a law fit on one FitResidual: Ceres's Levenberg-Marquardt with forward
+// differences, NLopt's DIRECT-L then BOBYQA, and the covariance of the parameters from the
+// Jacobian at the optimum. Internal to capfit_inverse.
+
+#include <ceres/problem.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "inverse/fit_residual.h"
+
+namespace capfit {
+namespace fit_internal {
+
+// The least-squares problem of `residual` in the free parameters *x, within their bounds.
+std::unique_ptr<ceres::Problem> MakeCeresProblem(FitResidual* residual, const ParameterLayout& L,
+                                                 std::vector<double>* x);
+
+// The covariance (J^T J)^+ of the fit's parameters at x, from one Jacobian of the problem's
+// residuals: the pseudo-inverse through the thin SVD J = U S V^T, V S^-2 V^T, dropping the
+// singular values below 1e-7 of the largest (a reciprocal condition number of J^T J below
+// 1e-14), as ceres::Covariance does with DENSE_SVD and null_space_rank = -1. False when the
+// Jacobian cannot be evaluated (a forward solve fails at a perturbed point, or the fit was halted
+// meanwhile): Ceres 2.1's covariance goes on with an empty Jacobian then and reads past it.
+bool ParameterCovariance(ceres::Problem* problem, Eigen::MatrixXd* covariance);
+
+// Ceres from the problem's parameters (the fit's x); true when its solution is usable.
+bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& halt,
+              std::string* message);
+
+// The global stage runs on `coarse` (the fast preset: its shapes are within 1e-3 R of the
+// standard ones, docs/accuracy.md, far below what separates the global stage's samples), the
+// local one on `residual`.
+bool RunNlopt(FitResidual* residual, FitResidual* coarse, const MeasuredCapsule& capsule,
+              const ParameterLayout& L, const FitOptions& o, const HaltCheck& halt,
+              std::vector<double>* x, std::string* message);
+
+}  // namespace fit_internal
+}  // namespace capfit
+
+#endif  // CAPFIT_INVERSE_FIT_BACKENDS_H_

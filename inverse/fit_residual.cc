@@ -1,0 +1,138 @@
+#include "inverse/fit_residual.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+#include <thread>
+
+#include "inverse/profile_metrics.h"
+
+namespace capfit {
+namespace fit_internal {
+
+bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<ProfileFit>* fits,
+                           SolveStatus* worst) {
+  ++evaluations_;
+  const std::vector<double> all = layout_.Full(x);
+  const size_t n = capsule_.profiles.size();
+  const auto fail_all = [&](EvaluationFailure why, const std::string& message) {
+    ++failed_;
+    ++failures_[message];
+    ++reasons_[static_cast<int>(why)];
+    if (worst) *worst = SolveStatus::kNotConverged;
+    return false;
+  };
+  if (const Halt h = (*halt_)(); h != Halt::kNone)
+    return h == Halt::kStopped ? fail_all(EvaluationFailure::kStopped, "stopped by request")
+                               : fail_all(EvaluationFailure::kTimeLimit, "wall-time limit");
+  for (size_t i = 0; i < n; ++i)
+    if (!std::isfinite(all[0]) || !std::isfinite(EpsOf(all, i)) ||
+        (layout_.law_index >= 0 && !std::isfinite(all[layout_.law_index])))
+      return fail_all(EvaluationFailure::kNonFinite, "non-finite parameter");
+  std::vector<ProfileFit> out(n);
+  std::vector<std::string> failure(n);
+  std::vector<EvaluationFailure> reason(n, EvaluationFailure::kNotConverged);
+  std::vector<bool> skipped(n, false);  // after a failure, in the first solves
+  const auto solve = [&](size_t i, const CapsuleSolution& start) {
+    const MeasuredProfile& m = capsule_.profiles[i];
+    CapsuleParameters p;
+    p.law = MakeLaw(law_, layout_.law_index >= 0 ? all[layout_.law_index] : 1.0);
+    p.alpha = all[0];
+    p.size = capsule_.size;
+    p.eps = EpsOf(all, i);
+    out[i] = {m.name, p.eps, kNaN, 0.0, kNaN, {}, solvers_[i]->Solve(p, start)};
+    const CapsuleSolution& s = out[i].model;
+    if (s.status != SolveStatus::kSteady) {
+      failure[i] = std::string(ToString(s.failure)) + ": " + FailureGroup(s.message);
+      reason[i] = EvaluationFailureOf(s.failure);
+      return;
+    }
+    const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(s, kCurvePoints);
+    const ProfileDistance d = ComputeProfileDistance(m.points, curve);
+    if (d.status != ProfileStatus::kOk) {
+      failure[i] = "profile distance: " + d.message;
+      reason[i] = EvaluationFailure::kProfileDistance;
+      return;
+    }
+    out[i].offset = d.offset;
+    out[i].distances = PointDistances(m.points, curve, d.offset);
+    if (!std::isfinite(d.offset) || !out[i].distances.allFinite()) {
+      failure[i] = "profile distance: not finite";
+      reason[i] = EvaluationFailure::kNonFinite;
+      return;
+    }
+    out[i].rms = std::sqrt(out[i].distances.squaredNorm() / out[i].distances.size());
+    last_[i] = s;
+  };
+  const bool cold = std::any_of(last_.begin(), last_.end(), [](const CapsuleSolution& s) {
+    return s.status != SolveStatus::kSteady;
+  });
+  if (cold) {
+    // First solves: one continuation up the profiles in order of eps, each started from the
+    // one below, rather than one from the sphere per profile; the first failure ends it (a
+    // law with no steady state there has none at the larger eps either).
+    std::vector<size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return EpsOf(all, a) < EpsOf(all, b); });
+    const CapsuleSolution* start = nullptr;
+    for (size_t i : order) {
+      // Another profile's solution seeds the shape only: its warm state (capsule.h) was
+      // measured at another eps on another solver, and inheriting it changed the node maps of
+      // the continuation: data/examples/sk_c1_a095's eps = 0.375 profile then came out
+      // under-resolved at the fast preset, and no law could be fitted.
+      if (last_[i].status == SolveStatus::kSteady || !start) {
+        solve(i, last_[i]);
+      } else {
+        CapsuleSolution shape = *start;
+        shape.warm.reset();
+        solve(i, shape);
+      }
+      if (!failure[i].empty()) break;
+      start = &out[i].model;
+    }
+    for (size_t i = 0; i < n; ++i)
+      if (failure[i].empty() && out[i].distances.size() == 0) skipped[i] = true;
+  } else {
+    std::vector<std::thread> pool;
+    std::atomic<size_t> next{0};
+    const auto work = [&]() {
+      for (size_t i = next++; i < n; i = next++) solve(i, last_[i]);
+    };
+    for (int t = 1; t < std::min<int>(threads_, static_cast<int>(n)); ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+  }
+
+  bool ok = true, counted = false;
+  int offset = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (skipped[i]) {
+      ok = false;
+      continue;
+    }
+    if (!failure[i].empty()) {
+      if (!counted) {  // the evaluation's reason: its first failing profile's
+        counted = true;
+        const Halt h = (*halt_)();
+        ++reasons_[static_cast<int>(h == Halt::kStopped     ? EvaluationFailure::kStopped
+                                    : h == Halt::kTimeLimit ? EvaluationFailure::kTimeLimit
+                                                            : reason[i])];
+      }
+      ok = false;
+      ++failures_[failure[i]];
+      if (worst && out[i].model.status != SolveStatus::kSteady) *worst = out[i].model.status;
+      continue;
+    }
+    for (Eigen::Index j = 0; j < out[i].distances.size(); ++j)
+      residuals[offset + j] = out[i].distances[j] / sigma_;
+    offset += static_cast<int>(out[i].distances.size());
+  }
+  if (!ok) ++failed_;
+  if (fits) *fits = std::move(out);
+  return ok;
+}
+
+}  // namespace fit_internal
+}  // namespace capfit
