@@ -63,7 +63,8 @@ std::string Fingerprint(const std::string& folder, const FitArgs& a) {
   }
   std::ostringstream key;
   key << std::hex << std::hash<std::string>{}(all.str()) << "-" << a.laws << "-" << a.backend << "-"
-      << a.metric << "-" << a.preset << "-" << a.free_eps << "-" << std::hexfloat << a.max_seconds;
+      << a.metric << "-" << a.preset << "-" << a.free_eps << "-" << a.starts << "-" << std::hexfloat
+      << a.max_seconds;
   for (const std::string& atlas : a.atlases) key << "-atlas:" << atlas;
   return key.str();
 }
@@ -127,6 +128,7 @@ bool ParseOptions(const FitArgs& a, capfit::FitOptions* o, std::string* error) {
   o->preset = a.preset;
   o->free_eps = a.free_eps;
   o->max_wall_seconds = a.max_seconds;
+  o->starts = a.starts;
   o->stop = Interrupted;
   return o->IsValid(error);
 }
@@ -201,7 +203,8 @@ void PrintTable(const std::vector<capfit::FittedCapsule>& done) {
                 best->rms, std::isfinite(second) ? Value(second, NAN, 1.0, "%.1f").c_str() : "-",
                 capfit::ToString(best->status), others.empty() ? "" : "; ", others.c_str());
   }
-  // Where each law's local stage started, with --atlas (inverse/fit.h, LawFit::global_stage).
+  // Where each law's local stage started, with --atlas or after a start with no steady shape
+  // (inverse/fit.h, LawFit::global_stage).
   for (const capfit::FittedCapsule& c : done)
     for (const capfit::LawFit& l : c.fit.laws)
       if (!l.global_stage.empty())
@@ -238,6 +241,10 @@ void AddFitOptions(CLI::App* cmd, FitArgs& a) {
                   "Wall-time limit of each law's fit of each capsule, in s (0: none); a fit that "
                   "reaches it is not_converged, 'wall-time limit'")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--starts", a.starts,
+                  "Starting points per law: where the first has no steady shape at some profile, "
+                  "up to this many in all, each stiffer (law parameter, alpha 8%, G_s x 3)")
+      ->check(CLI::Range(1, 8));
   cmd->add_flag("--free-eps", a.free_eps, "Fit each profile's eps even when the manifest gives it");
   cmd->add_option("--atlas", a.atlases,
                   "Shape atlas (capfit atlas build: its sweep.h5 or folder; repeatable, one per "

@@ -20,6 +20,7 @@ struct FitArgs {
   std::string out = "capfit-fit";
   int jobs = 1;
   double max_seconds = capfit::FitOptions{}.max_wall_seconds;  // per capsule and law; 0: none
+  int starts = capfit::FitOptions{}.starts;                    // per law, before it is given up
   bool free_eps = false;
   bool quiet = false;
   std::vector<std::string> atlases;  // --atlas files (capfit atlas build), one per law

@@ -3,6 +3,7 @@
 #include <ceres/problem.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -150,9 +151,12 @@ bool FitOptions::IsValid(std::string* error) const {
     what = "parameter bounds outside the laws' ranges (alpha >= 0, C > 0, A >= 1, 0 <= psi <= 1)";
   if (what.empty() && laws.empty()) what = "no law to fit";
   // max_wall_seconds up to 1e9 (30 years): a deadline the clock can represent.
-  if (what.empty() && !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds >= 0.0 &&
-                        max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && threads >= 1))
-    what = "iteration, solve-time and thread limits must be positive, max_wall_seconds in [0, 1e9]";
+  if (what.empty() &&
+      !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds >= 0.0 &&
+        max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && threads >= 1 && starts >= 1))
+    what =
+        "iteration, solve-time, start and thread limits must be positive, max_wall_seconds in "
+        "[0, 1e9]";
   std::string preset_error;
   CapsuleSolverOptions probe;
   if (what.empty() && !ApplyPreset(preset, &probe, &preset_error)) what = preset_error;
@@ -202,12 +206,46 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   if (!options.atlases.empty())
     atlas_start = AtlasStart(capsule, law, L, options, sigma, &x, &out.global_stage);
 
-  // The starting point must be feasible; a law that has no steady shape there is reported so
-  // (the paper's argument against the neo-Hookean law).
+  // The starting point must have a steady shape at every profile. When it has none, a few
+  // stiffer starts are tried (OtherStarts); a law that has none at any of them is reported so,
+  // as no_steady_state only when every start ended at a located fold (the paper's argument
+  // against the neo-Hookean law).
   std::vector<double> r(residual.points());
   SolveStatus worst = SolveStatus::kSteady;
   std::vector<ProfileFit> fits;
-  bool ok = residual.Evaluate(x.data(), r.data(), &fits, &worst);
+  const auto start_from = [&](const std::vector<double>& y, std::ostream& log) {
+    const std::array<int, kEvaluationFailureKinds> before = residual.reasons();
+    worst = SolveStatus::kSteady;
+    fits.clear();
+    if (residual.Evaluate(y.data(), r.data(), &fits, &worst)) return true;
+    // Which profile failed and why (the first solves stop at the first failure), else the
+    // evaluation's reason (a profile distance that failed).
+    std::ostringstream why;
+    for (const ProfileFit& f : fits)
+      if (!f.name.empty() && f.model.status != SolveStatus::kSteady)
+        why << (why.tellp() > 0 ? ", " : "") << ToString(f.model.failure) << " at eps " << f.eps;
+    for (int k = 0; k < kEvaluationFailureKinds && why.tellp() == 0; ++k)
+      if (residual.reasons()[k] > before[k]) why << ToString(EvaluationFailure(k));
+    log << (log.tellp() > 0 ? "; " : "") << DescribeStart(L, y) << ": " << why.str();
+    return false;
+  };
+  std::ostringstream failed_starts;
+  bool ok = start_from(x, failed_starts);
+  bool every_start_folds = !ok && worst == SolveStatus::kNoSteadyState;
+  int starts = 1;
+  if (!ok)
+    for (const std::vector<double>& y : OtherStarts(law, L, x, options.starts - 1)) {
+      if (halt() != Halt::kNone) break;
+      ++starts;
+      if ((ok = start_from(y, failed_starts))) {
+        out.global_stage += (out.global_stage.empty() ? "" : "; ") + std::string("start at ") +
+                            DescribeStart(L, y) + " (start " + std::to_string(starts) +
+                            "; no steady shape at: " + failed_starts.str() + ")";
+        x = y;
+        break;
+      }
+      every_start_folds = every_start_folds && worst == SolveStatus::kNoSteadyState;
+    }
   std::string message;
   std::unique_ptr<ceres::Problem> problem;
   if (ok) {
@@ -238,7 +276,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   } else if (halt() == Halt::kNone) {
     std::ostringstream why;
     for (const auto& [what, count] : residual.failures()) why << what << "; ";
-    message = "no steady shape at the initial parameters: " + why.str();
+    message = "no steady shape at any of " + std::to_string(starts) + " starts (" +
+              failed_starts.str() + "): " + why.str();
+    worst = every_start_folds ? SolveStatus::kNoSteadyState : SolveStatus::kNotConverged;
   }
   if (const Halt h = halt(); h != Halt::kNone) {
     ok = false;

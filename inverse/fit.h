@@ -109,6 +109,10 @@ struct FitOptions {
   // Per forward solve: a solve that takes longer (a continuation crawling towards a turning
   // point) makes that evaluation infeasible rather than stalling the fit.
   double max_solve_seconds = 30.0;
+  // Starting points tried before a law is given up: the given one (or the atlas's), then up to
+  // starts - 1 stiffer ones where it has no steady shape at some profile (the law parameter at its
+  // strain-hardening end, alpha 8%, G_s x 3; docs/results.md, "Where a fit starts").
+  int starts = 4;
   int threads = 1;               // profiles solved in parallel within one residual evaluation
   bool critical_route = true;    // also bound alpha from the slug-to-parachute transition
   // Shape atlases (one per law at most is used: the first of the fitted law) for the global
@@ -161,8 +165,9 @@ struct LawFit {
   std::array<int, kEvaluationFailureKinds> failures{};
   std::string failure_summary;  // the failure messages (numbers stripped), with counts
   // With FitOptions::atlases: where the local stage started ("atlas ...: start at ..."), or why
-  // the atlas was not used ("... outside the atlas's range ...; exact global stage"). Also the
-  // first part of `message`.
+  // the atlas was not used ("... outside the atlas's range ...; exact global stage"); and, when
+  // the start had no steady shape, the other start the fit took (FitOptions::starts: "start at
+  // psi 0, alpha 0.03 (start 2; no steady shape at: ...)"). Also the first part of `message`.
   std::string global_stage;
   double wall_seconds = 0.0;
 };

@@ -1,11 +1,13 @@
 #include "inverse/fit_start.h"
 
 #include <algorithm>
+#include <bitset>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include "inverse/atlas.h"
 #include "inverse/profile_metrics.h"
@@ -127,6 +129,49 @@ bool AtlasStart(const MeasuredCapsule& c, FitLaw law, const ParameterLayout& L, 
   start << ")";
   *note = start.str();
   return true;
+}
+
+std::vector<std::vector<double>> OtherStarts(FitLaw law, const ParameterLayout& L,
+                                             const std::vector<double>& x, int count) {
+  // The free parameters the search moves, each with its stiffer value: the law parameter, alpha,
+  // then G_s.
+  std::vector<std::pair<std::size_t, double>> moves;
+  for (const int idx : {L.law_index, 0, L.modulus_index}) {
+    const auto at = std::find(L.free.begin(), L.free.end(), idx);
+    if (idx < 0 || at == L.free.end()) continue;
+    const std::size_t k = static_cast<std::size_t>(at - L.free.begin());
+    double stiff = 3.0 * x[k];  // G_s
+    if (idx == 0) stiff = 0.08;
+    if (idx == L.law_index)
+      stiff = law == FitLaw::kSkalak ? 5.0 : law == FitLaw::kEvansSkalak ? 10.0 : 0.0;
+    stiff = std::clamp(stiff, L.specs[idx].lower, L.specs[idx].upper);
+    if (stiff != x[k]) moves.emplace_back(k, stiff);
+  }
+  // Every non-empty subset of the moves, by size, then in the order above.
+  std::vector<unsigned> subsets;
+  for (unsigned m = 1; m < (1u << moves.size()); ++m) subsets.push_back(m);
+  std::stable_sort(subsets.begin(), subsets.end(), [](unsigned a, unsigned b) {
+    return std::bitset<32>(a).count() < std::bitset<32>(b).count();
+  });
+  std::vector<std::vector<double>> starts;
+  for (unsigned m : subsets) {
+    if (static_cast<int>(starts.size()) >= count) break;
+    std::vector<double> y = x;
+    for (std::size_t j = 0; j < moves.size(); ++j)
+      if (m & (1u << j)) y[moves[j].first] = moves[j].second;
+    starts.push_back(std::move(y));
+  }
+  return starts;
+}
+
+std::string DescribeStart(const ParameterLayout& L, const std::vector<double>& x) {
+  std::ostringstream s;
+  for (std::size_t k = 0; k < L.free.size(); ++k) {
+    const int idx = L.free[k];
+    if (L.first_eps >= 0 && idx >= L.first_eps) continue;
+    s << (s.tellp() > 0 ? ", " : "") << L.names[idx] << " " << x[k];
+  }
+  return s.str();
 }
 
 }  // namespace fit_internal

@@ -144,8 +144,10 @@ target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # high COST starts them first.
 capfit_add_test(fit_tests LABEL slow SOURCES inverse/fit_test.cc LIBS capfit::inverse COST 900)
 target_include_directories(fit_tests PRIVATE ${PROJECT_SOURCE_DIR})
-# How a fit fails: injected failures, limits and stops, each in well under a second.
-capfit_add_test(fit_failure_tests LABEL solver SOURCES inverse/fit_failure_test.cc
+# How a fit fails: injected failures, limits and stops, each in well under a second; where it
+# starts.
+capfit_add_test(fit_failure_tests LABEL solver
+                SOURCES inverse/fit_failure_test.cc inverse/fit_start_test.cc
                 LIBS capfit::inverse)
 target_include_directories(fit_failure_tests PRIVATE ${PROJECT_SOURCE_DIR})
 

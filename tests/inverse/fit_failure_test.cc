@@ -44,25 +44,34 @@ FitOptions Options(FitBackend backend) {
 int Sum(const LawFit& f) { return std::accumulate(f.failures.begin(), f.failures.end(), 0); }
 int Count(const LawFit& f, EvaluationFailure why) { return f.failures[static_cast<int>(why)]; }
 
-// A Skalak C of 1e308 overflows the tensions: the initial point is infeasible, the law
-// not_converged (no numbers as results: no parameters, cost or AIC), and the failed evaluation
-// is counted as non_finite. The profiles are listed largest eps first, so that the first solves
-// (in order of eps) fail at the second profile and skip the first: the reason is counted all the
-// same.
+// A Skalak C of 1e308 overflows the tensions: the initial point is infeasible, and so is the one
+// other start (alpha 8%; C, fixed by its bounds, cannot move: FitOptions::starts), so the law is
+// not_converged (no numbers as results: no parameters, cost or AIC), and each failed
+// evaluation is counted as non_finite. The profiles are listed largest eps first, so that the
+// first solves (in order of eps) fail at the second profile and skip the first: the reason is
+// counted all the same.
 TEST(FitFailure, OverflowingLawParameterIsCountedNonFinite) {
   FitOptions o = Options(FitBackend::kCeres);
-  o.skalak_C = {1e308, 1e307, 1e308};
+  o.skalak_C = {1e308, 1e308, 1e308};
   MeasuredCapsule c = Circles();
   std::swap(c.profiles[0], c.profiles[1]);
   const LawFit f = FitLawToCapsule(c, FitLaw::kSkalak, o);
   EXPECT_EQ(f.status, FitStatus::kNotConverged) << f.message;
-  EXPECT_NE(f.message.find("no steady shape at the initial parameters"), std::string::npos)
+  EXPECT_NE(f.message.find("no steady shape at any of 2 starts (alpha 0.03, C 1e+308: "
+                           "non_finite at eps 0.02; alpha 0.08, C 1e+308: non_finite at eps 0.02)"),
+            std::string::npos)
       << f.message;
   EXPECT_TRUE(std::isnan(f.cost) && std::isnan(f.aic) && std::isnan(f.alpha) &&
               std::isnan(f.law_parameter) && std::isnan(f.Ks_over_Gs));
-  EXPECT_EQ(f.failed_evaluations, 1);
-  EXPECT_EQ(Count(f, EvaluationFailure::kNonFinite), 1) << f.failure_summary;
+  EXPECT_EQ(f.failed_evaluations, 2);
+  EXPECT_EQ(Count(f, EvaluationFailure::kNonFinite), 2) << f.failure_summary;
   EXPECT_EQ(Sum(f), f.failed_evaluations);
+  // With one start, only the given one is tried.
+  o.starts = 1;
+  const LawFit one = FitLawToCapsule(c, FitLaw::kSkalak, o);
+  EXPECT_NE(one.message.find("no steady shape at any of 1 starts"), std::string::npos)
+      << one.message;
+  EXPECT_EQ(one.failed_evaluations, 1);
 }
 
 // mu V of 1e308 makes the guessed G_s (median mu V / 0.05) infinite: refused as invalid input
@@ -141,6 +150,9 @@ TEST(FitFailure, ReasonNamesAndLimitValidity) {
     o.max_wall_seconds = bad;
     EXPECT_FALSE(o.IsValid(nullptr)) << bad;
   }
+  o.max_wall_seconds = 0.0;
+  o.starts = 0;  // at least the given start
+  EXPECT_FALSE(o.IsValid(nullptr));
 }
 
 // A failed solve's typed reason maps onto the fit's: the one physical verdict (a located fold) is

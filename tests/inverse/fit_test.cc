@@ -150,6 +150,38 @@ TEST(Fit, RanksTheGeneratingLawFirst) {
       << nh->failure_summary;
 }
 
+// A start with no steady shape is not the end of the law (FitOptions::starts). ES profiles
+// (A = 8, alpha = 4%, a/R 0.77) at eps 0.06 and 0.375: at the default start (A = 3, alpha 3%)
+// the eps 0.375 shape outgrows the fast preset's N = 48 (under_resolved, measured with capfit
+// solve --law es --A 3 --alpha 0.03 --size 0.77 --eps 0.375 --preset fast); the first stiffer
+// start, A = 10, has steady shapes at both, and the fit goes on from there to the truth, within
+// four standard errors. With one start the law is given up at once, naming why.
+TEST(Fit, StartsStifferWhereTheGivenStartHasNoSteadyShape) {
+  const double sigma = 0.003;
+  const MeasuredCapsule c = Synthetic(EvansSkalakLaw{8.0}, 0.04, 0.77, {0.06, 0.375}, sigma, 0.0);
+  FitOptions o = Options(FitBackend::kCeres);
+  o.alpha.initial = 0.03;
+  o.critical_route = false;
+  const LawFit f = FitLawToCapsule(c, FitLaw::kEvansSkalak, o);
+  ASSERT_EQ(f.status, FitStatus::kConverged) << f.message;
+  std::printf("alpha %.4f +- %.4f, A %.3f +- %.3f, %d evaluations, %.1f s; %s\n", f.alpha,
+              f.alpha_error, f.law_parameter, f.law_parameter_error, f.evaluations, f.wall_seconds,
+              f.message.c_str());
+  EXPECT_NE(f.global_stage.find("start at alpha 0.03, A 10 (start 2; no steady shape at: "
+                                "alpha 0.03, A 3: under_resolved at eps 0.375)"),
+            std::string::npos)
+      << f.global_stage;
+  EXPECT_NEAR(f.alpha, 0.04, 4 * f.alpha_error);
+  EXPECT_NEAR(f.law_parameter, 8.0, 4 * f.law_parameter_error);
+  o.starts = 1;
+  const LawFit given = FitLawToCapsule(c, FitLaw::kEvansSkalak, o);
+  EXPECT_EQ(given.status, FitStatus::kNotConverged);
+  EXPECT_NE(given.message.find("no steady shape at any of 1 starts (alpha 0.03, A 3: "
+                               "under_resolved at eps 0.375)"),
+            std::string::npos)
+      << given.message;
+}
+
 // The critical-capillary route: Sk (C = 1), alpha = 3%, a/R = 0.8 profiles at eps = 0.02 (a
 // convex rear) and 0.08 (concave) bound eps_c, and the forward model's eps_c(alpha) table (its
 // own Table 1, docs/accuracy.md: eps_c rises with alpha) turns that bracket into one around the
