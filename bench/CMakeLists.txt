@@ -10,12 +10,20 @@ target_link_libraries(numerics_tables PRIVATE capfit::forward)
 add_executable(capsule_accuracy capsule_accuracy.cc)
 target_link_libraries(capsule_accuracy PRIVATE capfit::forward)
 
+# Solves a sample of points by the three paths (sphere, sweep, fit) and compares the verdicts
+# (docs/accuracy.md); --quick is its CTest smoke run.
+add_executable(verdict_paths verdict_paths.cc)
+target_link_libraries(verdict_paths PRIVATE capfit::forward)
+
 if(BUILD_TESTING)
   add_test(NAME numerics_tables_smoke COMMAND numerics_tables --quick)
   add_test(NAME capsule_accuracy_smoke COMMAND capsule_accuracy --quick)
-  capfit_label_tests(LABELS solver TESTS numerics_tables_smoke capsule_accuracy_smoke)
+  add_test(NAME verdict_paths_smoke COMMAND verdict_paths --quick --jobs 1)
+  capfit_label_tests(LABELS solver TESTS numerics_tables_smoke capsule_accuracy_smoke
+                     verdict_paths_smoke)
   capfit_tier_target(solver numerics_tables)
   capfit_tier_target(solver capsule_accuracy)
+  capfit_tier_target(solver verdict_paths)
   capfit_check_test_labels()
 endif()
 
