@@ -237,6 +237,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     for (const std::vector<double>& y : OtherStarts(law, L, x, options.starts - 1)) {
       if (halt() != Halt::kNone) break;
       ++starts;
+      residual.Forget();
       if ((ok = start_from(y, failed_starts))) {
         out.global_stage += (out.global_stage.empty() ? "" : "; ") + std::string("start at ") +
                             DescribeStart(L, y) + " (start " + std::to_string(starts) +

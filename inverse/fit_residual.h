@@ -5,6 +5,7 @@
 // the forward model (forward/capsule.h) solved at every profile, and the distances of the
 // measured points to its curve (inverse/profile_metrics.h). Internal to capfit_inverse.
 
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <map>
@@ -53,6 +54,10 @@ class FitResidual {
     }
     for (const MeasuredProfile& p : capsule.profiles) points_ += static_cast<int>(p.points.cols());
   }
+
+  // Drops the last steady solutions, so that the next evaluation solves every profile afresh,
+  // as the first does (a new start must not depend on the one tried before it).
+  void Forget() { std::fill(last_.begin(), last_.end(), CapsuleSolution{}); }
 
   int points() const { return points_; }
   int evaluations() const { return evaluations_; }
