@@ -167,6 +167,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     s->iterations = 0;
     s->Adopt(nullptr);
     s->handover = {};
+    s->last_resolved = {};
     used.push_back(s);
     return s;
   };
@@ -236,8 +237,12 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
         else
           out.message = std::move(other.message);
       };
+      Impl::Handover last_resolved;
       const auto keep_handover = [&] {
-        if (base->handover.BetterThan(handover, p)) handover = base->handover;
+        if (base->handover.BetterThan(handover, p)) {
+          handover = base->handover;
+          last_resolved = base->last_resolved;
+        }
       };
       out = parachute_first ? via_parachute() : from_sphere();
       keep_handover();
@@ -254,6 +259,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
         keep_handover();
       }
       base->handover = handover;
+      base->last_resolved = last_resolved;
     }
   }
   // Resolution that adapts: a shape the nodes do not resolve is handed to a solver with more
@@ -263,19 +269,40 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
        out.status != SolveStatus::kSteady && out.failure != SolveFailure::kFold &&
        !IsStop(out.failure) && solver->handover.valid &&
        (next = FinerIntervals(solver->n(), options_.resolution.max_membrane_intervals)) > 0;) {
-    const Impl::Handover h = solver->handover;
+    const Impl::Handover h = solver->handover, back = solver->last_resolved;
     // (N strictly grows, so this ends; a solver already used in this solve, the warm start's,
     // keeps its counters.)
     Impl* const fine = begin(ImplFor(next));
-    fine->handover = {};
-    CapsuleSolution shape;
-    shape.nodes = h.nodes;
-    shape.map = h.map;
-    fine->SetMap(h.map);
-    CapsuleSolution s = fine->Continue(MakeProblem(h.p),
-                                       fine->Pack(ProfileCurve(shape, next + 1), h.U, 0.0), h.eps);
-    // A shape of a route's intermediate capsule: the rest of the way at the finer resolution.
-    if (!SameCapsule(h.p, p) || h.p.eps != p.eps) s = Intermediate(fine->Path(h.p, s, p));
+    // From a handed-over shape, re-sampled on the finer nodes (same node map), on to p; and, for
+    // a route's intermediate capsule, the rest of the way at the finer resolution.
+    const auto from = [&](const Impl::Handover& at) {
+      fine->handover = {};
+      fine->last_resolved = {};
+      CapsuleSolution shape;
+      shape.nodes = at.nodes;
+      shape.map = at.map;
+      fine->SetMap(at.map);
+      CapsuleSolution s = fine->Continue(
+          MakeProblem(at.p), fine->Pack(ProfileCurve(shape, next + 1), at.U, 0.0), at.eps);
+      if (!SameCapsule(at.p, p) || at.p.eps != p.eps) s = Intermediate(fine->Path(at.p, s, p));
+      return s;
+    };
+    CapsuleSolution s = from(h);
+    // A shape of p itself, converged but beyond the old nodes, re-sampled may not converge on
+    // the new ones at all (no shape of their own to hand on): then the finer solver starts again
+    // from the last shape the old nodes resolved, below it on the same continuation (MR Psi 0,
+    // alpha 4%, a/R 0.9, eps 0.2, standard preset: steady at N = 96 so, as it is warm started
+    // from a neighbour; docs/accuracy.md, "Verdicts by path"). Not after a stall: there the
+    // finer solver, started lower, stalled as low or lower, at two to three times the cost
+    // (MR Psi 0 and NH at a/R 0.83, alpha 3%, eps 0.375 and 0.24; measured 2026-12-21).
+    if (s.status != SolveStatus::kSteady && !fine->handover.valid && back.valid && h.eps == p.eps &&
+        SameCapsule(h.p, p) && !IsStop(s.failure) && s.failure != SolveFailure::kFold) {
+      const std::string first = s.message;
+      s = from(back);
+      if (s.status != SolveStatus::kSteady)
+        s.message += "; from the last resolved shape (eps " + std::to_string(back.eps) +
+                     "), after: " + first;
+    }
     if (s.status != SolveStatus::kSteady)
       s.message += "; refined from N = " + std::to_string(solver->n()) + " to " +
                    std::to_string(next) + ", where: " + out.message;

@@ -27,6 +27,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   Failure why{SolveFailure::kStalled, "no continuation step taken"};
   bool have_solution = false;
   int steps = 0;
+  Handover resolved;  // the last accepted shape these nodes resolve (HandOver's fallback)
   const auto accept = [&](Eigen::VectorXd& Zt, double eps_t, Evaluation& trial) {
     Z_prev = Z;
     eps_prev = eps_c;
@@ -94,6 +95,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       accept(Zt, eps_t, trial);
       AdaptNodes(pr, eps_c, eps_c == target ? options.newton.velocity_tolerance : loose, &Z, &ev,
                  &Z_prev, &remaps);
+      if (const double score = TailScore(Z, ev); score <= 1.0) resolved = Here(pr, Z, eps_c, score);
       if (eps_c == target) break;
       // Aim at about five Newton iterations per step.
       const int used = iterations - before;
@@ -118,7 +120,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       const BranchEnd end =
           FollowBranch(pr, loose, Z_prev, eps_prev, &last, &remaps, &fold_eps, &why);
       if (end == BranchEnd::kFailed && why.reason == SolveFailure::kUnderResolved)
-        HandOver(pr, last.Z, last.eps, TailScore(last.Z, last.ev));
+        HandOver(pr, last.Z, last.eps, TailScore(last.Z, last.ev), resolved);
       out.fold_eps = fold_eps;
       if (end == BranchEnd::kTarget) {
         Z = std::move(last.Z);
@@ -147,7 +149,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     Failure why_not;
     if (!Resolved(Z, ev, &why_not)) {
       Fail(&out, why_not, "converged but " + why_not.what);
-      HandOver(pr, Z, eps_c, TailScore(Z, ev));
+      HandOver(pr, Z, eps_c, TailScore(Z, ev), resolved);
       out.eps = eps_prev >= 0.0 ? eps_prev : 0.0;  // the target itself is not a usable result
       return out;
     }
@@ -188,7 +190,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   const double score = have_solution ? TailScore(Z, ev) : 0.0;
   if (score > 1.0 && !IsStop(why.reason)) {
     out.failure = SolveFailure::kUnderResolved;
-    HandOver(pr, Z, eps_c, score);
+    HandOver(pr, Z, eps_c, score, resolved);
     std::snprintf(buf, sizeof buf,
                   "; the last steady shape is under-resolved (spectral tails %.3g times the "
                   "thresholds): a finer preset may go further",

@@ -188,8 +188,17 @@ struct CapsuleSolver::Impl {
     // the target's eps, then any other; among equals, the one nearer the resolution limit.
     bool BetterThan(const Handover& other, const CapsuleParameters& target) const;
   } handover;
-  void HandOver(const Problem& pr, const Eigen::VectorXd& Z, double eps, double score) {
-    handover = {true, pr.p, NodesOf(Z), sp.map(), Z[shape_unknowns()], eps, score};
+  // The last shape before `handover` on the same continuation that these nodes did resolve
+  // (invalid when there was none): where the finer solver starts again when the handed-over
+  // shape, re-sampled on its nodes, does not converge there.
+  Handover last_resolved;
+  Handover Here(const Problem& pr, const Eigen::VectorXd& Z, double eps, double score) const {
+    return {true, pr.p, NodesOf(Z), sp.map(), Z[shape_unknowns()], eps, score};
+  }
+  void HandOver(const Problem& pr, const Eigen::VectorXd& Z, double eps, double score,
+                const Handover& resolved) {
+    handover = Here(pr, Z, eps, score);
+    last_resolved = resolved;
   }
 
   int n() const { return sp.intervals(); }

@@ -25,6 +25,41 @@ CapsuleSolverOptions Preset(const char* name) {
   return o;
 }
 
+// MR Psi = 0, alpha 4%, a/R 0.9, eps 0.2 at the standard preset (bench/verdict_paths, docs/
+// accuracy.md "Verdicts by path"): at N = 48 the solve from the sphere converges at the target
+// but under-resolved, and that shape, re-sampled on N = 72 nodes, does not converge there
+// (iteration stagnated). The solve used to end there, stalled, while a fit's warm start from
+// the neighbour alpha 4.5%, Psi 0.05 was steady. The finer solver now starts again from the last
+// shape N = 48 resolved: steady from both paths (N = 96 and 72), with Lx to 1e-4 R (measured
+// 5e-6 R apart; up to 8e-5 R between paths on the sample) and Cr, which depends on the node maps
+// at a sharp rim, to 3% (measured 0.4%; up to 0.058 on the sample).
+TEST(Verdict, UnderResolvedTargetIsRefinedFromTheLastResolvedShape) {
+  const CapsuleSolverOptions o = Preset("standard");
+  CapsuleParameters p;
+  p.law = MooneyRivlinLaw{0.0};
+  p.alpha = 0.04;
+  p.size = 0.9;
+  p.eps = 0.2;
+  CapsuleSolver solver(o);
+  const CapsuleSolution sphere = solver.Solve(p);
+  ASSERT_EQ(sphere.status, SolveStatus::kSteady) << sphere.message;
+  CapsuleSolverOptions fit_options = o;
+  fit_options.routes.cold_fallback = false;
+  CapsuleSolver fit(fit_options);
+  CapsuleParameters q = p;
+  q.law = MooneyRivlinLaw{0.05};
+  q.alpha = 0.045;
+  const CapsuleSolution neighbour = fit.Solve(q);
+  ASSERT_EQ(neighbour.status, SolveStatus::kSteady) << neighbour.message;
+  const CapsuleSolution warm = fit.Solve(p, neighbour);
+  ASSERT_EQ(warm.status, SolveStatus::kSteady) << warm.message;
+  std::printf("sphere: N %d, Lx %.6f, Cr %.4f; warm: N %d, Lx %.6f, Cr %.4f\n",
+              sphere.membrane_intervals, sphere.Lx, sphere.Cr, warm.membrane_intervals, warm.Lx,
+              warm.Cr);
+  EXPECT_NEAR(sphere.Lx, warm.Lx, 1e-4);
+  EXPECT_NEAR(sphere.Cr, warm.Cr, 0.03 * std::abs(warm.Cr));
+}
+
 // The issue-20 regression: Sk C = 1, alpha 1%, a/R 0.85, swept in eps with warm starts at the
 // standard preset. The sweep used to report not_converged at 0.02 and 0.06 and a false fold
 // (no_steady_state, "eps* = 0.0277") from 0.15 on, while solves from the sphere found steady
