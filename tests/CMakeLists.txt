@@ -174,6 +174,10 @@ set_tests_properties(capfit_fit_time_limit PROPERTIES FIXTURES_REQUIRED fresh_ou
                      PASS_REGULAR_EXPRESSION "sk: 1 of 1 evaluations failed \\(1 time_limit\\)")
 add_test(NAME capfit_fit_no_capsule COMMAND capfit fit ${CMAKE_CURRENT_SOURCE_DIR}/forward)
 set_tests_properties(capfit_fit_no_capsule PROPERTIES WILL_FAIL TRUE)
+# --starts counts the given start: 0 is refused before anything is read.
+add_test(NAME capfit_fit_bad_starts
+         COMMAND capfit fit ${PROJECT_SOURCE_DIR}/data/examples/sk_c1_a077 --starts 0)
+set_tests_properties(capfit_fit_bad_starts PROPERTIES PASS_REGULAR_EXPRESSION "--starts")
 # The sanitizer tier's fit, end to end in about five seconds in Release: one law on a synthetic
 # capsule with one slug profile (Sk C = 1, alpha 3%, a/R 0.8, eps 0.04: no slug-to-parachute
 # transition, so no critical route), fast preset.
@@ -191,7 +195,7 @@ set_tests_properties(capfit_fit_synth_smoke PROPERTIES FIXTURES_REQUIRED "synth_
 set_tests_properties(capfit_synth_slug capfit_fit_synth_smoke PROPERTIES COST 100)
 capfit_label_tests(LABELS slow smoke TESTS capfit_fit_synth_smoke)
 capfit_label_tests(LABELS solver TESTS capfit_fit_time_limit capfit_synth_slug)
-capfit_label_tests(LABELS io TESTS capfit_fit_no_capsule)
+capfit_label_tests(LABELS io TESTS capfit_fit_no_capsule capfit_fit_bad_starts)
 capfit_label_tests(LABELS slow TESTS capfit_fit_smoke capfit_fit_resume)
 
 # Interrupted work (docs/reliability.md): capfit fit and capfit sweep killed with SIGKILL part-way
