@@ -167,7 +167,6 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     s->iterations = 0;
     s->Adopt(nullptr);
     s->handover = {};
-    s->last_resolved = {};
     used.push_back(s);
     return s;
   };
@@ -237,12 +236,8 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
         else
           out.message = std::move(other.message);
       };
-      Impl::Handover last_resolved;
       const auto keep_handover = [&] {
-        if (base->handover.BetterThan(handover, p)) {
-          handover = base->handover;
-          last_resolved = base->last_resolved;
-        }
+        if (base->handover.BetterThan(handover, p)) handover = base->handover;
       };
       out = parachute_first ? via_parachute() : from_sphere();
       keep_handover();
@@ -259,7 +254,6 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
         keep_handover();
       }
       base->handover = handover;
-      base->last_resolved = last_resolved;
     }
   }
   // Resolution that adapts: a shape the nodes do not resolve is handed to a solver with more
@@ -269,7 +263,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
        out.status != SolveStatus::kSteady && out.failure != SolveFailure::kFold &&
        !IsStop(out.failure) && solver->handover.valid &&
        (next = FinerIntervals(solver->n(), options_.resolution.max_membrane_intervals)) > 0;) {
-    const Impl::Handover h = solver->handover, back = solver->last_resolved;
+    const Impl::Handover h = solver->handover;
     // (N strictly grows, so this ends; a solver already used in this solve, the warm start's,
     // keeps its counters.)
     Impl* const fine = begin(ImplFor(next));
@@ -277,7 +271,6 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     // a route's intermediate capsule, the rest of the way at the finer resolution.
     const auto from = [&](const Impl::Handover& at) {
       fine->handover = {};
-      fine->last_resolved = {};
       CapsuleSolution shape;
       shape.nodes = at.nodes;
       shape.map = at.map;
@@ -295,12 +288,13 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     // from a neighbour; docs/accuracy.md, "Verdicts by path"). Not after a stall: there the
     // finer solver, started lower, stalled as low or lower, at two to three times the cost
     // (MR Psi 0 and NH at a/R 0.83, alpha 3%, eps 0.375 and 0.24; measured 2026-12-21).
-    if (s.status != SolveStatus::kSteady && !fine->handover.valid && back.valid && h.eps == p.eps &&
-        SameCapsule(h.p, p) && !IsStop(s.failure) && s.failure != SolveFailure::kFold) {
+    if (s.status != SolveStatus::kSteady && !fine->handover.valid && h.last_resolved &&
+        h.eps == p.eps && SameCapsule(h.p, p) && !IsStop(s.failure) &&
+        s.failure != SolveFailure::kFold) {
       const std::string first = s.message;
-      s = from(back);
+      s = from(*h.last_resolved);
       if (s.status != SolveStatus::kSteady)
-        s.message += "; from the last resolved shape (eps " + std::to_string(back.eps) +
+        s.message += "; from the last resolved shape (eps " + std::to_string(h.last_resolved->eps) +
                      "), after: " + first;
     }
     if (s.status != SolveStatus::kSteady)

@@ -183,22 +183,22 @@ struct CapsuleSolver::Impl {
     MaterialMap map;
     double U = 0.0, eps = 0.0;
     double score = 0.0;
+    // The last shape before this one on the same continuation that these nodes did resolve
+    // (null when there was none): where the finer solver starts again when this shape,
+    // re-sampled on its nodes, does not converge there.
+    std::shared_ptr<const Handover> last_resolved;
     // Of two shapes the routes handed over for `target`, the one more resolution most likely
     // makes steady: a shape of the target itself, then one of a route's intermediate capsule at
     // the target's eps, then any other; among equals, the one nearer the resolution limit.
     bool BetterThan(const Handover& other, const CapsuleParameters& target) const;
   } handover;
-  // The last shape before `handover` on the same continuation that these nodes did resolve
-  // (invalid when there was none): where the finer solver starts again when the handed-over
-  // shape, re-sampled on its nodes, does not converge there.
-  Handover last_resolved;
   Handover Here(const Problem& pr, const Eigen::VectorXd& Z, double eps, double score) const {
-    return {true, pr.p, NodesOf(Z), sp.map(), Z[shape_unknowns()], eps, score};
+    return {true, pr.p, NodesOf(Z), sp.map(), Z[shape_unknowns()], eps, score, nullptr};
   }
   void HandOver(const Problem& pr, const Eigen::VectorXd& Z, double eps, double score,
                 const Handover& resolved) {
     handover = Here(pr, Z, eps, score);
-    last_resolved = resolved;
+    if (resolved.valid) handover.last_resolved = std::make_shared<const Handover>(resolved);
   }
 
   int n() const { return sp.intervals(); }

@@ -121,10 +121,9 @@ bool AtlasStart(const MeasuredCapsule& c, FitLaw law, const ParameterLayout& L, 
     return refuse(name + ": none of its " + std::to_string(tried) +
                   " shapes covers the profiles (" + first_refusal + ")");
   std::ostringstream start;
-  start << name << ": start at";
-  for (std::size_t k = 0; k < L.free.size(); ++k)
-    start << (k ? ", " : " ") << L.names[L.free[k]] << " " << (*x)[k];
-  start << " (the best of " << covered << " atlas points";
+  // (No eps is free here: free eps per profile were refused above.)
+  start << name << ": start at " << DescribeStart(L, *x) << " (the best of " << covered
+        << " atlas points";
   if (covered < tried) start << "; " << tried - covered << " not covered: " << first_refusal;
   start << ")";
   *note = start.str();
