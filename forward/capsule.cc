@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "forward/capsule_impl.h"
 
@@ -170,6 +172,58 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     used.push_back(s);
     return s;
   };
+  // Resolution that adapts: a shape the nodes of `coarse` do not resolve (its handover) is handed
+  // to a solver with more intervals, which continues from it (re-sampled on its nodes, same node
+  // map), and from there to p when it was a route's intermediate capsule; the result, and the
+  // solver that produced it.
+  const auto refine = [&](Impl* coarse, CapsuleSolution result) {
+    Impl* current = coarse;
+    for (int next;
+         result.status != SolveStatus::kSteady && result.failure != SolveFailure::kFold &&
+         !IsStop(result.failure) && current->handover.valid &&
+         (next = FinerIntervals(current->n(), options_.resolution.max_membrane_intervals)) > 0;) {
+      const Impl::Handover h = current->handover;
+      // (N strictly grows, so this ends; a solver already used in this solve, the warm start's,
+      // keeps its counters.)
+      Impl* const fine = begin(ImplFor(next));
+      // From a handed-over shape, re-sampled on the finer nodes (same node map), on to p; and, for
+      // a route's intermediate capsule, the rest of the way at the finer resolution.
+      const auto from = [&](const Impl::Handover& at) {
+        fine->handover = {};
+        CapsuleSolution shape;
+        shape.nodes = at.nodes;
+        shape.map = at.map;
+        fine->SetMap(at.map);
+        CapsuleSolution s = fine->Continue(
+            MakeProblem(at.p), fine->Pack(ProfileCurve(shape, next + 1), at.U, 0.0), at.eps);
+        if (!SameCapsule(at.p, p) || at.p.eps != p.eps) s = Intermediate(fine->Path(at.p, s, p));
+        return s;
+      };
+      CapsuleSolution s = from(h);
+      // A shape of p itself, converged but beyond the old nodes, re-sampled may not converge on
+      // the new ones at all (no shape of their own to hand on): then the finer solver starts again
+      // from the last shape the old nodes resolved, below it on the same continuation (MR Psi 0,
+      // alpha 4%, a/R 0.9, eps 0.2, standard preset: steady at N = 96 so, as it is warm started
+      // from a neighbour; docs/accuracy.md, "Verdicts by path"). Not after a stall: there the
+      // finer solver, started lower, stalled as low or lower, at two to three times the cost
+      // (MR Psi 0 and NH at a/R 0.83, alpha 3%, eps 0.375 and 0.24; measured 2026-12-21).
+      if (s.status != SolveStatus::kSteady && !fine->handover.valid && h.last_resolved &&
+          h.eps == p.eps && SameCapsule(h.p, p) && !IsStop(s.failure) &&
+          s.failure != SolveFailure::kFold) {
+        const std::string first = s.message;
+        s = from(*h.last_resolved);
+        if (s.status != SolveStatus::kSteady)
+          s.message += "; from the last resolved shape (eps " +
+                       std::to_string(h.last_resolved->eps) + "), after: " + first;
+      }
+      if (s.status != SolveStatus::kSteady)
+        s.message += "; refined from N = " + std::to_string(current->n()) + " to " +
+                     std::to_string(next) + ", where: " + result.message;
+      result = std::move(s);
+      current = fine;
+    }
+    return std::make_pair(std::move(result), current);
+  };
   Impl* const base = begin(impl_.get());
   Impl* solver = base;
   const Problem pr = MakeProblem(p);
@@ -225,22 +279,42 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       // fail, a fold (only ever found from the sphere) is the verdict, and otherwise the best
       // under-resolved shape (Handover::BetterThan) is where more resolution takes over (below).
       Impl::Handover handover;
+      // `out` and its solver: a route's own at these nodes (base), or a refined one's.
       const auto try_also = [&](CapsuleSolution other, const std::string& name) {
         if (other.status == SolveStatus::kSteady) {
           out = std::move(other);
+          solver = base;
           return;
         }
         other.message = out.message + "; " + name + other.message;
-        if (other.failure == SolveFailure::kFold && out.failure != SolveFailure::kFold)
+        if (other.failure == SolveFailure::kFold && out.failure != SolveFailure::kFold) {
           out = std::move(other);
-        else
+          solver = base;
+        } else {
           out.message = std::move(other.message);
+        }
       };
       const auto keep_handover = [&] {
-        if (base->handover.BetterThan(handover, p)) handover = base->handover;
+        if (!base->handover.BetterThan(handover, p)) return;
+        handover = base->handover;
+        solver = base;  // a shape not refined yet
       };
       out = parachute_first ? via_parachute() : from_sphere();
       keep_handover();
+      // Resolution before the search from the sphere: when the parachute route reaches the
+      // target's flow strength on shapes these nodes do not resolve, it is refined first, and
+      // the continuation from the sphere (mostly a long stall on the compressed branch, above)
+      // is tried only when that fails too. Sk C = 1, alpha 0, a/R 0.8, eps 0.6, standard
+      // preset: the parachute route's capsule is under-resolved at eps 0.6 at N = 48 and steady
+      // at N = 96, while the continuation from the sphere stalls at eps 0.02 after 11 s of the
+      // solve's 37 s. (The other way round, in weak flow, the sphere's shape is a compressed
+      // slug that more nodes do not make steady, where the parachute route is: alpha 0, eps
+      // 0.012.)
+      if (parachute_first && out.failure == SolveFailure::kUnderResolved && handover.valid &&
+          handover.eps == p.eps) {
+        base->handover = handover;
+        std::tie(out, solver) = refine(base, std::move(out));
+      }
       if (route && out.status != SolveStatus::kSteady && !IsStop(out.failure)) {
         const char* names[] = {"from the sphere: ", "via the pre-inflated parachute: "};
         out.message = names[parachute_first] + out.message;
@@ -253,56 +327,10 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
         try_also(base->ViaStifferArea(p), "via a stiffer area modulus: ");
         keep_handover();
       }
-      base->handover = handover;
+      if (solver == base) base->handover = handover;
     }
   }
-  // Resolution that adapts: a shape the nodes do not resolve is handed to a solver with more
-  // intervals, which continues from it (re-sampled on its nodes, same node map), and from there
-  // to p when it was a route's intermediate capsule.
-  for (int next;
-       out.status != SolveStatus::kSteady && out.failure != SolveFailure::kFold &&
-       !IsStop(out.failure) && solver->handover.valid &&
-       (next = FinerIntervals(solver->n(), options_.resolution.max_membrane_intervals)) > 0;) {
-    const Impl::Handover h = solver->handover;
-    // (N strictly grows, so this ends; a solver already used in this solve, the warm start's,
-    // keeps its counters.)
-    Impl* const fine = begin(ImplFor(next));
-    // From a handed-over shape, re-sampled on the finer nodes (same node map), on to p; and, for
-    // a route's intermediate capsule, the rest of the way at the finer resolution.
-    const auto from = [&](const Impl::Handover& at) {
-      fine->handover = {};
-      CapsuleSolution shape;
-      shape.nodes = at.nodes;
-      shape.map = at.map;
-      fine->SetMap(at.map);
-      CapsuleSolution s = fine->Continue(
-          MakeProblem(at.p), fine->Pack(ProfileCurve(shape, next + 1), at.U, 0.0), at.eps);
-      if (!SameCapsule(at.p, p) || at.p.eps != p.eps) s = Intermediate(fine->Path(at.p, s, p));
-      return s;
-    };
-    CapsuleSolution s = from(h);
-    // A shape of p itself, converged but beyond the old nodes, re-sampled may not converge on
-    // the new ones at all (no shape of their own to hand on): then the finer solver starts again
-    // from the last shape the old nodes resolved, below it on the same continuation (MR Psi 0,
-    // alpha 4%, a/R 0.9, eps 0.2, standard preset: steady at N = 96 so, as it is warm started
-    // from a neighbour; docs/accuracy.md, "Verdicts by path"). Not after a stall: there the
-    // finer solver, started lower, stalled as low or lower, at two to three times the cost
-    // (MR Psi 0 and NH at a/R 0.83, alpha 3%, eps 0.375 and 0.24; measured 2026-12-21).
-    if (s.status != SolveStatus::kSteady && !fine->handover.valid && h.last_resolved &&
-        h.eps == p.eps && SameCapsule(h.p, p) && !IsStop(s.failure) &&
-        s.failure != SolveFailure::kFold) {
-      const std::string first = s.message;
-      s = from(*h.last_resolved);
-      if (s.status != SolveStatus::kSteady)
-        s.message += "; from the last resolved shape (eps " + std::to_string(h.last_resolved->eps) +
-                     "), after: " + first;
-    }
-    if (s.status != SolveStatus::kSteady)
-      s.message += "; refined from N = " + std::to_string(solver->n()) + " to " +
-                   std::to_string(next) + ", where: " + out.message;
-    out = std::move(s);
-    solver = fine;
-  }
+  std::tie(out, solver) = refine(solver, std::move(out));
   out.parameters = p;
   out.membrane_intervals = solver->n();
   if (out.status == SolveStatus::kSteady && !FiniteSolution(out)) {

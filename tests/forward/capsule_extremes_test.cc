@@ -24,7 +24,7 @@ using test_support::SolveSteady;
 
 // Paper, section 4.1: an unstressed Sk capsule (alpha = 0, a/R = 0.8) reaches a steady shape up to
 // eps = 0.6. Its parachute rim (curvature about 50/R) needs N = 96: the standard preset refines
-// to it from 48 (measured Cr = -1.168, Lx = 1.966, 59 s; the extra preset, N = 96 from the
+// to it from 48 (measured Cr = -1.168, Lx = 1.966, 25 s; the extra preset, N = 96 from the
 // start, Cr = -1.210, docs/accuracy.md). Not run under AddressSanitizer, where it takes over ten
 // minutes (the code it runs is that of the other tests at N = 32 to 64); the wall-time limit is
 // raised so that a loaded machine cannot fail it.

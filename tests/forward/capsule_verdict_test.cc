@@ -60,6 +60,28 @@ TEST(Verdict, UnderResolvedTargetIsRefinedFromTheLastResolvedShape) {
   EXPECT_NEAR(sphere.Cr, warm.Cr, 0.03 * std::abs(warm.Cr));
 }
 
+// Resolution before the search from the sphere (capsule.cc): Sk C = 1, alpha 0, a/R 0.8,
+// eps 0.3 at the fast preset. The parachute route (alpha 2.5% to eps 0.3, then alpha taken
+// back) ends under-resolved at N = 32; refined to N = 48 it is steady. It used to be refined
+// only after the continuation from the sphere had been tried as well, which stalls on the
+// compressed branch: the same shape (Cr -1.14317 both ways) for 1480 operator evaluations
+// against 613 now (measured). Asserted: steady at N = 48 for fewer evaluations than the
+// continuation from the sphere alone costs (routes.parachute off).
+TEST(Verdict, UnderResolvedParachuteIsRefinedBeforeTheSearchFromTheSphere) {
+  CapsuleSolverOptions o = Preset("fast");
+  const CapsuleParameters p = Skalak(0.0, 0.8, 0.3);
+  const CapsuleSolution s = CapsuleSolver(o).Solve(p);
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_EQ(s.membrane_intervals, 48);
+  EXPECT_LT(s.Cr, -1.0);
+  o.routes.parachute = false;
+  const CapsuleSolution sphere = CapsuleSolver(o).Solve(p);
+  std::printf(
+      "with the refined parachute: %d evaluations; the sphere's continuation alone: %d (%s)\n",
+      s.operator_evaluations, sphere.operator_evaluations, ToString(sphere.status));
+  EXPECT_LT(s.operator_evaluations, sphere.operator_evaluations);
+}
+
 // The issue-20 regression: Sk C = 1, alpha 1%, a/R 0.85, swept in eps with warm starts at the
 // standard preset. The sweep used to report not_converged at 0.02 and 0.06 and a false fold
 // (no_steady_state, "eps* = 0.0277") from 0.15 on, while solves from the sphere found steady
@@ -78,8 +100,8 @@ TEST(Verdict, SkalakSweepIsSteadyAtEveryFlowStrength) {
     if (eps == 0.15) {
       const CapsuleSolution cold = CapsuleSolver(o).Solve(Skalak(0.01, 0.85, eps));
       ASSERT_EQ(cold.status, SolveStatus::kSteady) << "eps " << eps << ": " << cold.message;
-      std::printf("eps %g: sweep Lx %.7f Cr %.5f (N %d), cold Lx %.7f Cr %.5f (N %d)\n", eps,
-                  s.Lx, s.Cr, s.membrane_intervals, cold.Lx, cold.Cr, cold.membrane_intervals);
+      std::printf("eps %g: sweep Lx %.7f Cr %.5f (N %d), cold Lx %.7f Cr %.5f (N %d)\n", eps, s.Lx,
+                  s.Cr, s.membrane_intervals, cold.Lx, cold.Cr, cold.membrane_intervals);
       EXPECT_NEAR(s.Lx, cold.Lx, 1e-4);
       EXPECT_NEAR(s.Cr, cold.Cr, 3e-2 * std::abs(cold.Cr));
     }
