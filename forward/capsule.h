@@ -44,7 +44,9 @@
 // arclength through turning points (capsule_branch.cc). The routes (pre-inflated parachute,
 // stiffer area modulus) are paths through parameter space, and every one is tried before a
 // failure is reported; a shape the nodes do not resolve is handed to a solver with more
-// intervals, up to max_membrane_intervals. docs/model.md, "Verdicts, branches and resolution".
+// intervals, up to max_membrane_intervals (the parachute route's, when it reached the target's
+// eps, before the continuation from the sphere is tried). docs/model.md, "Verdicts, branches and
+// resolution".
 //
 // Status: kSteady (converged, resolved by the N material nodes (see max_tension_tail) and, where
 // some tension is compressive, linearly stable (see check_stability)); kNoSteadyState only for a
