@@ -119,8 +119,17 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       double fold_eps;
       const BranchEnd end =
           FollowBranch(pr, loose, Z_prev, eps_prev, &last, &remaps, &fold_eps, &why);
-      if (end == BranchEnd::kFailed && why.reason == SolveFailure::kUnderResolved)
-        HandOver(pr, last.Z, last.eps, TailScore(last.Z, last.ev), resolved);
+      if (end == BranchEnd::kFailed && why.reason == SolveFailure::kUnderResolved) {
+        // Past a fold the branch followed recedes from the target: more resolution starts from
+        // the last shape these nodes resolved before it, where the branch still led towards the
+        // target, and follows the fold again itself (Sk C = 5, alpha 15%, a/R 1.0, eps 0.002:
+        // from the receding branch's last shape, N = 72 ends at the wall too; from the last
+        // resolved one, steady).
+        if (std::isfinite(fold_eps) && resolved.valid)
+          handover = resolved;
+        else
+          HandOver(pr, last.Z, last.eps, TailScore(last.Z, last.ev), resolved);
+      }
       out.fold_eps = fold_eps;
       if (end == BranchEnd::kTarget) {
         Z = std::move(last.Z);

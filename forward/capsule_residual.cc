@@ -74,9 +74,13 @@ bool CapsuleSolver::Impl::Evaluate(const Problem& pr, const Eigen::VectorXd& Z, 
       ev->error.Set(SolveFailure::kNonFinite, "capsule length not finite");
     return false;
   }
+  // The lubrication film between membrane and wall keeps them apart in Stokes flow: a shape that
+  // reaches the wall is one whose film the elements do not resolve, not a runaway of the branch
+  // (Sk C = 5, alpha 15%, a/R 1.0 near eps 0.001: docs/accuracy.md, "The film at the wall").
   for (int j = 0; j <= n; ++j)
     if (X(1, j) >= 1.0) {
-      ev->error.Set(SolveFailure::kOutOfBounds, "membrane touches the tube wall");
+      ev->error.Set(SolveFailure::kUnderResolved,
+                    "the film between membrane and wall closes (the membrane reaches the wall)");
       return false;
     }
   EnsureContainer(ev->x_min, ev->x_max);

@@ -20,10 +20,10 @@ enum class SolveStatus {
 enum class SolveFailure {
   kNone,
   kFold,           // the branch turns back at a located fold below the requested eps
-  kUnderResolved,  // the shape needs more resolution than the preset allows (spectral tails)
+  kUnderResolved,  // more resolution than the preset allows: spectral tails, or a film that closes
   kUnstable,       // a compressed equilibrium with a growing mode (max_growth_rate > 0)
   kStalled,        // Newton or the continuation stopped making progress, or hit a step limit
-  kOutOfBounds,    // stretch or length beyond the solver's bounds, or wall contact
+  kOutOfBounds,    // stretch or length beyond the solver's bounds (a branch that runs away)
   kSingular,       // a degenerate shape, a singular system, an uncheckable stability
   kNonFinite,      // a residual, step or descriptor that is not finite
   kTimeLimit,      // the wall-time limit
