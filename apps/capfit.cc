@@ -81,6 +81,8 @@ struct SolveArgs {
   std::string preset = "standard";
   std::string method = "newton";
   double end_gap = 4.0;
+  int intervals = 0;    // > 0: the preset's membrane intervals N overridden
+  double wall_h = 0.0;  // > 0: the preset's wall element length overridden
   bool json = false;
   std::string profile_out;
 };
@@ -104,8 +106,12 @@ int SolveRigid(const SolveArgs& args) {
   options.size = args.size;
   options.tube.end_gap = args.end_gap;
   std::string error;
-  if (!capfit::ApplyPreset(args.preset, &options, &error) || !options.IsValid(&error))
-    return Fail(error, kUsage);
+  if (!capfit::ApplyPreset(args.preset, &options, &error)) return Fail(error, kUsage);
+  if (args.wall_h > 0.0) {
+    options.tube.wall_h = args.wall_h;
+    options.tube.wall_h_max = std::max(options.tube.wall_h_max, args.wall_h);
+  }
+  if (!options.IsValid(&error)) return Fail(error, kUsage);
   const auto start = std::chrono::steady_clock::now();
   const capfit::RigidSphereResult r = capfit::SolveRigidSphereInTube(options);
   const double seconds =
@@ -144,8 +150,17 @@ bool CapsuleSetup(const SolveArgs& args, double eps, capfit::CapsuleSolverOption
   p->size = args.size;
   p->eps = eps;
   p->bending = args.bending;
-  return capfit::ApplyPreset(args.preset, options, error) && options->IsValid(error) &&
-         p->IsValid(error);
+  if (!capfit::ApplyPreset(args.preset, options, error)) return false;
+  if (args.intervals > 0) {
+    options->resolution.membrane_intervals = args.intervals;
+    options->resolution.max_membrane_intervals =
+        std::max(options->resolution.max_membrane_intervals, args.intervals);
+  }
+  if (args.wall_h > 0.0) {
+    options->tube.wall_h = args.wall_h;
+    options->tube.wall_h_max = std::max(options->tube.wall_h_max, args.wall_h);
+  }
+  return options->IsValid(error) && p->IsValid(error);
 }
 
 int SolveCapsule(const SolveArgs& args) {
@@ -158,6 +173,7 @@ int SolveCapsule(const SolveArgs& args) {
   if (args.json) {
     nlohmann::json j = capfit::ToJson(s);
     j["preset"] = args.preset;
+    j["wall_h"] = options.tube.wall_h;  // beside membrane_intervals: the resolution used
     std::cout << j.dump(2) << "\n";
   } else if (s.status == capfit::SolveStatus::kSteady) {
     std::printf("status %s (%s, alpha %g, a/R %g, eps %g)\n", capfit::ToString(s.status),
@@ -637,6 +653,13 @@ int main(int argc, char** argv) {
                   "newton (default) or explicit (the paper's time integration, slow reference)")
       ->check(CLI::IsMember({"newton", "explicit"}));
   cmd->add_option("--profile-out", solve.profile_out, "Write the steady profile (or sphere tractions) as CSV");
+  // Resolution studies (docs/accuracy.md): one setting of the preset replaced.
+  cmd->add_option("--intervals", solve.intervals,
+                  "Membrane intervals N to start from, instead of the preset's (capsules)")
+      ->check(CLI::Range(8, 512));
+  cmd->add_option("--wall-h", solve.wall_h,
+                  "Wall element length alongside the object in R, instead of the preset's")
+      ->check(CLI::Range(1e-3, 1.0));
 
   SolveArgs critical;
   CLI::App* crit = app.add_subcommand("critical", "Critical capillary number eps_c (slug to parachute)");

@@ -72,6 +72,12 @@ add_test(NAME capfit_solve_capsule_smoke
          COMMAND capfit solve --law sk --C 1 --alpha 0.025 --size 0.8 --eps 0.02 --preset fast --json)
 set_tests_properties(capfit_solve_capsule_smoke PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"status\": \"steady\"")
+# A resolution study's overrides reach the solver and the result says which it used.
+add_test(NAME capfit_solve_resolution_overrides
+         COMMAND capfit solve --law sk --C 1 --alpha 0.025 --size 0.8 --eps 0.02 --preset fast
+                 --intervals 40 --wall-h 0.15 --json)
+set_tests_properties(capfit_solve_resolution_overrides PROPERTIES
+                     PASS_REGULAR_EXPRESSION "\"membrane_intervals\": 40,.*\"wall_h\": 0.15")
 add_test(NAME capfit_solve_bad_psi COMMAND capfit solve --law mr --psi 1.5 --size 0.8 --eps 0.1)
 set_tests_properties(capfit_solve_bad_psi PROPERTIES WILL_FAIL TRUE)
 add_test(NAME capfit_critical_smoke
@@ -119,7 +125,9 @@ set_tests_properties(capfit_import_bad_folder PROPERTIES WILL_FAIL TRUE)
 capfit_label_tests(LABELS solver smoke
                    TESTS capfit_solve_rigid_smoke capfit_solve_capsule_smoke capfit_critical_smoke
                          capfit_sweep_smoke)
-capfit_label_tests(LABELS solver TESTS capfit_solve_under_resolved capfit_synth_smoke)
+capfit_label_tests(LABELS solver
+                   TESTS capfit_solve_under_resolved capfit_synth_smoke
+                         capfit_solve_resolution_overrides)
 capfit_label_tests(LABELS io
                    TESTS capfit_solve_bad_size capfit_solve_bad_psi capfit_sweep_bad_list
                          capfit_solve_unwritable_profile capfit_import_smoke capfit_synth_import
