@@ -167,6 +167,26 @@ bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& hal
   return summary.IsSolutionUsable() && summary.termination_type != ceres::NO_CONVERGENCE;
 }
 
+nlopt::result OptimizeKeepingPoint(nlopt::opt& opt, const std::exception_ptr& error,
+                                   std::vector<double>* x, double* value) {
+  // NLopt's own exceptions only (the objective's callback lets none through), mapped back to
+  // the result codes they stand for; out of memory propagates.
+  nlopt::result result;
+  try {
+    result = opt.optimize(*x, *value);
+  } catch (const nlopt::roundoff_limited&) {
+    result = nlopt::ROUNDOFF_LIMITED;
+  } catch (const nlopt::forced_stop&) {
+    result = nlopt::FORCED_STOP;
+  } catch (const std::invalid_argument&) {
+    result = nlopt::INVALID_ARGS;
+  } catch (const std::runtime_error&) {
+    result = nlopt::FAILURE;
+  }
+  if (error) std::rethrow_exception(error);
+  return result;
+}
+
 // The global stage runs on `coarse` (the fast preset: its shapes are within 1e-3 R of the
 // standard ones, docs/accuracy.md, far below what separates the global stage's samples), the
 // local one on `residual`.
@@ -194,20 +214,15 @@ bool RunNlopt(FitResidual* residual, FitResidual* coarse, const MeasuredCapsule&
     opt.set_xtol_rel(1e-5);
     std::vector<double> trial = *x;
     double value = NloptObjective::kInfeasible;
-    nlopt::result result = nlopt::FAILURE;
-    try {
-      result = opt.optimize(trial, value);
-    } catch (const std::exception& e) {
-      log << name << ": " << e.what() << "; ";
-      return false;
-    }
-    if (objective.error) std::rethrow_exception(objective.error);
+    const nlopt::result result = OptimizeKeepingPoint(opt, objective.error, &trial, &value);
     log << name << ": result " << static_cast<int>(result) << ", objective " << value << "; ";
     if (value < best) {
       best = value;
       *x = trial;
     }
-    return result > 0;
+    // Roundoff-limited still improved the point; a forced stop is the fit's halt, which the
+    // caller reports.
+    return result > 0 || result == nlopt::ROUNDOFF_LIMITED;
   };
   if (o.global_evaluations > 0) {
     objective.residual = coarse;

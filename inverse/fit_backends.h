@@ -8,7 +8,9 @@
 #include <ceres/problem.h>
 
 #include <Eigen/Core>
+#include <exception>
 #include <memory>
+#include <nlopt.hpp>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,14 @@ bool ParameterCovariance(ceres::Problem* problem, Eigen::MatrixXd* covariance);
 // Ceres from the problem's parameters (the fit's x); true when its solution is usable.
 bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& halt,
               std::string* message);
+
+// opt.optimize from *x, with NLopt 2.7.1's exceptions turned back into its result codes: its C++
+// API throws after it has updated *x and *value in place, on roundoff_limited (whose point is
+// usually still useful) and on forced_stop among others, and that point is kept. `error` is the
+// objective's stored exception (its callback force-stops rather than throw across NLopt's C
+// code): rethrown here. Only out of memory propagates otherwise.
+nlopt::result OptimizeKeepingPoint(nlopt::opt& opt, const std::exception_ptr& error,
+                                   std::vector<double>* x, double* value);
 
 // The global stage runs on `coarse` (the fast preset: its shapes are within 1e-3 R of the
 // standard ones, docs/accuracy.md, far below what separates the global stage's samples), the

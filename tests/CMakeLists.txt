@@ -147,6 +147,10 @@ capfit_add_test(inverse_tests LABEL unit
   SOURCES inverse/profile_geometry_test.cc inverse/profile_metrics_test.cc
   LIBS capfit::inverse)
 target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
+# The NLopt backend's handling of NLopt's exceptions, on a quadratic (no forward solve).
+capfit_add_test(nlopt_optimize_tests LABEL unit SOURCES inverse/nlopt_optimize_test.cc
+                LIBS capfit::inverse Ceres::ceres NLopt::nlopt)
+target_include_directories(nlopt_optimize_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # Fits of synthetic capsules (Fit.RanksTheGeneratingLawFirst takes about a minute in Release): a
 # high COST starts them first.
