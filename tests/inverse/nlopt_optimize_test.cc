@@ -10,6 +10,7 @@
 #include <exception>
 #include <nlopt.hpp>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "inverse/fit_backends.h"
@@ -58,20 +59,15 @@ nlopt::result Interrupted(Interrupt interrupt, std::vector<double>* x, double* v
   return fit_internal::OptimizeKeepingPoint(opt, objective.error, x, value);
 }
 
-TEST(NloptOptimize, KeepsTheImprovedPointWhenRoundoffLimited) {
-  std::vector<double> x;
-  double value;
-  EXPECT_EQ(Interrupted(Interrupt::kRoundoff, &x, &value), nlopt::ROUNDOFF_LIMITED);
-  EXPECT_LT(value, 5.0);
-  EXPECT_DOUBLE_EQ(value, Objective::F(x.data()));
-}
-
-TEST(NloptOptimize, KeepsTheImprovedPointWhenForceStopped) {
-  std::vector<double> x;
-  double value;
-  EXPECT_EQ(Interrupted(Interrupt::kForceStop, &x, &value), nlopt::FORCED_STOP);
-  EXPECT_LT(value, 5.0);
-  EXPECT_DOUBLE_EQ(value, Objective::F(x.data()));
+TEST(NloptOptimize, KeepsTheImprovedPointWhenRoundoffLimitedOrForceStopped) {
+  for (const auto& [interrupt, result] : {std::pair{Interrupt::kRoundoff, nlopt::ROUNDOFF_LIMITED},
+                                          std::pair{Interrupt::kForceStop, nlopt::FORCED_STOP}}) {
+    std::vector<double> x;
+    double value;
+    EXPECT_EQ(Interrupted(interrupt, &x, &value), result);
+    EXPECT_LT(value, 5.0);
+    EXPECT_DOUBLE_EQ(value, Objective::F(x.data()));
+  }
 }
 
 TEST(NloptOptimize, RethrowsTheObjectivesStoredException) {
