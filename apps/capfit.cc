@@ -101,16 +101,20 @@ int WriteOut(const std::string& path, const std::string& content) {
   return kOk;
 }
 
+// --wall-h in place of the preset's wall element length (the graded part grows from it).
+void OverrideWallH(const SolveArgs& args, capfit::TubeOptions* tube) {
+  if (args.wall_h <= 0.0) return;
+  tube->wall_h = args.wall_h;
+  tube->wall_h_max = std::max(tube->wall_h_max, args.wall_h);
+}
+
 int SolveRigid(const SolveArgs& args) {
   capfit::RigidSphereOptions options;
   options.size = args.size;
   options.tube.end_gap = args.end_gap;
   std::string error;
   if (!capfit::ApplyPreset(args.preset, &options, &error)) return Fail(error, kUsage);
-  if (args.wall_h > 0.0) {
-    options.tube.wall_h = args.wall_h;
-    options.tube.wall_h_max = std::max(options.tube.wall_h_max, args.wall_h);
-  }
+  OverrideWallH(args, &options.tube);
   if (!options.IsValid(&error)) return Fail(error, kUsage);
   const auto start = std::chrono::steady_clock::now();
   const capfit::RigidSphereResult r = capfit::SolveRigidSphereInTube(options);
@@ -156,10 +160,7 @@ bool CapsuleSetup(const SolveArgs& args, double eps, capfit::CapsuleSolverOption
     options->resolution.max_membrane_intervals =
         std::max(options->resolution.max_membrane_intervals, args.intervals);
   }
-  if (args.wall_h > 0.0) {
-    options->tube.wall_h = args.wall_h;
-    options->tube.wall_h_max = std::max(options->tube.wall_h_max, args.wall_h);
-  }
+  OverrideWallH(args, &options->tube);
   return options->IsValid(error) && p->IsValid(error);
 }
 
