@@ -33,6 +33,16 @@ FieldsOf<S, MaterialMap> Fields(IO& io, S& m) {
 }
 
 template <class IO, class S>
+FieldsOf<S, ShapeEvidence> Fields(IO& io, S& e) {
+  io("eps", e.eps);
+  io("tail_score", e.tail_score);
+  io("min_T1", e.min_T1);
+  io("min_T2", e.min_T2);
+  io("max_C1", e.max_C1);
+  io("membrane_intervals", e.intervals);
+}
+
+template <class IO, class S>
 FieldsOf<S, CapsuleParameters> Fields(IO& io, S& p) {
   io.Law(p.law);
   io("alpha", p.alpha);
@@ -67,6 +77,7 @@ FieldsOf<S, CapsuleSolution> Fields(IO& io, S& s) {
   io("volume_error", s.volume_error);
   io("residual", s.residual);
   io("max_growth_rate", s.max_growth_rate);
+  io.Object("last_shape", s.last_shape);
   io("wall_seconds", s.wall_seconds);
   io("iterations", s.iterations);
   io("operator_evaluations", s.operator_evaluations);

@@ -80,6 +80,18 @@ nlohmann::json ToJson(const CapsuleSolution& s) {
     if (std::isfinite(s.fold_eps)) j["fold_eps"] = s.fold_eps;
   }
   if (std::isfinite(s.max_growth_rate)) j["max_growth_rate"] = s.max_growth_rate;
+  if (s.last_shape.valid()) {
+    const ShapeEvidence& e = s.last_shape;
+    nlohmann::json& l = j["last_shape"];
+    l["eps"] = e.eps;
+    l["tail_score"] = e.tail_score;
+    l["min_T1"] = e.min_T1;
+    l["min_T2"] = e.min_T2;
+    l["max_C1"] = e.max_C1;
+    l["membrane_intervals"] = e.intervals;
+    // The width of a compressed rim's bending boundary layer (docs/model.md).
+    if (e.min_T1 < 0.0) l["bending_length"] = std::sqrt(s.parameters.bending / -e.min_T1);
+  }
   j["iterations"] = s.iterations;
   j["operator_evaluations"] = s.operator_evaluations;
   j["continuation_steps"] = s.continuation_steps;

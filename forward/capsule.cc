@@ -219,6 +219,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       if (s.status != SolveStatus::kSteady)
         s.message += "; refined from N = " + std::to_string(current->n()) + " to " +
                      std::to_string(next) + ", where: " + result.message;
+      if (!s.last_shape.valid()) s.last_shape = result.last_shape;  // the finer N converged none
       result = std::move(s);
       current = fine;
     }

@@ -72,6 +72,7 @@
 #define CAPFIT_FORWARD_CAPSULE_H_
 
 #include <Eigen/Core>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -260,6 +261,21 @@ struct CapsuleSolverOptions {
 // solver with other tube or quadrature options.
 struct CapsuleWarmState;
 
+// The last shape a solve converged (the steady one, or where a failed continuation ended):
+// the evidence behind its status, in the units of docs/model.md. NaN where no shape converged.
+// A tail score above 1 is a shape the nodes do not resolve; a negative min_T1 is a compressed
+// meridian, whose rim is a bending boundary layer of width about sqrt(B/|min_T1|) (docs/model.md,
+// "Known limitations").
+struct ShapeEvidence {
+  double eps = std::numeric_limits<double>::quiet_NaN();         // where it was converged
+  double tail_score = std::numeric_limits<double>::quiet_NaN();  // spectral tails / thresholds
+  double min_T1 = std::numeric_limits<double>::quiet_NaN();      // in G_s, at the nodes
+  double min_T2 = std::numeric_limits<double>::quiet_NaN();
+  double max_C1 = std::numeric_limits<double>::quiet_NaN();  // in 1/R, at the nodes
+  int intervals = 0;  // its N (a finer solver that converged no shape keeps the coarser one's)
+  bool valid() const { return !std::isnan(eps); }
+};
+
 struct CapsuleSolution {
   SolveStatus status = SolveStatus::kNotConverged;
   SolveFailure failure = SolveFailure::kStalled;  // why not steady, typed (solve_status.h)
@@ -281,6 +297,7 @@ struct CapsuleSolution {
   double residual = 0.0;          // final max velocity residual, in V
   double max_growth_rate = std::numeric_limits<double>::quiet_NaN();  // largest Re(eigenvalue),
                                   // in V/R, when the stability check ran
+  ShapeEvidence last_shape;       // the shape behind the status (see ShapeEvidence)
   int iterations = 0;             // Newton iterations (time steps for kExplicit)
   int operator_evaluations = 0;   // boundary-integral operator assemblies
   int continuation_steps = 0;

@@ -150,10 +150,12 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
                       fold_eps);
         Fail(&out, {verdict ? SolveFailure::kFold : SolveFailure::kStalled, ""}, buf);
         out.eps = fold_eps;
+        out.last_shape = EvidenceOf(Z, eps_c, ev);
         return out;
       }
     }
   }
+  if (have_solution) out.last_shape = EvidenceOf(Z, eps_c, ev);
   if (have_solution && eps_c == target) {
     Failure why_not;
     if (!Resolved(Z, ev, &why_not)) {

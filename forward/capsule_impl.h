@@ -267,6 +267,8 @@ struct CapsuleSolver::Impl {
              double* tension) const;
   // The larger of the two tails relative to its threshold (1: at the resolution limit).
   double TailScore(const Eigen::VectorXd& Z, const Evaluation& ev) const;
+  // The evidence of a converged shape at eps (CapsuleSolution::last_shape).
+  ShapeEvidence EvidenceOf(const Eigen::VectorXd& Z, double eps, const Evaluation& ev) const;
 
   // The next node map for a converged shape whose tails approach the resolution thresholds:
   // centred on the largest meridian curvature behind the equator (a parachute's rim), with the

@@ -65,6 +65,12 @@ double CapsuleSolver::Impl::TailScore(const Eigen::VectorXd& Z, const Evaluation
                   tension / options.acceptance.max_tension_tail);
 }
 
+ShapeEvidence CapsuleSolver::Impl::EvidenceOf(const Eigen::VectorXd& Z, double eps,
+                                              const Evaluation& ev) const {
+  return {eps, TailScore(Z, ev), ev.membrane.T1.minCoeff(), ev.membrane.T2.minCoeff(),
+          ev.membrane.C1.maxCoeff(), n()};
+}
+
 bool CapsuleSolver::Impl::DenserMap(const Evaluation& ev, double score, MaterialMap* map) const {
   static constexpr double kMaxStrength = 0.95;
   if (!options.resolution.adapt_nodes) return false;

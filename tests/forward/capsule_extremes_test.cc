@@ -132,6 +132,10 @@ TEST(Capsule, NeoHookeanBranchOutgrowsTheNodesBeforeAFold) {
   EXPECT_TRUE(std::isnan(s.fold_eps));
   EXPECT_GT(s.eps, 0.1);  // the last steady eps reached on the way
   EXPECT_LT(s.eps, 0.24);
+  // The evidence: that shape, beyond the resolution, at the eps reported.
+  ASSERT_TRUE(s.last_shape.valid());
+  EXPECT_EQ(s.last_shape.eps, s.eps);
+  EXPECT_GT(s.last_shape.tail_score, 1.0);
 }
 
 // The extremes of the parameter domain, at eps = 0.05 and N = 32: large pre-inflation (10%, 15%), a

@@ -106,6 +106,12 @@ TEST(Capsule, PreInflationDelaysParachute) {
   CapsuleSolution s = SolveSteady(Skalak(0.025, 0.8, 0.06), 48);
   EXPECT_LT(s.Cr, 0.0);
   EXPECT_GT(s.Lx - s.Lfr, 0.0);  // the rim reaches behind the rear pole
+  // A steady result's evidence is its own shape: resolved, its tensions and curvature.
+  ASSERT_TRUE(s.last_shape.valid());
+  EXPECT_EQ(s.last_shape.eps, 0.06);
+  EXPECT_LE(s.last_shape.tail_score, 1.0);
+  EXPECT_EQ(s.last_shape.min_T1, s.membrane.T1.minCoeff());
+  EXPECT_EQ(s.last_shape.max_C1, s.membrane.C1.maxCoeff());
 }
 
 // Paper, section 4.2: an unstressed capsule (alpha = 0, a/R = 0.8) has a concave rear at
