@@ -109,13 +109,20 @@ bool CapsuleSolver::Impl::ArclengthCorrect(const Problem& pr, double tolerance,
     const double max_move = step.head(q).cwiseAbs().sum(), limit = 0.1 * pr.p.size;
     if (max_move > limit) step *= limit / max_move;
     if (y->eps + step[q + 2] <= 0.0) break;
+    // A step that raises the residual fourfold is halved, at most three times: near a fold the
+    // quasi-Newton matrix is least accurate (NH, alpha 3%, a/R 0.83, N = 160 at eps 0.1497).
     Evaluation trial;
-    const Eigen::VectorXd dZ = step.head(q + 2);
-    if (!Evaluate(pr, y->Z + dZ, y->eps + step[q + 2], &trial)) {
-      *why = trial.error;
-      return false;
+    bool accepted = false;
+    for (int halving = 0; halving < 4 && !accepted; ++halving) {
+      if (halving > 0) step *= 0.5;
+      if (!Evaluate(pr, y->Z + step.head(q + 2), y->eps + step[q + 2], &trial)) {
+        *why = trial.error;
+        return false;
+      }
+      accepted = trial.F.head(q).norm() <= 4.0 * y->ev.F.head(q).norm();
     }
-    if (trial.F.head(q).norm() > 4.0 * y->ev.F.head(q).norm()) break;
+    if (!accepted) break;
+    const Eigen::VectorXd dZ = step.head(q + 2);
     // Broyden on the shape part: the secant condition with the eps change's share taken out.
     const Eigen::VectorXd r = trial.F - y->ev.F - Fe * step[q + 2];
     y->Z += dZ;
@@ -192,12 +199,24 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
     *why = std::move(f);
     return BranchEnd::kFailed;
   };
+  bool failed_here = false;  // a corrector from *last has failed since it was reached
   for (int k = 0; k < kMaxBranchSteps; ++k) {
     BranchPoint next;
     const int before = iterations;
+    const Eigen::MatrixXd kept = correction;
     if (!advance(*last, tz, te, h, &next)) {
       if (IsStop(why->reason)) return BranchEnd::kFailed;
       if (why->reason == SolveFailure::kOutOfBounds && receding()) return BranchEnd::kFold;
+      // The Broyden updates of a failed corrector are dropped. At its first failure from a point
+      // the sensitivity is measured afresh there: the corrected one drifts along the branch.
+      const Failure failed = *why;
+      if (failed_here) {
+        correction = kept;
+      } else if (!measure()) {
+        return unfollowed(*why);
+      }
+      failed_here = true;
+      *why = failed;
       h *= 0.5;
       if (h < h0 / 64.0) return unfollowed(*why);
       continue;
@@ -250,7 +269,9 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
       }
       *fold_eps = direction * fold;
     }
+    const double previous_eps = last->eps;
     *last = std::move(next);
+    failed_here = false;
     tz = ntz;
     te = nte;
     const int used = iterations - before;
@@ -262,8 +283,14 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
     AdaptNodes(pr, last->eps, tolerance, &last->Z, &last->ev, &ahead, remaps);
     if (!(sp.map().strength == map.strength && sp.map().center == map.center)) {
       if (!measure()) return unfollowed(*why);
+      const double te_old = te;
       if (!BranchTangent(pr, *last, correction, w2, ahead - last->Z, te, &tz, &te))
         return unfollowed({SolveFailure::kSingular, "the branch tangent could not be formed"});
+      // The tangent on the new nodes, with the fresh sensitivity, may show the turn that the one
+      // on the old nodes did not: the fold lies within the last step (NH, alpha 3%, a/R 0.83,
+      // N = 160: the turn at eps 0.149727 showed only here). No regula falsi across the remap.
+      if (direction * te < 0.0 && direction * te_old > 0.0)
+        *fold_eps = direction * std::max(direction * last->eps, direction * previous_eps);
     }
   }
   return unfollowed({SolveFailure::kStalled, "the arclength continuation's step limit reached"});

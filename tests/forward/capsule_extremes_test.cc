@@ -120,7 +120,9 @@ TEST(Capsule, LargeDeformationIsResolved) {
 // spectral tails 2 to 22 times the thresholds, and arclength continuation on those unresolved
 // shapes finds turning points that move with N (eps 0.1431, 0.1519 and 0.1500 at N = 32, 48 and
 // 96; measured 2026-12-20, docs/model.md). That is no located fold, so no verdict: not_converged,
-// under-resolved, with the last steady eps on the way and no fold_eps.
+// under-resolved, with the last steady eps on the way and no fold_eps. (From N = 128 on the
+// branch is resolved up to its fold at eps 0.149727:
+// Verdict.NeoHookeanFoldIsLocatedOnResolvedShapes.)
 TEST(Capsule, NeoHookeanBranchOutgrowsTheNodesBeforeAFold) {
   CapsuleParameters p = Skalak(0.03, 0.83, 0.24);
   p.law = MooneyRivlinLaw{1.0};
