@@ -193,7 +193,7 @@ TEST(Verdict, SlugFoldIsLocatedButNoVerdict) {
 // branch turns near 0.1500, docs/model.md "Known limitations"). At N = 160 the branch beyond the
 // fold is followed, resolved, down to eps 0.1476, where it runs away beyond max_lambda1: the
 // verdict no_steady_state, with the fold's eps. Asserted to 2e-5, thirty times the N = 128 to 160
-// difference. The longest test of the suite (406 s measured, 1.5 times that allowed).
+// difference. The longest test of the suite: 406 s alone, 441 s beside another (limit 900 s).
 TEST(Verdict, NeoHookeanFoldIsLocatedOnResolvedShapes) {
   CapsuleSolverOptions o = Preset("standard");
   o.resolution.membrane_intervals = o.resolution.max_membrane_intervals = 160;
