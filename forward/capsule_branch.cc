@@ -199,23 +199,23 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
     *why = std::move(f);
     return BranchEnd::kFailed;
   };
-  bool failed_here = false;  // a corrector from *last has failed since it was reached
+  // The sensitivity measured afresh at *last after a corrector from it failed (empty before).
+  Eigen::MatrixXd remeasured;
   for (int k = 0; k < kMaxBranchSteps; ++k) {
     BranchPoint next;
     const int before = iterations;
-    const Eigen::MatrixXd kept = correction;
     if (!advance(*last, tz, te, h, &next)) {
       if (IsStop(why->reason)) return BranchEnd::kFailed;
       if (why->reason == SolveFailure::kOutOfBounds && receding()) return BranchEnd::kFold;
       // The Broyden updates of a failed corrector are dropped. At its first failure from a point
       // the sensitivity is measured afresh there: the corrected one drifts along the branch.
       const Failure failed = *why;
-      if (failed_here) {
-        correction = kept;
-      } else if (!measure()) {
-        return unfollowed(*why);
+      if (remeasured.size() > 0) {
+        correction = remeasured;
+      } else {
+        if (!measure()) return unfollowed(*why);
+        remeasured = correction;
       }
-      failed_here = true;
       *why = failed;
       h *= 0.5;
       if (h < h0 / 64.0) return unfollowed(*why);
@@ -271,7 +271,7 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
     }
     const double previous_eps = last->eps;
     *last = std::move(next);
-    failed_here = false;
+    remeasured.resize(0, 0);
     tz = ntz;
     te = nte;
     const int used = iterations - before;
