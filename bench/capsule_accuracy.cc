@@ -90,7 +90,7 @@ void DirectAgainstContinuation() {
 }
 
 // The Newton steps where the frozen-operator Jacobian converges slowly: matrix-free with the full
-// Jacobian (GMRES, newton.krylov_iterations = 12) against the measured full Jacobian (the default),
+// Jacobian (GMRES, newton.krylov_from_intervals = 0) against the measured full Jacobian (the default),
 // standard preset, on the hard cases (parachutes, unstressed and soft-area membranes).
 void KrylovAgainstMeasured() {
   const Case cases[] = {
@@ -114,7 +114,7 @@ void KrylovAgainstMeasured() {
     CapsuleSolverOptions o;
     capfit::ApplyPreset("standard", &o, nullptr);
     const CapsuleSolution measured = CapsuleSolver(o).Solve(c.p);
-    o.newton.krylov_iterations = 12;
+    o.newton.krylov_from_intervals = 0;
     const CapsuleSolution krylov = CapsuleSolver(o).Solve(c.p);
     std::printf("| %s | %s | %d | %.1f | %d (%d) | %s | %d | %.1f | %d (%d) | %.1e |\n", c.name,
                 capfit::ToString(krylov.status), krylov.membrane_intervals, krylov.wall_seconds,

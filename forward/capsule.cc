@@ -55,7 +55,8 @@ bool CapsuleNewtonOptions::IsValid(std::string* error) const {
   if (!(velocity_tolerance > 0.0)) return Invalid(error, "newton.velocity_tolerance must be > 0");
   if (max_iterations < 1) return Invalid(error, "newton.max_iterations must be >= 1");
   if (direct_iterations < 0) return Invalid(error, "newton.direct_iterations must be >= 0");
-  if (krylov_iterations < 0) return Invalid(error, "newton.krylov_iterations must be >= 0");
+  if (krylov_from_intervals < 0) return Invalid(error, "newton.krylov_from_intervals must be >= 0");
+  if (krylov_iterations < 1) return Invalid(error, "newton.krylov_iterations must be >= 1");
   if (!(krylov_tolerance > 0.0 && krylov_tolerance < 1.0))
     return Invalid(error, "newton.krylov_tolerance must be in (0, 1)");
   return true;

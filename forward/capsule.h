@@ -155,13 +155,17 @@ struct CapsuleNewtonOptions {
   // resolved, under tension and on uniform nodes, otherwise the continuation decides.
   int direct_iterations = 40;
   // Where the frozen-operator Jacobian converges slowly, the Newton steps need the full Jacobian.
-  // 0 (the default): measured by finite differences (4N/3 operator evaluations, at most every
-  // 12 iterations, Broyden updates in between). > 0: matrix-free, by GMRES with at most
-  // krylov_iterations products (one operator evaluation each) to krylov_tolerance relative to
-  // the quasi-Newton step's preconditioned residual: 1.3 to 2.3 times faster on parachutes, but
-  // a solve at the edge of resolution can end on another node map or branch (docs/numerics.md,
-  // "The Jacobian"), so not the default yet.
-  int krylov_iterations = 0;
+  // On fewer than krylov_from_intervals intervals it is measured by finite differences (4N/3
+  // operator evaluations, at most every 12 iterations, Broyden updates in between); from there
+  // on the steps take it matrix-free, by GMRES with at most krylov_iterations products (one
+  // operator evaluation each) to krylov_tolerance relative to the quasi-Newton step's
+  // preconditioned residual. A measurement costs N operator evaluations of N^2 each, a GMRES
+  // step a few: at N = 160 the NH fold is located 1.9 times faster so, to 2e-6 in eps. At the
+  // presets' N (<= 96), where matrix-free is 1.3 to 2.3 times faster, a solve at the edge of
+  // resolution can end on another node map or branch with it (docs/numerics.md, "The
+  // Jacobian"), so there the default measures. 0: matrix-free at every N.
+  int krylov_from_intervals = 100;
+  int krylov_iterations = 12;
   double krylov_tolerance = 0.05;
 
   bool IsValid(std::string* error) const;

@@ -347,7 +347,7 @@ struct CapsuleSolver::Impl {
   // iteration follows the physical relaxation towards the steady shape while far from it and
   // becomes Newton near it. J is the frozen-operator Jacobian with Broyden corrections; in kFull
   // mode, once the convergence is slow, the measured shape sensitivity too (GeometricTerm), or
-  // with newton.krylov_iterations > 0 the full Jacobian matrix-free (KrylovStep).
+  // from newton.krylov_from_intervals on the full Jacobian matrix-free (KrylovStep).
   bool Newton(const Problem& pr, double eps, double tolerance, double dtau, Eigen::VectorXd* Z,
               Evaluation* ev, Failure* why, NewtonMode mode);
 

@@ -39,12 +39,12 @@ bool CapsuleSolver::Impl::Newton(const Problem& pr, double eps, double tolerance
     }
     history.push_back(ev->velocity_residual);
     // Slow convergence: the frozen operator misses too much. From then on the steps take the
-    // full Jacobian matrix-free (KrylovStep), or, with newton.krylov_iterations = 0, the
-    // measured shape sensitivity, refreshed at most every kRefreshInterval iterations of the
+    // full Jacobian matrix-free (KrylovStep) from newton.krylov_from_intervals on, or the
+    // measured shape sensitivity below, refreshed at most every kRefreshInterval iterations of the
     // whole solve (4N/3 operator evaluations); Broyden updates track it in between.
     const bool slow =
         mode == NewtonMode::kFull && it >= 2 && ev->velocity_residual > 0.3 * history[it - 2];
-    if (slow && options.newton.krylov_iterations > 0) krylov = true;
+    if (slow && n() >= options.newton.krylov_from_intervals) krylov = true;
     if (slow && !krylov && iterations - geometric_iteration >= kRefreshInterval) {
       if (!GeometricTerm(pr, *Z, eps, *ev, J, &state.geometric)) {
         why->Set(SolveFailure::kSingular, "degenerate shape in the Jacobian");

@@ -17,11 +17,13 @@ using test_support::Capsule;
 
 // The paper (section 5): a neo-Hookean capsule with alpha 3%, a/R 0.83 has no steady shape for
 // eps >= 0.24. Its branch folds at eps* = 0.149727, located on resolved shapes from N = 128 on
-// (measured 0.1497267 at N = 128 and 0.1497273 at N = 160, 6e-7 apart; the unresolved N = 96
-// branch turns near 0.1500, docs/model.md "Known limitations"). At N = 160 the branch beyond the
-// fold is followed, resolved, down to eps 0.1476, where it runs away beyond max_lambda1: the
-// verdict no_steady_state, with the fold's eps. Asserted to 2e-5, thirty times the N = 128 to 160
-// difference. The longest test of the suite: 406 s alone, 441 s beside another (limit 900 s).
+// (measured 0.1497267 at N = 128 and 0.1497273 at N = 160 with the measured Jacobian, 6e-7
+// apart, and 0.1497288 at N = 160 with the matrix-free steps that N takes by default; the
+// unresolved N = 96 branch turns near 0.1500, docs/model.md "Known limitations"). At N = 160 the
+// branch beyond the fold is followed, resolved, until it runs away beyond max_lambda1: the verdict
+// no_steady_state, with the fold's eps. Asserted to 2e-5, ten times the largest of those
+// differences. The fold is the largest eps of the converged branch points around the turn, so
+// the continuation's last shape is at or below it. 225 s alone (limit 900 s).
 TEST(Verdict, NeoHookeanFoldIsLocatedOnResolvedShapes) {
   CapsuleSolverOptions o;
   ASSERT_TRUE(ApplyPreset("standard", &o, nullptr));
@@ -33,10 +35,10 @@ TEST(Verdict, NeoHookeanFoldIsLocatedOnResolvedShapes) {
   EXPECT_EQ(s.failure, SolveFailure::kFold);
   EXPECT_NEAR(s.fold_eps, 0.149727, 2e-5);
   EXPECT_EQ(s.membrane_intervals, 160);
-  // The last shape of the continuation in eps, below the fold, is resolved.
+  // The last shape of the continuation in eps, at or below the fold, is resolved.
   ASSERT_TRUE(s.last_shape.valid());
   EXPECT_LE(s.last_shape.tail_score, 1.0);
-  EXPECT_LT(s.last_shape.eps, s.fold_eps);
+  EXPECT_LE(s.last_shape.eps, s.fold_eps);
   EXPECT_EQ(s.last_shape.intervals, 160);
 }
 

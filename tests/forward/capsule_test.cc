@@ -221,17 +221,17 @@ TEST(Capsule, StabilityCheckReusesANearbySensitivity) {
               1e-5 * std::abs(farther_fresh.max_growth_rate));
 }
 
-// The matrix-free Newton steps (newton.krylov_iterations > 0) reach the steady shape the measured
-// full Jacobian (krylov_iterations = 0, the default) reaches, with fewer operator evaluations: the
-// unstressed parachute at eps 0.05 (N = 32), whose continuation converges slowly on the compressed
-// branch. Both converge to 1e-8 V on the same node map here; the descriptors agree to that order
-// (1e-6 allows for the condition of the shape on the residual).
+// The matrix-free Newton steps (newton.krylov_from_intervals <= N) reach the steady shape the
+// measured full Jacobian (the default at the presets' N) reaches, with fewer operator
+// evaluations: the unstressed parachute at eps 0.05 (N = 32), whose continuation converges slowly
+// on the compressed branch. Both converge to 1e-8 V on the same node map here; the descriptors
+// agree to that order (1e-6 allows for the condition of the shape on the residual).
 TEST(Capsule, KrylovStepsReachTheSameShape) {
   const CapsuleParameters p = Skalak(0.0, 0.8, 0.05);
   CapsuleSolverOptions o = Options();
-  ASSERT_EQ(o.newton.krylov_iterations, 0);  // the default: measured
+  ASSERT_GT(o.newton.krylov_from_intervals, o.resolution.membrane_intervals);  // measured
   const CapsuleSolution measured = CapsuleSolver(o).Solve(p);
-  o.newton.krylov_iterations = 12;
+  o.newton.krylov_from_intervals = 0;
   const CapsuleSolution krylov = CapsuleSolver(o).Solve(p);
   ASSERT_EQ(measured.status, SolveStatus::kSteady) << measured.message;
   ASSERT_EQ(krylov.status, SolveStatus::kSteady) << krylov.message;
