@@ -190,6 +190,12 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
   // S-shaped branch: the steady shape lies beyond its second fold) or runs away, lengthening or
   // stretching beyond the bounds: only then is the fold a verdict.
   const auto receding = [&] { return std::isfinite(*fold_eps) && direction * te < 0.0; };
+  // A branch that turns more than once (an S, or a zigzag of a few points where the tangent's eps
+  // component is noisy: MR Psi 0, alpha 3%, a/R 0.83, N = 160, near eps 0.327) holds steady
+  // shapes up to its farthest turn towards the target: that is the fold a verdict may cite.
+  const auto record_fold = [&](double eps) {
+    if (!(direction * eps <= direction * *fold_eps)) *fold_eps = eps;
+  };
   const auto unfollowed = [&](Failure f) {
     if (std::isfinite(*fold_eps)) {
       char buf[160];
@@ -267,7 +273,7 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
           ate *= 0.5;
         }
       }
-      *fold_eps = direction * fold;
+      record_fold(direction * fold);
     }
     const double previous_eps = last->eps;
     *last = std::move(next);
@@ -290,7 +296,7 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
       // on the old nodes did not: the fold lies within the last step (NH, alpha 3%, a/R 0.83,
       // N = 160: the turn at eps 0.149727 showed only here). No regula falsi across the remap.
       if (direction * te < 0.0 && direction * te_old > 0.0)
-        *fold_eps = direction * std::max(direction * last->eps, direction * previous_eps);
+        record_fold(direction * std::max(direction * last->eps, direction * previous_eps));
     }
   }
   return unfollowed({SolveFailure::kStalled, "the arclength continuation's step limit reached"});
