@@ -90,8 +90,9 @@ void DirectAgainstContinuation() {
 }
 
 // The Newton steps where the frozen-operator Jacobian converges slowly: matrix-free with the full
-// Jacobian (GMRES, newton.krylov_from_intervals = 0) against the measured full Jacobian (the default),
-// standard preset, on the hard cases (parachutes, unstressed and soft-area membranes).
+// Jacobian (GMRES, newton.krylov_from_intervals = 0) against the measured full Jacobian (the
+// default at the presets' N), standard preset, on the hard cases (parachutes, unstressed
+// and soft-area membranes).
 void KrylovAgainstMeasured() {
   const Case cases[] = {
       {"Sk C=1, alpha 0, a/R 0.8, eps 0.012", Make(capfit::SkalakLaw{1.0}, 0.0, 0.8, 0.012)},

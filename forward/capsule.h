@@ -159,8 +159,8 @@ struct CapsuleNewtonOptions {
   // operator evaluations, at most every 12 iterations, Broyden updates in between); from there
   // on the steps take it matrix-free, by GMRES with at most krylov_iterations products (one
   // operator evaluation each) to krylov_tolerance relative to the quasi-Newton step's
-  // preconditioned residual. A measurement costs N operator evaluations of N^2 each, a GMRES
-  // step a few: at N = 160 the NH fold is located 1.7 times faster so, to 2e-6 in eps. At the
+  // preconditioned residual. A measurement costs 4N/3 operator evaluations of order N^2 each, a
+  // GMRES step a few: at N = 160 the NH fold is located 1.7 times faster so, to 2e-6 in eps. At the
   // presets' N (<= 96), where matrix-free is 1.3 to 2.3 times faster, a solve at the edge of
   // resolution can end on another node map or branch with it (docs/numerics.md, "The
   // Jacobian"), so there the default measures. 0: matrix-free at every N.
