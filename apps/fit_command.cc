@@ -243,7 +243,8 @@ void AddFitOptions(CLI::App* cmd, FitArgs& a) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--starts", a.starts,
                   "Starting points per law: where the first has no steady shape at some profile, "
-                  "up to this many in all, each stiffer (law parameter, alpha 8%, G_s x 3)")
+                  "up to this many in all, each stiffer (law parameter, alpha 8% or its upper "
+                  "bound, G_s x 3), the stiffest of all last")
       ->check(CLI::Range(1, 8));
   cmd->add_flag("--free-eps", a.free_eps, "Fit each profile's eps even when the manifest gives it");
   cmd->add_option("--atlas", a.atlases,

@@ -111,7 +111,8 @@ struct FitOptions {
   double max_solve_seconds = 30.0;
   // Starting points tried before a law is given up: the given one (or the atlas's), then up to
   // starts - 1 stiffer ones where it has no steady shape at some profile (the law parameter at its
-  // strain-hardening end, alpha 8%, G_s x 3; docs/results.md, "Where a fit starts").
+  // strain-hardening end, alpha 8% or its upper bound, G_s x 3, the stiffest of all last;
+  // docs/results.md, "Where a fit starts").
   int starts = 4;
   int threads = 1;               // profiles solved in parallel within one residual evaluation
   bool critical_route = true;    // also bound alpha from the slug-to-parachute transition

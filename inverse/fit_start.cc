@@ -1,11 +1,11 @@
 #include "inverse/fit_start.h"
 
 #include <algorithm>
-#include <bitset>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <sstream>
 #include <utility>
 
@@ -132,32 +132,52 @@ bool AtlasStart(const MeasuredCapsule& c, FitLaw law, const ParameterLayout& L, 
 
 std::vector<std::vector<double>> OtherStarts(FitLaw law, const ParameterLayout& L,
                                              const std::vector<double>& x, int count) {
-  // The free parameters the search moves, each with its stiffer value: the law parameter, alpha,
-  // then G_s.
-  std::vector<std::pair<std::size_t, double>> moves;
+  // The free parameters the search moves, each with its stiffer values (levels 1, 2, ...): the
+  // law parameter, alpha (8%, then its upper bound), then G_s. Clamped values equal to x's, or to
+  // a lower level's, are dropped.
+  std::vector<std::pair<std::size_t, std::vector<double>>> moves;
   for (const int idx : {L.law_index, 0, L.modulus_index}) {
     const auto at = std::find(L.free.begin(), L.free.end(), idx);
     if (idx < 0 || at == L.free.end()) continue;
     const std::size_t k = static_cast<std::size_t>(at - L.free.begin());
-    double stiff = 3.0 * x[k];  // G_s
-    if (idx == 0) stiff = 0.08;
+    std::vector<double> stiff{3.0 * x[k]};  // G_s
+    if (idx == 0) stiff = {0.08, L.specs[0].upper};
     if (idx == L.law_index)
-      stiff = law == FitLaw::kSkalak ? 5.0 : law == FitLaw::kEvansSkalak ? 10.0 : 0.0;
-    stiff = std::clamp(stiff, L.specs[idx].lower, L.specs[idx].upper);
-    if (stiff != x[k]) moves.emplace_back(k, stiff);
+      stiff = {law == FitLaw::kSkalak ? 5.0 : law == FitLaw::kEvansSkalak ? 10.0 : 0.0};
+    std::vector<double> levels;
+    for (double v : stiff) {
+      v = std::clamp(v, L.specs[idx].lower, L.specs[idx].upper);
+      if (v != x[k] && (levels.empty() || v != levels.back())) levels.push_back(v);
+    }
+    if (!levels.empty()) moves.emplace_back(k, std::move(levels));
   }
-  // Every non-empty subset of the moves, by size, then in the order above.
-  std::vector<unsigned> subsets;
-  for (unsigned m = 1; m < (1u << moves.size()); ++m) subsets.push_back(m);
-  std::stable_sort(subsets.begin(), subsets.end(), [](unsigned a, unsigned b) {
-    return std::bitset<32>(a).count() < std::bitset<32>(b).count();
-  });
+  // Every combination of levels but x itself, counted with the first move as the fastest digit,
+  // then ordered by the sum of the levels (the least moved first).
+  std::vector<std::vector<std::size_t>> combos;
+  std::vector<std::size_t> level(moves.size(), 0);
+  for (;;) {
+    std::size_t j = 0;
+    while (j < moves.size() && ++level[j] > moves[j].second.size()) level[j++] = 0;
+    if (j == moves.size()) break;
+    combos.push_back(level);
+  }
+  const auto rank = [](const std::vector<std::size_t>& c) {
+    return std::accumulate(c.begin(), c.end(), std::size_t{0});
+  };
+  std::stable_sort(combos.begin(), combos.end(),
+                   [&](const auto& a, const auto& b) { return rank(a) < rank(b); });
+  // The stiffest corner is always among them, last: when it has no steady shape either, no
+  // start within the bounds is stiffer.
+  if (count > 0 && static_cast<int>(combos.size()) > count) {
+    combos[static_cast<std::size_t>(count) - 1] = combos.back();
+    combos.resize(static_cast<std::size_t>(count));
+  }
   std::vector<std::vector<double>> starts;
-  for (unsigned m : subsets) {
+  for (const std::vector<std::size_t>& c : combos) {
     if (static_cast<int>(starts.size()) >= count) break;
     std::vector<double> y = x;
     for (std::size_t j = 0; j < moves.size(); ++j)
-      if (m & (1u << j)) y[moves[j].first] = moves[j].second;
+      if (c[j] > 0) y[moves[j].first] = moves[j].second[c[j] - 1];
     starts.push_back(std::move(y));
   }
   return starts;

@@ -24,9 +24,11 @@ bool AtlasStart(const MeasuredCapsule& c, FitLaw law, const ParameterLayout& L, 
 // Up to `count` other starts for a law fit whose start x (free parameters) has no steady shape
 // at some profile. Each moves some of the free parameters to a value where the membrane is
 // stiffer, so that its steady branch reaches further in eps: the law parameter to its
-// strain-hardening end (Sk C = 5, ES A = 10, MR psi = 0), alpha to 8% (pre-stress), a shared G_s
-// to three times the start's (each profile's eps a third). Each value is clamped to its bounds;
-// a start that moves fewer parameters comes first, and none equals x.
+// strain-hardening end (Sk C = 5, ES A = 10, MR psi = 0), alpha to 8% or to its upper bound
+// (pre-stress), a shared G_s to three times the start's (each profile's eps a third). Each value
+// is clamped to its bounds; the starts that move least come first (the sum of the levels moved,
+// alpha's upper bound counting two), none equals x, and the stiffest of them all (every move at
+// its last level) is always the last.
 std::vector<std::vector<double>> OtherStarts(FitLaw law, const ParameterLayout& L,
                                              const std::vector<double>& x, int count);
 

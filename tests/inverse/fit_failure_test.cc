@@ -44,9 +44,9 @@ FitOptions Options(FitBackend backend) {
 int Sum(const LawFit& f) { return std::accumulate(f.failures.begin(), f.failures.end(), 0); }
 int Count(const LawFit& f, EvaluationFailure why) { return f.failures[static_cast<int>(why)]; }
 
-// A Skalak C of 1e308 overflows the tensions: the initial point is infeasible, and so is the one
-// other start (alpha 8%; C, fixed by its bounds, cannot move: FitOptions::starts), so the law is
-// not_converged (no numbers as results: no parameters, cost or AIC), and each failed
+// A Skalak C of 1e308 overflows the tensions: the initial point is infeasible, and so are the two
+// other starts (alpha 8% and 25%; C, fixed by its bounds, cannot move: FitOptions::starts), so the
+// law is not_converged (no numbers as results: no parameters, cost or AIC), and each failed
 // evaluation is counted as non_finite. The profiles are listed largest eps first, so that the
 // first solves (in order of eps) fail at the second profile and skip the first: the reason is
 // counted all the same.
@@ -57,14 +57,15 @@ TEST(FitFailure, OverflowingLawParameterIsCountedNonFinite) {
   std::swap(c.profiles[0], c.profiles[1]);
   const LawFit f = FitLawToCapsule(c, FitLaw::kSkalak, o);
   EXPECT_EQ(f.status, FitStatus::kNotConverged) << f.message;
-  EXPECT_NE(f.message.find("no steady shape at any of 2 starts (alpha 0.03, C 1e+308: "
-                           "non_finite at eps 0.02; alpha 0.08, C 1e+308: non_finite at eps 0.02)"),
+  EXPECT_NE(f.message.find("no steady shape at any of 3 starts (alpha 0.03, C 1e+308: "
+                           "non_finite at eps 0.02; alpha 0.08, C 1e+308: non_finite at eps 0.02; "
+                           "alpha 0.25, C 1e+308: non_finite at eps 0.02)"),
             std::string::npos)
       << f.message;
   EXPECT_TRUE(std::isnan(f.cost) && std::isnan(f.aic) && std::isnan(f.alpha) &&
               std::isnan(f.law_parameter) && std::isnan(f.Ks_over_Gs));
-  EXPECT_EQ(f.failed_evaluations, 2);
-  EXPECT_EQ(Count(f, EvaluationFailure::kNonFinite), 2) << f.failure_summary;
+  EXPECT_EQ(f.failed_evaluations, 3);
+  EXPECT_EQ(Count(f, EvaluationFailure::kNonFinite), 3) << f.failure_summary;
   EXPECT_EQ(Sum(f), f.failed_evaluations);
   // With one start, only the given one is tried.
   o.starts = 1;
