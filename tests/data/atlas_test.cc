@@ -3,7 +3,6 @@
 // the file round trip through the sweep writer (chunked, compressed datasets; the metadata).
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include "data/sweep_io.h"
 #include "data/synth.h"
 #include "forward/presets.h"
+#include "tests/temp_dir.h"
 
 namespace capfit {
 namespace {
@@ -121,8 +121,8 @@ TEST(Atlas, RefusesOutsideTheGridAndUncoveredCells) {
 }
 
 TEST(Atlas, FileRoundTrip) {
-  char dir[] = "/tmp/capfit_atlas_XXXXXX";
-  const std::string d = mkdtemp(dir);
+  const ScopedTempDir temp("capfit_atlas");
+  const std::string& d = temp.path();
   const std::vector<CapsuleSolution> rows = Branch({0.02, 0.04});
   SweepTable t = MakeSweepTable(rows, {0, 0}, 50);
   t.branches = 1;
@@ -165,7 +165,6 @@ TEST(Atlas, FileRoundTrip) {
   ASSERT_TRUE(WriteSweepHdf5(d + "/shard.h5", t, &error)) << error;
   EXPECT_FALSE(ReadAtlas(d + "/shard.h5", &a, &error));
   EXPECT_NE(error.find("capfit merge"), std::string::npos) << error;
-  std::filesystem::remove_all(d);
 }
 
 }  // namespace

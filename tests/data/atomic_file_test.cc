@@ -3,18 +3,19 @@
 #include "data/atomic_file.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <set>
 
+#include "tests/temp_dir.h"
+
 namespace capfit {
 namespace {
 
 TEST(AtomicFile, RemovesOnlyStaleTemporaries) {
-  char tmpl[] = "/tmp/capfit_atomic_XXXXXX";
-  const std::filesystem::path dir = mkdtemp(tmpl);
+  const ScopedTempDir temp("capfit_atomic");
+  const std::filesystem::path dir = temp.path();
   // Left by a kill: a mkstemp file of WriteFileAtomically and WriteHdf5Atomically's file.
   for (const char* name : {"results.json.tmp.Ab3xZ9", "results.h5.tmp"})
     std::ofstream(dir / name) << "partial";
@@ -28,7 +29,6 @@ TEST(AtomicFile, RemovesOnlyStaleTemporaries) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) left.insert(e.path().filename());
   EXPECT_EQ(left, (std::set<std::string>{"a.csv", "results.json", "notes.tmp.txt", ".tmp",
                                          "data.tmpl", "x.tmp.abc"}));
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

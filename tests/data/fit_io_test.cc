@@ -2,7 +2,6 @@
 
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -16,6 +15,7 @@
 #include "data/units.h"
 #include "data/version.h"
 #include "inverse/atlas.h"
+#include "tests/temp_dir.h"
 
 namespace capfit {
 namespace {
@@ -105,10 +105,6 @@ FittedCapsule Sample() {
   return c;
 }
 
-std::string TempDir() {
-  char dir[] = "/tmp/capfit_fit_io_XXXXXX";
-  return mkdtemp(dir);
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -212,7 +208,8 @@ std::vector<double> ReadMatrix(const H5::DataSet& d, hsize_t* rows, hsize_t* col
 // rows, the law attributes with NaN kept as NaN, the covariance k x k, and no model for the law
 // without a steady state.
 TEST(FitIo, Hdf5ReadsBack) {
-  const std::string dir = TempDir();
+  const ScopedTempDir temp("capfit_fit_io");
+  const std::string dir = temp.path();
   std::string error;
   const FittedCapsule c = Sample();
   FitOptions options;
@@ -258,9 +255,6 @@ TEST(FitIo, Hdf5ReadsBack) {
   EXPECT_EQ(ReadString(nh, "message"), c.fit.laws[1].message);
   EXPECT_TRUE(std::isnan(ReadDouble(nh, "alpha")));
   EXPECT_EQ(nh.openGroup("model").getNumObjs(), 0u);
-  f.close();
-  std::remove((dir + "/results.h5").c_str());
-  rmdir(dir.c_str());
 }
 
 // Write errors name the file, and an HDF5 failure is returned, not thrown.

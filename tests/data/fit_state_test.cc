@@ -1,13 +1,14 @@
 #include "data/fit_state.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <variant>
+
+#include "tests/temp_dir.h"
 
 namespace capfit {
 namespace {
@@ -301,10 +302,6 @@ void ExpectSame(const FittedCapsule& a, const FittedCapsule& b) {
     ExpectSame(fa.laws[k], fb.laws[k], "fit.laws[" + std::to_string(k) + "]");
 }
 
-std::string TempDir() {
-  char dir[] = "/tmp/capfit_fit_state_XXXXXX";
-  return mkdtemp(dir);
-}
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);
@@ -331,7 +328,8 @@ TEST(FitState, RoundTripsThroughJsonText) {
 
 TEST(FitState, RoundTripsThroughAFile) {
   const FittedCapsule c = Sample();
-  const std::string path = TempDir() + "/caps.json";
+  const ScopedTempDir dir("capfit_fit_state");
+  const std::string path = dir / "caps.json";
   std::string error;
   ASSERT_TRUE(WriteFitState(path, c, "fp-1", &error)) << error;
   FittedCapsule back;
@@ -342,7 +340,8 @@ TEST(FitState, RoundTripsThroughAFile) {
 }
 
 TEST(FitState, TruncatedFileIsAnErrorNamingIt) {
-  const std::string path = TempDir() + "/caps.json";
+  const ScopedTempDir dir("capfit_fit_state");
+  const std::string path = dir / "caps.json";
   std::string error;
   ASSERT_TRUE(WriteFitState(path, Sample(), "fp", &error)) << error;
   const std::string text = ReadText(path);
@@ -361,7 +360,8 @@ TEST(FitState, TruncatedFileIsAnErrorNamingIt) {
 }
 
 TEST(FitState, OtherVersionIsAnErrorNamingTheFile) {
-  const std::string path = TempDir() + "/caps.json";
+  const ScopedTempDir dir("capfit_fit_state");
+  const std::string path = dir / "caps.json";
   nlohmann::json j = FitStateJson(Sample(), "fp");
   j["format_version"] = kFitStateVersion + 1;
   WriteText(path, j.dump());

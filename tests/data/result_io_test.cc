@@ -1,21 +1,20 @@
 #include "data/result_io.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "data/atomic_file.h"
+#include "tests/temp_dir.h"
 
 namespace capfit {
 namespace {
 
 TEST(AtomicFile, WritesWholeContentAndReplaces) {
-  char dir[] = "/tmp/capfit_atomic_XXXXXX";
-  ASSERT_NE(mkdtemp(dir), nullptr);
-  const std::string path = std::string(dir) + "/out.txt";
+  const ScopedTempDir dir("capfit_atomic");
+  const std::string path = dir / "out.txt";
   std::string error;
   ASSERT_TRUE(WriteFileAtomically(path, "first", &error)) << error;
   ASSERT_TRUE(WriteFileAtomically(path, "second\n", &error)) << error;
@@ -23,8 +22,6 @@ TEST(AtomicFile, WritesWholeContentAndReplaces) {
   std::stringstream ss;
   ss << in.rdbuf();
   EXPECT_EQ(ss.str(), "second\n");
-  std::remove(path.c_str());
-  rmdir(dir);
 }
 
 TEST(AtomicFile, ReportsPathOnFailure) {

@@ -2,7 +2,6 @@
 
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,6 +11,7 @@
 #include <utility>
 
 #include "data/units.h"
+#include "tests/temp_dir.h"
 
 namespace capfit {
 namespace {
@@ -33,10 +33,6 @@ std::vector<CapsuleSolution> Rows() {
   return {a, b};
 }
 
-std::string TempDir() {
-  char dir[] = "/tmp/capfit_sweep_XXXXXX";
-  return mkdtemp(dir);
-}
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -72,7 +68,8 @@ SweepTable ShardOf(int branches, Shard shard) {
 // The HDF5 file reads back with the documented layout: units attribute, parameter and descriptor
 // tables, UTF-8 law and status strings, profiles with NaN where not steady.
 TEST(SweepIo, Hdf5RoundTrip) {
-  const std::string path = TempDir() + "/sweep.h5";
+  const ScopedTempDir dir("capfit_sweep");
+  const std::string path = dir / "sweep.h5";
   std::string error;
   SweepTable table = MakeSweepTable(Rows(), {0, 0});
   table.created_by = "test";
@@ -108,7 +105,8 @@ TEST(SweepIo, Hdf5RoundTrip) {
 }
 
 TEST(SweepIo, CsvHasUnitsAndEmptyDescriptorsWhenNotSteady) {
-  const std::string path = TempDir() + "/sweep.csv";
+  const ScopedTempDir dir("capfit_sweep");
+  const std::string path = dir / "sweep.csv";
   std::string error;
   ASSERT_TRUE(WriteSweepCsv(path, MakeSweepTable(Rows(), {0, 0}), &error)) << error;
   std::ifstream in(path);
@@ -125,7 +123,8 @@ TEST(SweepIo, CsvHasUnitsAndEmptyDescriptorsWhenNotSteady) {
 // that a resumed sweep writes the same bytes; a truncated file or another format is an error
 // naming the path.
 TEST(SweepIo, BranchStateRoundTripsAndRejectsTruncation) {
-  const std::string dir = TempDir(), path = dir + "/0.json";
+  const ScopedTempDir temp("capfit_sweep");
+  const std::string dir = temp.path(), path = dir + "/0.json";
   std::vector<CapsuleSolution> rows = Rows();
   rows[0].Lx = 1.0 / 3.0;  // not exact in decimal to 15 digits
   rows[0].dp = std::numeric_limits<double>::quiet_NaN();
@@ -170,7 +169,8 @@ TEST(SweepIo, BranchStateRoundTripsAndRejectsTruncation) {
 // A file read back and written again has the same bytes (what capfit merge relies on), with its
 // shard metadata.
 TEST(SweepIo, Hdf5ReadsBackToTheSameBytes) {
-  const std::string dir = TempDir();
+  const ScopedTempDir temp("capfit_sweep");
+  const std::string dir = temp.path();
   const SweepTable t = ShardOf(5, {1, 2});
   std::string error;
   ASSERT_TRUE(WriteSweepHdf5(dir + "/a.h5", t, &error)) << error;
@@ -192,7 +192,8 @@ TEST(SweepIo, Hdf5ReadsBackToTheSameBytes) {
 // bytes, which hold every field), including the profiles of shards narrower than the whole: a
 // whole run keeps only the profiles with the most nodes of any row.
 TEST(SweepIo, MergedShardsEqualTheWholeSweep) {
-  const std::string dir = TempDir();
+  const ScopedTempDir temp("capfit_sweep");
+  const std::string dir = temp.path();
   SweepTable whole = ShardOf(5, {0, 1}), merged;
   std::vector<SweepTable> shards{ShardOf(5, {2, 3}), ShardOf(5, {0, 3}), ShardOf(5, {1, 3})};
   std::string error;
