@@ -101,11 +101,14 @@ int WriteOut(const std::string& path, const std::string& content) {
   return kOk;
 }
 
-// --wall-h in place of the preset's wall element length (the graded part grows from it).
-void OverrideWallH(const SolveArgs& args, capfit::TubeOptions* tube) {
+// --wall-h in place of the preset's wall element length (the graded part grows from it). For a
+// resolution study that wall is kept as given: a capsule's film check is off (no refinement).
+void OverrideWallH(const SolveArgs& args, capfit::TubeOptions* tube,
+                   capfit::CapsuleResolutionOptions* resolution = nullptr) {
   if (args.wall_h <= 0.0) return;
   tube->wall_h = args.wall_h;
   tube->wall_h_max = std::max(tube->wall_h_max, args.wall_h);
+  if (resolution) resolution->min_wall_h = 0.0;
 }
 
 int SolveRigid(const SolveArgs& args) {
@@ -160,7 +163,7 @@ bool CapsuleSetup(const SolveArgs& args, double eps, capfit::CapsuleSolverOption
     options->resolution.max_membrane_intervals =
         std::max(options->resolution.max_membrane_intervals, args.intervals);
   }
-  OverrideWallH(args, &options->tube);
+  OverrideWallH(args, &options->tube, &options->resolution);
   return options->IsValid(error) && p->IsValid(error);
 }
 
@@ -174,7 +177,6 @@ int SolveCapsule(const SolveArgs& args) {
   if (args.json) {
     nlohmann::json j = capfit::ToJson(s);
     j["preset"] = args.preset;
-    j["wall_h"] = options.tube.wall_h;  // beside membrane_intervals: the resolution used
     std::cout << j.dump(2) << "\n";
   } else if (s.status == capfit::SolveStatus::kSteady) {
     std::printf("status %s (%s, alpha %g, a/R %g, eps %g)\n", capfit::ToString(s.status),
@@ -659,7 +661,8 @@ int main(int argc, char** argv) {
                   "Membrane intervals N to start from, instead of the preset's (capsules)")
       ->check(CLI::Range(8, 512));
   cmd->add_option("--wall-h", solve.wall_h,
-                  "Wall element length alongside the object in R, instead of the preset's")
+                  "Wall element length alongside the object in R, instead of the preset's, kept "
+                  "as given (capsules: no refinement for the film at the wall)")
       ->check(CLI::Range(1e-3, 1.0));
 
   SolveArgs critical;

@@ -96,6 +96,7 @@ nlohmann::json ToJson(const CapsuleSolution& s) {
   j["operator_evaluations"] = s.operator_evaluations;
   j["continuation_steps"] = s.continuation_steps;
   j["membrane_intervals"] = s.membrane_intervals;
+  j["wall_h"] = s.wall_h;
   j["wall_seconds"] = s.wall_seconds;
   nlohmann::json& cost = j["cost_seconds"];  // wall_seconds by component (forward/solve_cost.h)
   for (int c = 0; c < kSolveComponents; ++c)

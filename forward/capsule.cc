@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstdio>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -40,6 +41,8 @@ bool CapsuleResolutionOptions::IsValid(std::string* error) const {
   if (!(adapt_tail_fraction > 0.0 && adapt_tail_fraction <= 1.0))
     return Invalid(error, "resolution.adapt_tail_fraction must be in (0, 1]");
   if (max_remaps < 0) return Invalid(error, "resolution.max_remaps must be >= 0");
+  if (!(min_wall_h >= 0.0 && max_wall_to_film > 0.0))
+    return Invalid(error, "resolution: need min_wall_h >= 0 and max_wall_to_film > 0");
   return true;
 }
 
@@ -132,15 +135,22 @@ CapsuleSolver::CapsuleSolver(const CapsuleSolverOptions& options)
     : options_(options), impl_(std::make_unique<Impl>(options)) {}
 CapsuleSolver::~CapsuleSolver() = default;
 
-CapsuleSolver::Impl* CapsuleSolver::ImplFor(int intervals) {
-  if (intervals == options_.resolution.membrane_intervals) return impl_.get();
+CapsuleSolver::Impl* CapsuleSolver::ImplFor(int intervals, double wall_h) {
+  const double base_h = options_.tube.wall_h;
+  if (wall_h == 0.0) wall_h = base_h;
+  if (intervals == options_.resolution.membrane_intervals && wall_h == base_h) return impl_.get();
   if (intervals < options_.resolution.membrane_intervals ||
-      intervals > options_.resolution.max_membrane_intervals)
+      intervals > std::max(options_.resolution.max_membrane_intervals,
+                           options_.resolution.membrane_intervals) ||
+      wall_h > base_h ||
+      (wall_h < base_h &&
+       !(options_.resolution.min_wall_h > 0.0 && wall_h >= options_.resolution.min_wall_h)))
     return nullptr;
   for (const std::unique_ptr<Impl>& f : finer_)
-    if (f->n() == intervals) return f.get();
+    if (f->n() == intervals && f->options.tube.wall_h == wall_h) return f.get();
   CapsuleSolverOptions o = options_;
   o.resolution.membrane_intervals = intervals;
+  o.tube.wall_h = wall_h;
   finer_.push_back(std::make_unique<Impl>(o));
   return finer_.back().get();
 }
@@ -226,6 +236,49 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     }
     return std::make_pair(std::move(result), current);
   };
+  // The film at the wall: a steady shape whose film (1 - Ly/2) is thinner than the wall elements
+  // resolve (resolution.max_wall_to_film) is solved again from itself, at the same N, on the
+  // coarsest wall of the halvings of tube.wall_h down to resolution.min_wall_h that resolves it;
+  // under-resolved where none does. Sk C = 5, alpha 15%, a/R 1.0, eps 0.002 (film 0.009 R): wall
+  // h 0.1 puts Lx 1.3e-3 R and dp 4% off; h 0.025, three film thicknesses, 8e-5 R and 0.24%
+  // (docs/accuracy.md, "The film at the wall").
+  const auto refine_wall = [&](Impl* current, CapsuleSolution result) {
+    const double floor = options_.resolution.min_wall_h,
+                 ratio = options_.resolution.max_wall_to_film;
+    while (result.status == SolveStatus::kSteady && floor > 0.0) {
+      const double film = 1.0 - 0.5 * result.Ly, h = current->options.tube.wall_h;
+      if (h <= ratio * film) break;
+      char what[200];
+      if (h <= floor) {
+        std::snprintf(what, sizeof what,
+                      "converged, but the film at the wall (%.3g R) is thinner than wall elements "
+                      "of %.3g R resolve (at most %g film thicknesses): use a finer preset",
+                      film, h, ratio);
+        result.status = SolveStatus::kNotConverged;
+        result.failure = SolveFailure::kUnderResolved;
+        result.message = what;
+        break;
+      }
+      double next = h;
+      while (next > ratio * film && next > floor) next = std::max(0.5 * next, floor);
+      Impl* const fine = begin(ImplFor(current->n(), next));
+      fine->handover = {};
+      fine->SetMap(result.map);
+      CapsuleSolution s =
+          fine->Continue(MakeProblem(p), fine->Pack(result.nodes, result.U, 0.0), p.eps);
+      if (s.status != SolveStatus::kSteady) {
+        std::snprintf(what, sizeof what,
+                      "; solved again for its film at the wall (%.3g R) on wall elements of %.3g "
+                      "R, from a steady shape on %.3g R",
+                      film, next, h);
+        s.message += what;
+        if (!s.last_shape.valid()) s.last_shape = result.last_shape;
+      }
+      result = std::move(s);
+      current = fine;
+    }
+    return std::make_pair(std::move(result), current);
+  };
   Impl* const base = begin(impl_.get());
   Impl* solver = base;
   const Problem pr = MakeProblem(p);
@@ -234,11 +287,15 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     out = base->Sphere(pr);
   } else {
     const bool newton = options_.method == SteadyMethod::kNewton;
-    Impl* const warm_solver =
-        newton && start.status == SolveStatus::kSteady && start.nodes.cols() > 1 &&
-                start.parameters.law.index() == p.law.index() && start.eps > 0.0
-            ? ImplFor(static_cast<int>(start.nodes.cols()) - 1)
-            : nullptr;
+    // At the start's N, on the start's wall (refined for its film) where the options allow it,
+    // else on theirs.
+    Impl* warm_solver = nullptr;
+    if (newton && start.status == SolveStatus::kSteady && start.nodes.cols() > 1 &&
+        start.parameters.law.index() == p.law.index() && start.eps > 0.0) {
+      const int n = static_cast<int>(start.nodes.cols()) - 1;
+      warm_solver = ImplFor(n, start.wall_h);
+      if (!warm_solver) warm_solver = ImplFor(n);
+    }
     const bool warm = warm_solver != nullptr;
     const bool same = warm && SameCapsule(start.parameters, p);
     if (warm) {
@@ -333,8 +390,10 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     }
   }
   std::tie(out, solver) = refine(solver, std::move(out));
+  if (p.eps > 0.0) std::tie(out, solver) = refine_wall(solver, std::move(out));
   out.parameters = p;
   out.membrane_intervals = solver->n();
+  out.wall_h = solver->options.tube.wall_h;
   if (out.status == SolveStatus::kSteady && !FiniteSolution(out)) {
     out.status = SolveStatus::kNotConverged;
     out.failure = SolveFailure::kNonFinite;

@@ -118,6 +118,13 @@ struct CapsuleResolutionOptions {
   bool adapt_nodes = true;
   double adapt_tail_fraction = 0.2;
   int max_remaps = 6;
+  // The lubrication film between membrane and wall (1 - Ly/2, in R) is resolved when the wall
+  // elements alongside the capsule (tube.wall_h) are at most max_wall_to_film times as long. A
+  // steady shape with a thinner film is solved again, from itself, on a wall whose element
+  // length is halved until it resolves the film, down to min_wall_h; where even that does not,
+  // the shape is under-resolved. min_wall_h 0: no check. docs/accuracy.md, "The film at the wall".
+  double min_wall_h = 0.0;
+  double max_wall_to_film = 3.0;
 
   bool IsValid(std::string* error) const;
 };
@@ -306,6 +313,7 @@ struct CapsuleSolution {
   int operator_evaluations = 0;   // boundary-integral operator assemblies
   int continuation_steps = 0;
   int membrane_intervals = 0;     // the N the result was computed with (adaptive resolution)
+  double wall_h = 0.0;            // the wall element length it was computed with (the film)
   double wall_seconds = 0.0;
   SolveCost cost;                                // wall_seconds by component of the method
   std::shared_ptr<const CapsuleWarmState> warm;  // for Solve(p, *this); set when steady
@@ -324,9 +332,10 @@ class CapsuleSolver {
   CapsuleSolution Solve(const CapsuleParameters& p);
   // From a neighbouring steady solution of the same kind of law: continuation in eps from
   // start.eps, the start's shape the first guess and its warm state the first sensitivity, at the
-  // start's N (resolution.membrane_intervals up to max_membrane_intervals). When that
-  // continuation fails, the solve starts again from the sphere (routes.cold_fallback). A start of
-  // another law kind or N, or not steady, is ignored.
+  // start's N (resolution.membrane_intervals up to max_membrane_intervals) and on its wall (one
+  // the film check refined, when the options allow it). When that continuation fails, the solve
+  // starts again from the sphere (routes.cold_fallback). A start of another law kind or N, or not
+  // steady, is ignored.
   CapsuleSolution Solve(const CapsuleParameters& p, const CapsuleSolution& start);
 
   // The steady profile as a dense polyline: `points` points equally spaced in the spectral angle,
@@ -335,9 +344,10 @@ class CapsuleSolver {
 
  private:
   struct Impl;
-  // The solver with `intervals` (impl_'s, or a finer one, built on first use and kept for its
-  // tube factorisation); nullptr for another N than the options allow.
-  Impl* ImplFor(int intervals);
+  // The solver with `intervals` and wall elements of wall_h (0: the tube's wall_h): impl_'s, or
+  // a finer one, built on first use and kept for its tube factorisation; nullptr for another N
+  // or wall than the options allow.
+  Impl* ImplFor(int intervals, double wall_h = 0.0);
   CapsuleSolverOptions options_;
   std::unique_ptr<Impl> impl_;
   std::vector<std::unique_ptr<Impl>> finer_;

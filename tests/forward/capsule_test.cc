@@ -398,6 +398,41 @@ TEST(Capsule, UnstableCompressedEquilibriumIsNotSteady) {
   EXPECT_GT(s.max_growth_rate, 0.0);
 }
 
+// The film at the wall (CapsuleResolutionOptions::min_wall_h, max_wall_to_film): Sk C = 5,
+// alpha 15%, a/R 1.0, eps 0.002 runs on a film of about 0.008 R (docs/accuracy.md, "The film at
+// the wall"). At the fast preset (wall 0.2 R, refined down to 0.1, at most 6 film thicknesses) no
+// wall it allows resolves it: under-resolved, typed, on the finest wall tried. Allowed down to
+// 0.025 R at 3 film thicknesses, the shape is solved again on 0.025 and steady there, and a warm
+// start from it keeps that wall (its tube factorisation and sensitivity). A capsule far from the
+// wall keeps the preset's.
+TEST(Capsule, ThinFilmAtTheWallRefinesTheWall) {
+  CapsuleSolverOptions o;
+  ASSERT_TRUE(ApplyPreset("fast", &o, nullptr));
+  const CapsuleParameters p = Capsule(SkalakLaw{5.0}, 0.15, 1.0, 0.002);
+  const CapsuleSolution fast = CapsuleSolver(o).Solve(p);
+  EXPECT_EQ(fast.status, SolveStatus::kNotConverged);
+  EXPECT_EQ(fast.failure, SolveFailure::kUnderResolved) << fast.message;
+  EXPECT_EQ(fast.wall_h, 0.1);
+  EXPECT_NE(fast.message.find("film at the wall"), std::string::npos) << fast.message;
+
+  o.resolution.min_wall_h = 0.025;
+  o.resolution.max_wall_to_film = 3.0;
+  CapsuleSolver solver(o);
+  const CapsuleSolution s = solver.Solve(p);
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_EQ(s.wall_h, 0.025);
+  EXPECT_LE(s.wall_h, 3.0 * (1.0 - 0.5 * s.Ly));
+  CapsuleParameters next = p;
+  next.eps = 0.0022;
+  const CapsuleSolution warm = solver.Solve(next, s);
+  ASSERT_EQ(warm.status, SolveStatus::kSteady) << warm.message;
+  EXPECT_EQ(warm.wall_h, 0.025);
+
+  const CapsuleSolution narrow = solver.Solve(Skalak(0.025, 0.8, 0.03));
+  ASSERT_EQ(narrow.status, SolveStatus::kSteady) << narrow.message;
+  EXPECT_EQ(narrow.wall_h, 0.2);
+}
+
 TEST(Capsule, RejectsParametersOutOfRange) {
   CapsuleSolver solver(Options());
   for (CapsuleParameters p : {Skalak(-0.01, 0.8, 0.1), Skalak(0.0, 0.8, -1.0), Skalak(0.0, 1.2, 0.1)}) {

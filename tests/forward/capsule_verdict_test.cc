@@ -140,20 +140,23 @@ TEST(Verdict, SoftAreaParachuteIsReachedFromAbove) {
 }
 
 // A capsule that fills the tube in weak flow (Sk C = 5, alpha 15%, a/R 1.0, eps 0.002; the
-// film between membrane and wall about 0.01 R) used to be no_steady_state at the standard preset:
+// film between membrane and wall about 0.009 R) used to be no_steady_state at the standard preset:
 // past a fold at eps 0.00127 the branch followed thinned the film until the membrane reached the
 // wall, which counted as a runaway. A film that closes is one the elements do not resolve
 // (lubrication keeps a resolved film open), so it is under-resolved, and more nodes take over
-// from the last shape N = 48 resolved before the fold. Reference: N = 96 with wall elements of
-// 0.0125 R (docs/accuracy.md, "The film at the wall"), Lx 2.019446, Cr 0.994249; measured at
-// the standard preset (steady at N = 72, wall h 0.1) 1.3e-3 and 1.1e-3 off, which the study puts
-// down to the wall's and membrane's elements in the film; asserted to 2e-3.
+// from the last shape N = 48 resolved before the fold. The steady shape's film then asks for wall
+// elements of at most 3 film thicknesses, so it is solved again on a wall of 0.025 R. Reference:
+// N = 96 with wall elements of 0.0125 R (docs/accuracy.md, "The film at the wall"), Lx 2.019446,
+// Cr 0.994249; measured at the standard preset (steady at N = 72, wall h 0.025) 8e-5 and 2.5e-5
+// off (on the preset's wall of 0.1 R they were 1.3e-3 and 1.1e-3); what is left is N = 72's (N = 64
+// on that wall is 2.6e-4 off), hence 2e-4.
 TEST(Verdict, AClosingFilmIsNoFold) {
   const CapsuleSolution s =
       CapsuleSolver(Preset("standard")).Solve(Capsule(SkalakLaw{5.0}, 0.15, 1.0, 0.002));
   ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
-  EXPECT_NEAR(s.Lx, 2.019446, 2e-3);
-  EXPECT_NEAR(s.Cr, 0.994249, 2e-3);
+  EXPECT_EQ(s.wall_h, 0.025);
+  EXPECT_NEAR(s.Lx, 2.019446, 2e-4);
+  EXPECT_NEAR(s.Cr, 0.994249, 2e-4);
 }
 
 // A tube-wide capsule with little pre-inflation (NH, alpha 1%, a/R 1, eps 0.02) used to be
