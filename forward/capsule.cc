@@ -236,9 +236,21 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     }
     return std::make_pair(std::move(result), current);
   };
+  const Problem pr = MakeProblem(p);
+  const bool newton = options_.method == SteadyMethod::kNewton;
+  // A capsule nearly as wide as the tube with little pre-inflation, whose sphere would touch the
+  // wall, starts from a squeezed spheroid through pre-inflation.
+  const bool squeezed =
+      newton && p.size > options_.continuation.max_start_radius && p.alpha < options_.routes.alpha;
+  // The continuation from the inflated sphere, on solver s.
+  const auto from_sphere_on = [&](Impl* s) {
+    if (squeezed) return s->ViaPreInflation(p, 0.0);
+    const Eigen::VectorXd Z = s->ColdStart(p.size);
+    return newton ? s->Continue(pr, Z, 0.0) : s->Explicit(pr, Z);
+  };
   // The film at the wall: a steady shape whose film (1 - Ly/2) is thinner than the wall elements
-  // resolve (resolution.max_wall_to_film) is solved again from itself, at the same N, on the
-  // coarsest wall of the halvings of tube.wall_h down to resolution.min_wall_h that resolves it;
+  // resolve (resolution.max_wall_to_film) is solved again from itself, at the same N, on walls
+  // of half the element length, down to resolution.min_wall_h, until one resolves it;
   // under-resolved where none does. Sk C = 5, alpha 15%, a/R 1.0, eps 0.002 (film 0.009 R): wall
   // h 0.1 puts Lx 1.3e-3 R and dp 4% off; h 0.025, three film thicknesses, 8e-5 R and 0.24%
   // (docs/accuracy.md, "The film at the wall").
@@ -259,13 +271,19 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
         result.message = what;
         break;
       }
-      double next = h;
-      while (next > ratio * film && next > floor) next = std::max(0.5 * next, floor);
+      // From the shape, else (the film on the coarser wall may be far from the resolved one: Sk
+      // C = 5, alpha 8%, a/R 1.0, eps 0.002 at N = 48 runs on 0.0088 R on wall elements of 0.1 R
+      // and on 0.0132 R on 0.05 and 0.025 R, where Newton from it stagnates) from the sphere.
+      const double next = std::max(0.5 * h, floor);
       Impl* const fine = begin(ImplFor(current->n(), next));
       fine->handover = {};
       fine->SetMap(result.map);
-      CapsuleSolution s =
-          fine->Continue(MakeProblem(p), fine->Pack(result.nodes, result.U, 0.0), p.eps);
+      CapsuleSolution s = fine->Continue(pr, fine->Pack(result.nodes, result.U, 0.0), p.eps);
+      if (s.status != SolveStatus::kSteady && !IsStop(s.failure)) {
+        const std::string first = s.message;
+        s = from_sphere_on(fine);
+        if (s.status != SolveStatus::kSteady) s.message += "; from the shape itself: " + first;
+      }
       if (s.status != SolveStatus::kSteady) {
         std::snprintf(what, sizeof what,
                       "; solved again for its film at the wall (%.3g R) on wall elements of %.3g "
@@ -281,12 +299,10 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   };
   Impl* const base = begin(impl_.get());
   Impl* solver = base;
-  const Problem pr = MakeProblem(p);
   if (p.eps == 0.0) {
     base->SetMap(MaterialMap{});
     out = base->Sphere(pr);
   } else {
-    const bool newton = options_.method == SteadyMethod::kNewton;
     // At the start's N, on the start's wall (refined for its film) where the options allow it,
     // else on theirs.
     Impl* warm_solver = nullptr;
@@ -319,13 +335,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     }
     if (!warm || fallback) {
       solver = base;
-      const bool squeezed = newton && p.size > options_.continuation.max_start_radius &&
-                            p.alpha < options_.routes.alpha;
-      auto from_sphere = [&] {
-        if (squeezed) return base->ViaPreInflation(p, 0.0);
-        const Eigen::VectorXd Z = base->ColdStart(p.size);
-        return newton ? base->Continue(pr, Z, 0.0) : base->Explicit(pr, Z);
-      };
+      auto from_sphere = [&] { return from_sphere_on(base); };
       auto via_parachute = [&] { return base->ViaPreInflation(p, options_.routes.parachute_eps); };
       // (For a squeezed start from routes.parachute_eps on, the two routes are the same solve.)
       const bool route = newton && options_.routes.parachute && p.alpha < options_.routes.alpha &&

@@ -159,6 +159,22 @@ TEST(Verdict, AClosingFilmIsNoFold) {
   EXPECT_NEAR(s.Cr, 0.994249, 2e-4);
 }
 
+// The same capsule with alpha 8%: at N = 48 on the standard preset's wall elements (0.1 R) it is
+// steady on a film of 0.0088 R, Lx 8.4e-3 R, Cr 7.4e-3 and dp 24% off the reference, so the film
+// check solves it again on 0.05 R (from the sphere: Newton from that shape stagnates) and on
+// 0.025 R. Reference: N = 96 on 0.0125 R, Lx 2.029793, Cr 0.988900, film 0.01372 R; measured at
+// the standard preset (N = 48, wall h 0.025) 6.1e-4 and 1.7e-4 off, film 0.01326 (the rest is
+// N = 48's: N = 72 on that wall is 1e-5 off in Lx); asserted to 1e-3 and 5e-4.
+TEST(Verdict, AFilmTooThinForTheWallIsSolvedAgain) {
+  const CapsuleSolution s =
+      CapsuleSolver(Preset("standard")).Solve(Capsule(SkalakLaw{5.0}, 0.08, 1.0, 0.002));
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_EQ(s.wall_h, 0.025);
+  EXPECT_GT(1.0 - 0.5 * s.Ly, 0.013);
+  EXPECT_NEAR(s.Lx, 2.029793, 1e-3);
+  EXPECT_NEAR(s.Cr, 0.988900, 5e-4);
+}
+
 // A tube-wide capsule with little pre-inflation (NH, alpha 1%, a/R 1, eps 0.02) used to be
 // no_steady_state: the parachute route (pre-inflated to 2.5% and continued to eps 0.2) folds at
 // eps 0.09, and that detour's fold was reported as the verdict at eps 0.02. A detour's failure is
