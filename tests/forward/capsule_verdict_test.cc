@@ -139,6 +139,22 @@ TEST(Verdict, SoftAreaParachuteIsReachedFromAbove) {
   EXPECT_NEAR(s.Lx, 1.49021, 1e-4);
 }
 
+// Sk C = 5, a/R 1.0, eps 0.002 at the standard preset, against its reference (N = 96, wall
+// elements of 0.0125 R): steady on the wall the film check chose, on a film at least `film` thick
+// (R), Lx and Cr within the tolerances.
+struct FilmCase {
+  double alpha, wall_h, film, Lx, Cr, Lx_tolerance, Cr_tolerance;
+};
+void ExpectResolvedFilm(const FilmCase& c) {
+  const CapsuleSolution s =
+      CapsuleSolver(Preset("standard")).Solve(Capsule(SkalakLaw{5.0}, c.alpha, 1.0, 0.002));
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_EQ(s.wall_h, c.wall_h);
+  EXPECT_GT(1.0 - 0.5 * s.Ly, c.film);
+  EXPECT_NEAR(s.Lx, c.Lx, c.Lx_tolerance);
+  EXPECT_NEAR(s.Cr, c.Cr, c.Cr_tolerance);
+}
+
 // A capsule that fills the tube in weak flow (Sk C = 5, alpha 15%, a/R 1.0, eps 0.002; the
 // film between membrane and wall about 0.009 R) used to be no_steady_state at the standard preset:
 // past a fold at eps 0.00127 the branch followed thinned the film until the membrane reached the
@@ -147,16 +163,11 @@ TEST(Verdict, SoftAreaParachuteIsReachedFromAbove) {
 // from the last shape N = 48 resolved before the fold. The steady shape's film then asks for wall
 // elements of at most 3 film thicknesses, so it is solved again on a wall of 0.025 R. Reference:
 // N = 96 with wall elements of 0.0125 R (docs/accuracy.md, "The film at the wall"), Lx 2.019446,
-// Cr 0.994249; measured at the standard preset (steady at N = 72, wall h 0.025) 8e-5 and 2.5e-5
-// off (on the preset's wall of 0.1 R they were 1.3e-3 and 1.1e-3); what is left is N = 72's (N = 64
-// on that wall is 2.6e-4 off), hence 2e-4.
+// Cr 0.994249, film 0.0089 R; measured at the standard preset (steady at N = 72, wall h 0.025)
+// 8e-5 and 2.5e-5 off, film 0.0088 (on the preset's wall of 0.1 R they were 1.3e-3 and 1.1e-3);
+// what is left is N = 72's (N = 64 on that wall is 2.6e-4 off), hence 2e-4.
 TEST(Verdict, AClosingFilmIsNoFold) {
-  const CapsuleSolution s =
-      CapsuleSolver(Preset("standard")).Solve(Capsule(SkalakLaw{5.0}, 0.15, 1.0, 0.002));
-  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
-  EXPECT_EQ(s.wall_h, 0.025);
-  EXPECT_NEAR(s.Lx, 2.019446, 2e-4);
-  EXPECT_NEAR(s.Cr, 0.994249, 2e-4);
+  ExpectResolvedFilm({0.15, 0.025, 0.008, 2.019446, 0.994249, 2e-4, 2e-4});
 }
 
 // The same capsule with alpha 8%: at N = 48 on the standard preset's wall elements (0.1 R) it is
@@ -166,13 +177,7 @@ TEST(Verdict, AClosingFilmIsNoFold) {
 // the standard preset (N = 48, wall h 0.025) 6.1e-4 and 1.7e-4 off, film 0.01326 (the rest is
 // N = 48's: N = 72 on that wall is 1e-5 off in Lx); asserted to 1e-3 and 5e-4.
 TEST(Verdict, AFilmTooThinForTheWallIsSolvedAgain) {
-  const CapsuleSolution s =
-      CapsuleSolver(Preset("standard")).Solve(Capsule(SkalakLaw{5.0}, 0.08, 1.0, 0.002));
-  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
-  EXPECT_EQ(s.wall_h, 0.025);
-  EXPECT_GT(1.0 - 0.5 * s.Ly, 0.013);
-  EXPECT_NEAR(s.Lx, 2.029793, 1e-3);
-  EXPECT_NEAR(s.Cr, 0.988900, 5e-4);
+  ExpectResolvedFilm({0.08, 0.025, 0.013, 2.029793, 0.988900, 1e-3, 5e-4});
 }
 
 // A tube-wide capsule with little pre-inflation (NH, alpha 1%, a/R 1, eps 0.02) used to be
