@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include "tests/temp_dir.h"
+
 namespace capfit {
 namespace {
 
@@ -60,24 +62,19 @@ TEST(MeasuredCapsuleIo, CircleInPixelsYDownFlowTowardsMinusX) {
 // Or, given profile, that text as full.csv.
 class TempFolder {
  public:
-  explicit TempFolder(const std::string& manifest, const std::string& profile = "")
-      : path_(std::filesystem::temp_directory_path() /
-              ("capfit_mcio_" + std::to_string(std::hash<std::string>{}(manifest + profile)))) {
-    std::filesystem::create_directories(path_);
+  explicit TempFolder(const std::string& manifest, const std::string& profile = "") {
+    const std::filesystem::path path = dir_.path();
     if (profile.empty())
-      std::filesystem::copy_file(kCircle + "/full.csv", path_ / "full.csv",
-                                 std::filesystem::copy_options::overwrite_existing);
+      std::filesystem::copy_file(kCircle + "/full.csv", path / "full.csv");
     else
-      std::ofstream(path_ / "full.csv") << profile;
-    std::ofstream(path_ / "capsule.toml") << manifest;
+      std::ofstream(path / "full.csv") << profile;
+    std::ofstream(path / "capsule.toml") << manifest;
   }
-  ~TempFolder() { std::filesystem::remove_all(path_); }
-  std::string path() const { return path_.string(); }
+  const std::string& path() const { return dir_.path(); }
 
  private:
-  std::filesystem::path path_;
+  ScopedTempDir dir_{"capfit_mcio"};
 };
-
 const std::string kHead =
     "id = \"t\"\nunits = \"px\"\nflow_direction = \"+x\"\n[tube]\nR = 50\naxis = 100\n";
 
