@@ -211,16 +211,16 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
         return s;
       };
       CapsuleSolution s = from(h);
-      // A shape of p itself, converged but beyond the old nodes, re-sampled may not converge on
-      // the new ones at all (no shape of their own to hand on): then the finer solver starts again
-      // from the last shape the old nodes resolved, below it on the same continuation (MR Psi 0,
-      // alpha 4%, a/R 0.9, eps 0.2, standard preset: steady at N = 96 so, as it is warm started
-      // from a neighbour; docs/accuracy.md, "Verdicts by path"). Not after a stall: there the
-      // finer solver, started lower, stalled as low or lower, at two to three times the cost
-      // (MR Psi 0 and NH at a/R 0.83, alpha 3%, eps 0.375 and 0.24; measured 2026-12-21).
+      // A shape handed over, re-sampled on the new nodes, may not converge there at all (no
+      // shape of their own to hand on): a converged shape of p beyond the old nodes, or one of
+      // a stalled continuation that lies beyond the finer nodes' own fold. Then the finer solver
+      // starts again from the last shape the old nodes resolved, below it on the same
+      // continuation (MR Psi 0, alpha 4%, a/R 0.9, eps 0.2, standard preset: steady at N = 96
+      // so, as it is warm started from a neighbour; docs/accuracy.md, "Verdicts by path"; NH,
+      // alpha 3%, a/R 0.83, eps 0.24: N = 72, 112 and 160 each start so, and N = 160 locates the
+      // fold at eps 0.149727, where N = 48 stalled at 0.15185).
       if (s.status != SolveStatus::kSteady && !fine->handover.valid && h.last_resolved &&
-          h.eps == p.eps && SameCapsule(h.p, p) && !IsStop(s.failure) &&
-          s.failure != SolveFailure::kFold) {
+          SameCapsule(h.p, p) && !IsStop(s.failure) && s.failure != SolveFailure::kFold) {
         const std::string first = s.message;
         s = from(*h.last_resolved);
         if (s.status != SolveStatus::kSteady)

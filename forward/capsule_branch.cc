@@ -98,9 +98,19 @@ bool CapsuleSolver::Impl::ArclengthCorrect(const Problem& pr, double tolerance,
     rhs[q + 2] = -(tz.dot(y->Z - Zp) + w2 * te * (y->eps - ep));
     ++iterations;
     Eigen::VectorXd step;
+    Eigen::PartialPivLU<Eigen::MatrixXd> quasi;
     {
       const auto timer = Time(SolveComponent::kLinearSolve);
-      step = Bordered(J + *correction, Fe, tz, te, w2).partialPivLu().solve(rhs);
+      quasi.compute(Bordered(J + *correction, Fe, tz, te, w2));
+      step = quasi.solve(rhs);
+    }
+    // With the full Jacobian, matrix-free, where Newton takes such steps too: near a fold the
+    // quasi-Newton matrix is least accurate, and its corrector stagnates (NH, alpha 3%, a/R 0.83
+    // at N = 160 near eps 0.1497, handed over from N = 112).
+    if (n() >= options.newton.krylov_from_intervals) {
+      const KrylovBorder border{Fe, tz, w2 * te};
+      KrylovStep(pr, y->eps, y->Z, y->ev, quasi, std::numeric_limits<double>::infinity(), &border,
+                 rhs, &step);
     }
     if (!step.allFinite()) {
       why->Set(SolveFailure::kSingular, "singular bordered Newton system");

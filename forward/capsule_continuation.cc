@@ -27,7 +27,19 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   Failure why{SolveFailure::kStalled, "no continuation step taken"};
   bool have_solution = false;
   int steps = 0;
-  Handover resolved;  // the last accepted shape these nodes resolve (HandOver's fallback)
+  // Every accepted shape these nodes resolve, in order: where more nodes start again when the
+  // shape handed to them does not converge there (HandOver's fallback).
+  std::vector<Handover> resolved;
+  // The last of them at least 0.5% short of eps (in the continuation's direction), else the
+  // first (invalid when there is none). Nearer, a finer solver's first steps pass its own fold and
+  // stagnate (NH, alpha 3%, a/R 0.83: N = 112 started 2e-4 below its fold at eps 0.14973).
+  const double direction = target >= eps_start ? 1.0 : -1.0;
+  const auto behind = [&](double eps) {
+    if (resolved.empty()) return Handover{};
+    for (auto h = resolved.rbegin(); h != resolved.rend(); ++h)
+      if (direction * (eps - h->eps) >= 0.005 * std::abs(eps)) return *h;
+    return resolved.front();
+  };
   const auto accept = [&](Eigen::VectorXd& Zt, double eps_t, Evaluation& trial) {
     Z_prev = Z;
     eps_prev = eps_c;
@@ -95,7 +107,8 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       accept(Zt, eps_t, trial);
       AdaptNodes(pr, eps_c, eps_c == target ? options.newton.velocity_tolerance : loose, &Z, &ev,
                  &Z_prev, &remaps);
-      if (const double score = TailScore(Z, ev); score <= 1.0) resolved = Here(pr, Z, eps_c, score);
+      if (const double score = TailScore(Z, ev); score <= 1.0)
+        resolved.push_back(Here(pr, Z, eps_c, score));
       if (eps_c == target) break;
       // Aim at about five Newton iterations per step.
       const int used = iterations - before;
@@ -119,16 +132,20 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       double fold_eps;
       const BranchEnd end =
           FollowBranch(pr, loose, Z_prev, eps_prev, &last, &remaps, &fold_eps, &why);
-      if (end == BranchEnd::kFailed && why.reason == SolveFailure::kUnderResolved) {
+      if (end == BranchEnd::kFailed && !IsStop(why.reason) &&
+          (why.reason == SolveFailure::kUnderResolved || std::isfinite(fold_eps))) {
         // Past a fold the branch followed recedes from the target: more resolution starts from
-        // the last shape these nodes resolved before it, where the branch still led towards the
-        // target, and follows the fold again itself (Sk C = 5, alpha 15%, a/R 1.0, eps 0.002:
-        // from the receding branch's last shape, N = 72 ends at the wall too; from the last
-        // resolved one, steady).
-        if (std::isfinite(fold_eps) && resolved.valid)
-          handover = resolved;
-        else
-          HandOver(pr, last.Z, last.eps, TailScore(last.Z, last.ev), resolved);
+        // a shape these nodes resolved before it (behind the fold), where the branch still led
+        // towards the target, and follows the fold again itself (Sk C = 5, alpha 15%, a/R 1.0,
+        // eps 0.002: from the receding branch's last shape, N = 72 ends at the wall too; from
+        // the last resolved one, steady). Its fallback is the continuation's first shape.
+        if (std::isfinite(fold_eps) && !resolved.empty()) {
+          handover = behind(fold_eps);
+          if (resolved.front().eps != handover.eps)
+            handover.last_resolved = std::make_shared<const Handover>(resolved.front());
+        } else {
+          HandOver(pr, last.Z, last.eps, TailScore(last.Z, last.ev), behind(last.eps));
+        }
       }
       out.fold_eps = fold_eps;
       if (end == BranchEnd::kTarget) {
@@ -160,7 +177,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     Failure why_not;
     if (!Resolved(Z, ev, &why_not)) {
       Fail(&out, why_not, "converged but " + why_not.what);
-      HandOver(pr, Z, eps_c, TailScore(Z, ev), resolved);
+      HandOver(pr, Z, eps_c, TailScore(Z, ev), behind(eps_c));
       out.eps = eps_prev >= 0.0 ? eps_prev : 0.0;  // the target itself is not a usable result
       return out;
     }
@@ -201,7 +218,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
   const double score = have_solution ? TailScore(Z, ev) : 0.0;
   if (score > 1.0 && !IsStop(why.reason)) {
     out.failure = SolveFailure::kUnderResolved;
-    HandOver(pr, Z, eps_c, score, resolved);
+    HandOver(pr, Z, eps_c, score, behind(eps_c));
     std::snprintf(buf, sizeof buf,
                   "; the last steady shape is under-resolved (spectral tails %.3g times the "
                   "thresholds): a finer preset may go further",

@@ -351,13 +351,19 @@ struct CapsuleSolver::Impl {
   bool Newton(const Problem& pr, double eps, double tolerance, double dtau, Eigen::VectorXd* Z,
               Evaluation* ev, Failure* why, NewtonMode mode);
 
-  // The Newton step (J - M/dtau) step = -F with the full Jacobian J, matrix-free: GMRES on
-  // forward differences of the residual, preconditioned by the quasi-Newton matrix `quasi` (the
-  // frozen-operator Jacobian with its Broyden correction, shifted likewise) and started from its
+  // The border of the arclength corrector's system: the column dF/deps and the row (tz^T, w2 te).
+  struct KrylovBorder {
+    Eigen::VectorXd F_eps, row_z;
+    double row_eps = 0.0;
+  };
+  // The Newton step (J - M/dtau) step = rhs with the full Jacobian J, matrix-free (bordered by
+  // `border` when given: the step then has one more row, eps): GMRES on forward differences of
+  // the residual, preconditioned by the quasi-Newton matrix `quasi` (the frozen-operator
+  // Jacobian with its Broyden correction, shifted and bordered likewise) and started from its
   // step, *step. False, with *step unchanged, when a product cannot be evaluated.
   bool KrylovStep(const Problem& pr, double eps, const Eigen::VectorXd& Z, const Evaluation& ev,
                   const Eigen::PartialPivLU<Eigen::MatrixXd>& quasi, double dtau,
-                  Eigen::VectorXd* step);
+                  const KrylovBorder* border, const Eigen::VectorXd& rhs, Eigen::VectorXd* step);
 
   // A converged point of the steady branch, on the current nodes.
   struct BranchPoint {

@@ -15,30 +15,38 @@ namespace capfit {
 bool CapsuleSolver::Impl::KrylovStep(const Problem& pr, double eps, const Eigen::VectorXd& Z,
                                      const Evaluation& ev,
                                      const Eigen::PartialPivLU<Eigen::MatrixXd>& quasi, double dtau,
+                                     const KrylovBorder* border, const Eigen::VectorXd& rhs,
                                      Eigen::VectorXd* step) {
   // v -> (J - M/dtau) v, J v by a forward difference of the residual along v (one operator
-  // evaluation); after a failed evaluation (a perturbed shape out of bounds) the products are
-  // zero and the step is not used.
+  // evaluation), bordered by (F_eps; row) when `border` is given; after a failed evaluation (a
+  // perturbed shape out of bounds) the products are zero and the step is not used.
   class ShiftedJacobian {
    public:
     ShiftedJacobian(Impl* solver, const Problem& pr, double eps, const Eigen::VectorXd& Z,
-                    const Evaluation& ev, double dtau)
-        : solver_(solver), pr_(pr), eps_(eps), Z_(Z), ev_(ev), dtau_(dtau) {}
-    Eigen::Index rows() const { return Z_.size(); }
-    Eigen::Index cols() const { return Z_.size(); }
+                    const Evaluation& ev, double dtau, const KrylovBorder* border)
+        : solver_(solver), pr_(pr), eps_(eps), Z_(Z), ev_(ev), dtau_(dtau), border_(border) {}
+    Eigen::Index rows() const { return Z_.size() + (border_ ? 1 : 0); }
+    Eigen::Index cols() const { return rows(); }
     Eigen::VectorXd operator*(const Eigen::VectorXd& v) const {
       const int q = solver_->shape_unknowns();
+      const Eigen::Index m = Z_.size();
       Eigen::VectorXd out = Eigen::VectorXd::Zero(v.size());
-      const double norm = v.norm();
-      if (failed_ || norm == 0.0) return out;
-      const double h = DifferenceStep(pr_);
-      if (solver_->meter) solver_->meter->CountSensitivityEvaluation();
-      if (!solver_->Evaluate(pr_, Z_ + (h / norm) * v, eps_, &trial_)) {
-        failed_ = true;
-        return out;
+      const double norm = v.head(m).norm();
+      if (failed_) return out;
+      if (norm > 0.0) {
+        const double h = DifferenceStep(pr_);
+        if (solver_->meter) solver_->meter->CountSensitivityEvaluation();
+        if (!solver_->Evaluate(pr_, Z_ + (h / norm) * v.head(m), eps_, &trial_)) {
+          failed_ = true;
+          return out;
+        }
+        out.head(m) = (trial_.F - ev_.F) * (norm / h);
+        out.head(q) -= v.head(q) / dtau_;
       }
-      out = (trial_.F - ev_.F) * (norm / h);
-      out.head(q) -= v.head(q) / dtau_;
+      if (border_) {
+        out.head(m) += border_->F_eps * v[m];
+        out[m] = border_->row_z.dot(v.head(m)) + border_->row_eps * v[m];
+      }
       return out;
     }
     bool failed() const { return failed_; }
@@ -50,6 +58,7 @@ bool CapsuleSolver::Impl::KrylovStep(const Problem& pr, double eps, const Eigen:
     const Eigen::VectorXd& Z_;
     const Evaluation& ev_;
     double dtau_;
+    const KrylovBorder* border_;
     mutable Evaluation trial_;
     mutable bool failed_ = false;
   };
@@ -59,14 +68,14 @@ bool CapsuleSolver::Impl::KrylovStep(const Problem& pr, double eps, const Eigen:
     Eigen::VectorXd solve(const Eigen::VectorXd& r) const { return lu.solve(r); }
   };
 
-  const ShiftedJacobian A(this, pr, eps, Z, ev, dtau);
+  const ShiftedJacobian A(this, pr, eps, Z, ev, dtau, border);
   const FactoredPreconditioner P{quasi};
   Eigen::VectorXd x = *step;
   // (gmres takes the iteration count by reference and resets it: the restart length is apart.)
   const Eigen::Index restart = options.newton.krylov_iterations;
   Eigen::Index iterations = restart;
   double tolerance = options.newton.krylov_tolerance;
-  Eigen::internal::gmres(A, Eigen::VectorXd(-ev.F), x, P, iterations, restart, tolerance);
+  Eigen::internal::gmres(A, rhs, x, P, iterations, restart, tolerance);
   if (A.failed() || !x.allFinite()) return false;
   *step = x;
   return true;

@@ -76,16 +76,25 @@ bool CapsuleSolver::Impl::DenserMap(const Evaluation& ev, double score, Material
   if (!options.resolution.adapt_nodes) return false;
   if (score <= options.resolution.adapt_tail_fraction || score <= 1.5 * state.rejected_score)
     return false;
-  const double s = sp.map().strength;
-  if (s >= kMaxStrength) return false;
-  // The map's own modes decay as q^k = (1 - width)^k: keep them below 1e-5 at the last shape
-  // mode, or the map itself is under-resolved.
-  const double width = std::max(0.3, 1.0 - std::pow(1e-5, 1.0 / modes));
+  const MaterialMap& now = sp.map();
   const Eigen::VectorXd& theta = sp.material_angle();
   int rim = n();
   for (int j = 0; j <= n(); ++j)
     if (theta[j] > M_PI / 2 && ev.membrane.C1[j] > ev.membrane.C1[rim]) rim = j;
-  *map = MaterialMap::ClusteredAt(theta[rim], std::min(kMaxStrength, 1.0 - 0.5 * (1.0 - s)), width);
+  // The map's own modes decay as q^k = (1 - width)^k: keep them below 1e-5 at the last shape
+  // mode, or the map itself is under-resolved.
+  const double width = std::max(0.3, 1.0 - std::pow(1e-5, 1.0 / modes));
+  if (now.strength < kMaxStrength) {
+    *map = MaterialMap::ClusteredAt(
+        theta[rim], std::min(kMaxStrength, 1.0 - 0.5 * (1.0 - now.strength)), width);
+    return true;
+  }
+  // At the densest map, the rim may have moved away from its nodes (a map handed to more
+  // intervals from fewer, a branch followed past a fold): it is centred on the rim again where
+  // the nodes there are less than half as dense as at the centre.
+  if (now.MaterialAngleRate(M_PI * rim / n()) <= 2.0 * now.MaterialAngleRate(now.center))
+    return false;
+  *map = MaterialMap::ClusteredAt(theta[rim], now.strength, width);
   return true;
 }
 

@@ -22,11 +22,11 @@ bool Lookup(const std::string& name, Resolution* r, std::string* error) {
   if (name == "fast") {
     *r = {8, 32, 48, 0.2, 0.6, 6.0, 0.1};
   } else if (name == "standard") {
-    *r = {16, 48, 96, 0.1, 0.5, 3.0, 0.025};
+    *r = {16, 48, 160, 0.1, 0.5, 3.0, 0.025};
   } else if (name == "fine") {
-    *r = {32, 64, 96, 0.05, 0.25, 2.0, 0.0125};
+    *r = {32, 64, 160, 0.05, 0.25, 2.0, 0.0125};
   } else if (name == "extra") {
-    *r = {48, 96, 96, 0.05, 0.25, 2.0, 0.0125};
+    *r = {48, 96, 160, 0.05, 0.25, 2.0, 0.0125};
   } else {
     if (error) *error = "unknown preset '" + name + "' (expected fast, standard, fine or extra)";
     return false;

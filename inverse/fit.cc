@@ -153,10 +153,11 @@ bool FitOptions::IsValid(std::string* error) const {
   // max_wall_seconds up to 1e9 (30 years): a deadline the clock can represent.
   if (what.empty() &&
       !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds >= 0.0 &&
-        max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && threads >= 1 && starts >= 1))
+        max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && max_membrane_intervals >= 8 &&
+        threads >= 1 && starts >= 1))
     what =
-        "iteration, solve-time, start and thread limits must be positive, max_wall_seconds in "
-        "[0, 1e9]";
+        "iteration, solve-time, start and thread limits must be positive, "
+        "max_membrane_intervals at least 8, max_wall_seconds in [0, 1e9]";
   std::string preset_error;
   CapsuleSolverOptions probe;
   if (what.empty() && !ApplyPreset(preset, &probe, &preset_error)) what = preset_error;
@@ -181,6 +182,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     return out;
   }
   so.max_wall_seconds = std::min(so.max_wall_seconds, options.max_solve_seconds);
+  so.resolution.max_membrane_intervals =
+      std::max(so.resolution.membrane_intervals,
+               std::min(so.resolution.max_membrane_intervals, options.max_membrane_intervals));
   so.routes.cold_fallback = false;
   const ParameterLayout L = MakeLayout(capsule, law, options);
   for (size_t i = 0; i < L.specs.size(); ++i) {

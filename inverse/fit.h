@@ -109,6 +109,11 @@ struct FitOptions {
   // Per forward solve: a solve that takes longer (a continuation crawling towards a turning
   // point) makes that evaluation infeasible rather than stalling the fit.
   double max_solve_seconds = 30.0;
+  // Per forward solve: the most membrane intervals an under-resolved shape is refined to (the
+  // preset's maximum when lower). A fit's evaluation is a solve at a point the search chose, and
+  // its failure is one infeasible point: refining to N = 160, as a single solve may, costs it the
+  // whole max_solve_seconds (docs/results.md, "Method").
+  int max_membrane_intervals = 96;
   // Starting points tried before a law is given up: the given one (or the atlas's), then up to
   // starts - 1 stiffer ones where it has no steady shape at some profile (the law parameter at its
   // strain-hardening end, alpha 8% or its upper bound, G_s x 3, the stiffest of all last;

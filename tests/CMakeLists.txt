@@ -31,7 +31,8 @@ capfit_add_test(capsule_verdict_tests LABEL slow
                 SOURCES forward/capsule_verdict_test.cc
                 LIBS capfit::forward COST 300)
 target_include_directories(capsule_verdict_tests PRIVATE ${PROJECT_SOURCE_DIR})
-# The neo-Hookean fold at N = 160 (about 4 min): the highest COST, so that it starts first.
+# The neo-Hookean fold at the standard preset (about 6 min): the highest COST, so that it starts
+# first.
 capfit_add_test(capsule_fold_tests LABEL slow
                 SOURCES forward/capsule_fold_test.cc
                 LIBS capfit::forward COST 2000)

@@ -23,9 +23,12 @@ using test_support::Skalak;
 using test_support::SolveSteady;
 
 // Paper, section 4.1: an unstressed Sk capsule (alpha = 0, a/R = 0.8) reaches a steady shape up to
-// eps = 0.6. Its parachute rim (curvature about 50/R) needs N = 96: the standard preset refines
-// to it from 48 (measured Cr = -1.168, Lx = 1.966, 25 s; the extra preset, N = 96 from the
-// start, Cr = -1.210, docs/accuracy.md). Not run under AddressSanitizer, where it takes over ten
+// eps = 0.6. Its parachute rim (curvature about 50/R) needs more than N = 48: the standard preset
+// refines from 48, to N = 72 since a node map at its strength limit is re-centred on the rim
+// (measured Lx = 1.96637, Cr = -1.1987, 27 s; before, N = 96, Lx = 1.96630, Cr = -1.168; the
+// extra preset, N = 96 from the start, Lx = 1.9663, Cr = -1.210, docs/accuracy.md). Lx is held to
+// the extra preset's within 3e-4 R, four times the largest of those differences; Cr moves by a
+// few percent with the node map at this rim, so only its sign is asserted. Not run under AddressSanitizer, where it takes over ten
 // minutes (the code it runs is that of the other tests at N = 32 to 64); the wall-time limit is
 // raised so that a loaded machine cannot fail it.
 TEST(Capsule, UnstressedCapsuleIsSteadyAtLargeFlow) {
@@ -38,7 +41,8 @@ TEST(Capsule, UnstressedCapsuleIsSteadyAtLargeFlow) {
   const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.0, 0.8, 0.6));
   ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
   EXPECT_LT(s.volume_error, 1e-10);
-  EXPECT_EQ(s.membrane_intervals, 96);
+  EXPECT_GT(s.membrane_intervals, 48);
+  EXPECT_NEAR(s.Lx, 1.9663, 3e-4);
   EXPECT_LT(s.Cr, -1.0);
   EXPECT_GT(s.Lx - s.Lfr, 0.0);
   EXPECT_FALSE(s.max_growth_rate > 0.0);
@@ -120,9 +124,9 @@ TEST(Capsule, LargeDeformationIsResolved) {
 // spectral tails 2 to 22 times the thresholds, and arclength continuation on those unresolved
 // shapes finds turning points that move with N (eps 0.1431, 0.1519 and 0.1500 at N = 32, 48 and
 // 96; measured 2026-12-20, docs/model.md). That is no located fold, so no verdict: not_converged,
-// under-resolved, with the last steady eps on the way and no fold_eps. (From N = 128 on the
-// branch is resolved up to its fold at eps 0.149727:
-// Verdict.NeoHookeanFoldIsLocatedOnResolvedShapes.)
+// under-resolved, with the last steady eps on the way and no fold_eps. (From N = 112 on the
+// branch is resolved up to its fold at eps 0.149727, which the standard preset reaches by
+// refining: Verdict.NeoHookeanFoldIsLocatedAtTheStandardPreset.)
 TEST(Capsule, NeoHookeanBranchOutgrowsTheNodesBeforeAFold) {
   CapsuleParameters p = Skalak(0.03, 0.83, 0.24);
   p.law = MooneyRivlinLaw{1.0};

@@ -125,15 +125,20 @@ TEST(Fit, ThreadsDoNotChangeTheResult) {
 // alpha = 3%, a/R = 0.83) at eps = 0.06 and 0.24, sigma = 0.003 R. Sk ranks first by AIC with its
 // RMS at sigma; ES (A from 1 to 50) cannot match both profiles (its strain softening
 // over-elongates at 0.24, as the paper's figure 16 shows). The paper finds no neo-Hookean steady
-// state for eps >= 0.24; here its branch outgrows the nodes near eps 0.15 at every preset, before
-// any fold is located (docs/model.md, Known limitations), so NH is not_converged, never ranked,
-// and none of its failures is a no_steady_state verdict.
+// state for eps >= 0.24. Here NH's starts end at eps 0.24 on branches that fold near eps 0.15
+// (at alpha 8%: a fold at 0.154014 at N = 96, 0.154019 at N = 160 from the sphere), or that the
+// nodes do not follow to a fold: a law is no_steady_state only when every start ends at a fold, so
+// NH is not_converged and never ranked. The fit's solves stay at N = 48, unrefined: refined to
+// N = 96 (FitOptions::max_membrane_intervals' default) each NH start costs about 2 min at this
+// test's time limit per solve (refined to N = 72 the test took 156 s in all, at N = 48 38 s),
+// and the ranking does not depend on it: every Sk and ES evaluation is resolved at N = 48.
 TEST(Fit, RanksTheGeneratingLawFirst) {
   const double sigma = 0.003;
   MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.83, {0.06, 0.24}, sigma, 0.0);
   FitOptions o = Options(FitBackend::kCeres);
   o.preset = "standard";
   o.laws = {FitLaw::kEvansSkalak, FitLaw::kNeoHookean, FitLaw::kSkalak};
+  o.max_membrane_intervals = 48;
   const CapsuleFit f = FitCapsule(c, o);
   for (const LawFit& l : f.laws)
     std::printf("%s: %s, alpha %.4f, parameter %.3f, rms %.2e, AIC %.1f, %d evaluations (%d failed), %.1f s; %s\n",
@@ -146,8 +151,8 @@ TEST(Fit, RanksTheGeneratingLawFirst) {
                                [](const LawFit& l) { return l.law == FitLaw::kNeoHookean; });
   ASSERT_NE(nh, f.laws.end());
   EXPECT_EQ(nh->status, FitStatus::kNotConverged) << nh->message;
-  EXPECT_EQ(nh->failures[static_cast<int>(EvaluationFailure::kNoSteadyState)], 0)
-      << nh->failure_summary;
+  // Each start failed at its first evaluation, at eps 0.24 (none reached the search).
+  EXPECT_EQ(nh->failed_evaluations, nh->evaluations) << nh->failure_summary;
 }
 
 // A start with no steady shape is not the end of the law (FitOptions::starts). ES profiles
