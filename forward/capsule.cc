@@ -214,11 +214,11 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       // A shape handed over, re-sampled on the new nodes, may not converge there at all (no
       // shape of their own to hand on): a converged shape of p beyond the old nodes, or one of
       // a stalled continuation that lies beyond the finer nodes' own fold. Then the finer solver
-      // starts again from the last shape the old nodes resolved, below it on the same
-      // continuation (MR Psi 0, alpha 4%, a/R 0.9, eps 0.2, standard preset: steady at N = 96
-      // so, as it is warm started from a neighbour; docs/accuracy.md, "Verdicts by path"; NH,
-      // alpha 3%, a/R 0.83, eps 0.24: N = 72, 112 and 160 each start so, and N = 160 locates the
-      // fold at eps 0.149727, where N = 48 stalled at 0.15185).
+      // starts again from the last shape the old nodes resolved at least 0.5% short of it, on the
+      // same continuation (MR Psi 0, alpha 4%, a/R 0.9, eps 0.2, standard preset: steady at
+      // N = 96 so, as it is warm started from a neighbour; docs/accuracy.md, "Verdicts by path";
+      // NH, alpha 3%, a/R 0.83, eps 0.24: N = 72 and 112 start so, and the fold at eps 0.149727 is
+      // located at N = 112 and 160, where N = 48 stalled at 0.15185).
       if (s.status != SolveStatus::kSteady && !fine->handover.valid && h.last_resolved &&
           SameCapsule(h.p, p) && !IsStop(s.failure) && s.failure != SolveFailure::kFold) {
         const std::string first = s.message;

@@ -1,7 +1,8 @@
 // Named resolution presets: every setting that trades time for accuracy, under one name. Their
 // measured error and cost are in docs/numerics.md (bench/numerics_tables, the rigid sphere) and
-// docs/accuracy.md (bench/capsule_accuracy, the capsule). `extra` (N = 96) is for the sharpest
-// parachute rims, which the others flag under-resolved (eps = 0.6 at a/R = 0.8).
+// docs/accuracy.md (bench/capsule_accuracy, the capsule). `extra` starts at N = 96, for the
+// sharpest parachute rims (eps = 0.6 at a/R = 0.8), which the others reach only by refining; fast
+// refines up to N = 48, the others up to 160.
 #ifndef CAPFIT_FORWARD_PRESETS_H_
 #define CAPFIT_FORWARD_PRESETS_H_
 
