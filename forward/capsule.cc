@@ -215,12 +215,14 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       // shape of their own to hand on): a converged shape of p beyond the old nodes, or one of
       // a stalled continuation that lies beyond the finer nodes' own fold. Then the finer solver
       // starts again from the last shape the old nodes resolved at least 0.5% short of it, on the
-      // same continuation (MR Psi 0, alpha 4%, a/R 0.9, eps 0.2, standard preset: steady at
-      // N = 96 so, as it is warm started from a neighbour; docs/accuracy.md, "Verdicts by path";
-      // NH, alpha 3%, a/R 0.83, eps 0.24: N = 72 and 112 start so, and the fold at eps 0.149727 is
-      // located at N = 112 and 160, where N = 48 stalled at 0.15185).
+      // same continuation, a route's too (MR Psi 0, alpha 4%, a/R 0.9, eps 0.2, standard preset:
+      // steady at N = 96 so, as it is warm started from a neighbour; docs/accuracy.md, "Verdicts
+      // by path"; NH, alpha 3%, a/R 0.83, eps 0.24: N = 72 and 112 start so, and the fold at eps
+      // 0.149727 is located at N = 112 and 160, where N = 48 stalled at 0.15185; Sk C = 1, alpha
+      // 2%, a/R 1.0, eps 0.6: the squeezed start's capsule, pre-inflated by 2.5%, is steady so at
+      // N = 112, where N = 72 handed its N = 48 shape at eps 0.6 stagnated).
       if (s.status != SolveStatus::kSteady && !fine->handover.valid && h.last_resolved &&
-          SameCapsule(h.p, p) && !IsStop(s.failure) && s.failure != SolveFailure::kFold) {
+          !IsStop(s.failure) && s.failure != SolveFailure::kFold) {
         const std::string first = s.message;
         s = from(*h.last_resolved);
         if (s.status != SolveStatus::kSteady)

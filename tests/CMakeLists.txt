@@ -21,7 +21,7 @@ capfit_add_test(capsule_tests LABEL solver
                         forward/solver_failure_test.cc
                 LIBS capfit::forward)
 target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
-# The large-deformation, extreme and long-path cases (up to 90 s each in Release).
+# The large-deformation, extreme and long-path cases (up to 140 s each in Release).
 capfit_add_test(capsule_extremes_tests LABEL slow
                 SOURCES forward/capsule_extremes_test.cc forward/critical_extremes_test.cc
                 LIBS capfit::forward COST 800)

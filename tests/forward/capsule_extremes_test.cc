@@ -1,8 +1,8 @@
 // The steady capsule solver (capsule.h) at the extremes of its domain and along its harder
 // paths: large flow, extreme laws and pre-inflation, tube-wide and unstressed capsules, the
 // direct probe against the continuation, and the explicit reference. Each case takes from a few
-// seconds to a minute and a half in Release (label slow, docs/testing.md); the quick cases are in
-// capsule_test.cc.
+// seconds to two and a half minutes in Release (label slow, docs/testing.md); the quick cases
+// are in capsule_test.cc.
 #include "forward/capsule.h"
 
 #include <gtest/gtest.h>
@@ -45,6 +45,31 @@ TEST(Capsule, UnstressedCapsuleIsSteadyAtLargeFlow) {
   EXPECT_NEAR(s.Lx, 1.9663, 3e-4);
   EXPECT_LT(s.Cr, -1.0);
   EXPECT_GT(s.Lx - s.Lfr, 0.0);
+  EXPECT_FALSE(s.max_growth_rate > 0.0);
+}
+
+// A capsule as wide as the tube with little pre-inflation starts from the squeezed spheroid,
+// pre-inflated by 2.5% (routes.alpha), continued to eps and deflated there
+// (TubeWideUnstressedCapsuleStartsPreInflated). Sk C = 1, alpha 2%, a/R 1.0, eps 0.6: that
+// capsule's N = 48 shape at eps 0.6 is under-resolved, and N = 72 handed it stagnates; the
+// refinement then starts again from the last shape N = 48 resolved on the same route and is
+// steady at N = 112 (measured Lx 2.891349, Cr -1.0763, 136 s; the fine preset, N = 144: Lx
+// 2.891381, Cr -1.0551). When only the target capsule's own shapes were restarted so, it ended
+// `stalled` at N = 72. Lx is held to the fine preset's within 1e-4 R, three times their
+// difference; Cr moves with the node map at this rim (above), so only its sign is asserted.
+TEST(Capsule, TubeWideCapsuleIsSteadyAtLargeFlow) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "minutes under AddressSanitizer";
+#endif
+  CapsuleSolverOptions o;
+  ASSERT_TRUE(ApplyPreset("standard", &o, nullptr));
+  o.max_wall_seconds = 3600.0;
+  const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.02, 1.0, 0.6));
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_LT(s.volume_error, 1e-10);
+  EXPECT_GT(s.membrane_intervals, 72);
+  EXPECT_NEAR(s.Lx, 2.89138, 1e-4);
+  EXPECT_LT(s.Cr, -1.0);
   EXPECT_FALSE(s.max_growth_rate > 0.0);
 }
 
