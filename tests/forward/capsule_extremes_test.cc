@@ -22,30 +22,38 @@ using test_support::Options;
 using test_support::Skalak;
 using test_support::SolveSteady;
 
+// The standard preset's solve of p, which must be a steady, stable parachute (Cr < -1) that
+// needed more than `coarser_than` intervals; the wall-time limit is raised so that a loaded
+// machine cannot fail it.
+CapsuleSolution StableParachuteAtStandardPreset(const CapsuleParameters& p, int coarser_than) {
+  CapsuleSolverOptions o;
+  EXPECT_TRUE(ApplyPreset("standard", &o, nullptr));
+  o.max_wall_seconds = 3600.0;
+  CapsuleSolution s = CapsuleSolver(o).Solve(p);
+  EXPECT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_LT(s.volume_error, 1e-10);
+  EXPECT_GT(s.membrane_intervals, coarser_than);
+  EXPECT_LT(s.Cr, -1.0);
+  EXPECT_FALSE(s.max_growth_rate > 0.0);
+  return s;
+}
+
 // Paper, section 4.1: an unstressed Sk capsule (alpha = 0, a/R = 0.8) reaches a steady shape up to
 // eps = 0.6. Its parachute rim (curvature about 50/R) needs more than N = 48: the standard preset
 // refines from 48, to N = 72 since a node map at its strength limit is re-centred on the rim
 // (measured Lx = 1.96637, Cr = -1.1987, 27 s; before, N = 96, Lx = 1.96630, Cr = -1.168; the
 // extra preset, N = 96 from the start, Lx = 1.9663, Cr = -1.210, docs/accuracy.md). Lx is held to
 // the extra preset's within 3e-4 R, four times the largest of those differences; Cr moves by a
-// few percent with the node map at this rim, so only its sign is asserted. Not run under AddressSanitizer, where it takes over ten
-// minutes (the code it runs is that of the other tests at N = 32 to 64); the wall-time limit is
-// raised so that a loaded machine cannot fail it.
+// few percent with the node map at this rim, so only its sign is asserted. Not run under
+// AddressSanitizer, where it takes over ten minutes (the code it runs is that of the other tests
+// at N = 32 to 64).
 TEST(Capsule, UnstressedCapsuleIsSteadyAtLargeFlow) {
 #ifdef __SANITIZE_ADDRESS__
   GTEST_SKIP() << "over ten minutes under AddressSanitizer";
 #endif
-  CapsuleSolverOptions o;
-  ASSERT_TRUE(ApplyPreset("standard", &o, nullptr));
-  o.max_wall_seconds = 3600.0;
-  const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.0, 0.8, 0.6));
-  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
-  EXPECT_LT(s.volume_error, 1e-10);
-  EXPECT_GT(s.membrane_intervals, 48);
+  const CapsuleSolution s = StableParachuteAtStandardPreset(Skalak(0.0, 0.8, 0.6), 48);
   EXPECT_NEAR(s.Lx, 1.9663, 3e-4);
-  EXPECT_LT(s.Cr, -1.0);
   EXPECT_GT(s.Lx - s.Lfr, 0.0);
-  EXPECT_FALSE(s.max_growth_rate > 0.0);
 }
 
 // A capsule as wide as the tube with little pre-inflation starts from the squeezed spheroid,
@@ -61,16 +69,8 @@ TEST(Capsule, TubeWideCapsuleIsSteadyAtLargeFlow) {
 #ifdef __SANITIZE_ADDRESS__
   GTEST_SKIP() << "minutes under AddressSanitizer";
 #endif
-  CapsuleSolverOptions o;
-  ASSERT_TRUE(ApplyPreset("standard", &o, nullptr));
-  o.max_wall_seconds = 3600.0;
-  const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.02, 1.0, 0.6));
-  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
-  EXPECT_LT(s.volume_error, 1e-10);
-  EXPECT_GT(s.membrane_intervals, 72);
+  const CapsuleSolution s = StableParachuteAtStandardPreset(Skalak(0.02, 1.0, 0.6), 72);
   EXPECT_NEAR(s.Lx, 2.89138, 1e-4);
-  EXPECT_LT(s.Cr, -1.0);
-  EXPECT_FALSE(s.max_growth_rate > 0.0);
 }
 
 // One capsule solved with the direct probe from the sphere (the default) and without it.
