@@ -219,8 +219,8 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       // steady at N = 96 so, as it is warm started from a neighbour; docs/accuracy.md, "Verdicts
       // by path"; NH, alpha 3%, a/R 0.83, eps 0.24: N = 72 and 112 start so, and the fold at eps
       // 0.149727 is located at N = 112 and 160, where N = 48 stalled at 0.15185; Sk C = 1, alpha
-      // 2%, a/R 1.0, eps 0.6: the squeezed start's capsule, pre-inflated by 2.5%, is steady so at
-      // N = 112, where N = 72 handed its N = 48 shape at eps 0.6 stagnated).
+      // 2%, a/R 1.0, eps 0.6: N = 72, handed N = 48's shape of the squeezed start's capsule
+      // (pre-inflated by 2.5%) at eps 0.6, stagnated; started so, it goes on to N = 112, steady).
       if (s.status != SolveStatus::kSteady && !fine->handover.valid && h.last_resolved &&
           !IsStop(s.failure) && s.failure != SolveFailure::kFold) {
         const std::string first = s.message;
