@@ -39,6 +39,7 @@ FieldsOf<S, ShapeEvidence> Fields(IO& io, S& e) {
   io("min_T1", e.min_T1);
   io("min_T2", e.min_T2);
   io("max_C1", e.max_C1);
+  io("growth_rate", e.growth_rate);
   io("membrane_intervals", e.intervals);
 }
 

@@ -20,8 +20,9 @@
 
 namespace capfit {
 
-// 2: the critical-capillary route; 3: failed evaluations by reason.
-inline constexpr int kFitStateVersion = 4;
+// 2: the critical-capillary route; 3: failed evaluations by reason; 4: typed failures and the
+// evidence of a shape; 5: the growth rate in that evidence (ShapeEvidence::growth_rate).
+inline constexpr int kFitStateVersion = 5;
 
 nlohmann::json FitStateJson(const FittedCapsule& capsule, const std::string& input_fingerprint);
 // Returns false with *error set (out untouched) for another version or a missing or ill-typed

@@ -89,6 +89,7 @@ nlohmann::json ToJson(const CapsuleSolution& s) {
     l["min_T2"] = e.min_T2;
     l["max_C1"] = e.max_C1;
     l["membrane_intervals"] = e.intervals;
+    if (std::isfinite(e.growth_rate)) l["growth_rate"] = e.growth_rate;
     // The width of a compressed rim's bending boundary layer (docs/model.md).
     if (e.min_T1 < 0.0) l["bending_length"] = std::sqrt(s.parameters.bending / -e.min_T1);
   }

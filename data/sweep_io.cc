@@ -29,7 +29,7 @@ std::vector<double> Parameters(const CapsuleParameters& p) {
 }
 
 constexpr const char* kBranchFormat = "capfit sweep branch";
-constexpr int kBranchVersion = 2;
+constexpr int kBranchVersion = 3;
 
 constexpr int kAtlasVersion = 1;
 const char* const kGridNames[4] = {"grid_law_parameter", "grid_alpha", "grid_size", "grid_eps"};

@@ -284,6 +284,11 @@ struct ShapeEvidence {
   double min_T2 = std::numeric_limits<double>::quiet_NaN();
   double max_C1 = std::numeric_limits<double>::quiet_NaN();  // in 1/R, at the nodes
   int intervals = 0;  // its N (a finer solver that converged no shape keeps the coarser one's)
+  // In V/R, the largest real part of the eigenvalues of the shape dynamics (as max_growth_rate)
+  // at a shape where the continuation in eps stalled and the branch was followed in its
+  // arclength, whose full Jacobian is measured there anyway; NaN otherwise. Near zero, the
+  // Jacobian is singular there: a fold, or a loss of stability.
+  double growth_rate = std::numeric_limits<double>::quiet_NaN();
   bool valid() const { return !std::isnan(eps); }
 };
 

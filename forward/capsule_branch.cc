@@ -152,10 +152,11 @@ bool CapsuleSolver::Impl::ArclengthCorrect(const Problem& pr, double tolerance,
 
 CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
     const Problem& pr, double tolerance, const Eigen::VectorXd& Z0, double eps0, BranchPoint* last,
-    int* remaps, double* fold_eps, Failure* why) {
+    int* remaps, double* fold_eps, double* start_rate, Failure* why) {
   const double target = pr.p.eps;
   const double direction = target > last->eps ? 1.0 : -1.0;
   *fold_eps = std::numeric_limits<double>::quiet_NaN();
+  *start_rate = std::numeric_limits<double>::quiet_NaN();
   // The metric weighs eps so that the last natural step counts equally in Z and in eps.
   const double dZ0 = (last->Z - Z0).norm(), de0 = std::abs(last->eps - eps0);
   if (!(dZ0 > 0.0 && de0 > 0.0)) {
@@ -165,9 +166,8 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
   const double w2 = (dZ0 / de0) * (dZ0 / de0);
   const double h0 = std::sqrt(dZ0 * dZ0 + w2 * de0 * de0);
   // The full Jacobian (J alone is singular at a fold): the measured shape sensitivity.
-  Eigen::MatrixXd correction;
+  Eigen::MatrixXd correction, J;
   const auto measure = [&] {
-    Eigen::MatrixXd J;
     if (!FrozenJacobian(pr, last->Z, last->eps, last->ev, &J) ||
         !GeometricTerm(pr, last->Z, last->eps, last->ev, J, &correction)) {
       why->Set(SolveFailure::kSingular, "degenerate shape in the Jacobian");
@@ -178,6 +178,9 @@ CapsuleSolver::Impl::BranchEnd CapsuleSolver::Impl::FollowBranch(
     return true;
   };
   if (!measure()) return BranchEnd::kFailed;
+  // Where the continuation in eps stalled, the growth rate is the evidence of what ends it: an
+  // eigenvalue near zero is a singular Jacobian there, a fold or a loss of stability.
+  if (!RateOf(J + correction, start_rate)) *start_rate = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd tz = (last->Z - Z0) / h0;
   double te = (last->eps - eps0) / h0;
   if (!BranchTangent(pr, *last, correction, w2, tz, te, &tz, &te)) {

@@ -120,6 +120,8 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
     }
   }
   out.continuation_steps = steps;
+  // The growth rate where the continuation in eps stalled (FollowBranch), while Z is that shape.
+  double stall_rate = std::numeric_limits<double>::quiet_NaN();
   if (!(have_solution && eps_c == target)) {
     if (steps >= options.continuation.max_steps)
       why.Set(SolveFailure::kStalled, "continuation step limit reached");
@@ -131,7 +133,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       BranchPoint last{Z, eps_c, ev};
       double fold_eps;
       const BranchEnd end =
-          FollowBranch(pr, loose, Z_prev, eps_prev, &last, &remaps, &fold_eps, &why);
+          FollowBranch(pr, loose, Z_prev, eps_prev, &last, &remaps, &fold_eps, &stall_rate, &why);
       if (end == BranchEnd::kFailed && !IsStop(why.reason) &&
           (why.reason == SolveFailure::kUnderResolved || std::isfinite(fold_eps))) {
         // Past a fold the branch followed recedes from the target: more resolution starts from
@@ -149,6 +151,7 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
       }
       out.fold_eps = fold_eps;
       if (end == BranchEnd::kTarget) {
+        stall_rate = std::numeric_limits<double>::quiet_NaN();
         Z = std::move(last.Z);
         eps_c = target;
         ev = std::move(last.ev);
@@ -168,11 +171,15 @@ CapsuleSolution CapsuleSolver::Impl::Continue(const Problem& pr, Eigen::VectorXd
         Fail(&out, {verdict ? SolveFailure::kFold : SolveFailure::kStalled, ""}, buf);
         out.eps = fold_eps;
         out.last_shape = EvidenceOf(Z, eps_c, ev);
+        out.last_shape.growth_rate = stall_rate;
         return out;
       }
     }
   }
-  if (have_solution) out.last_shape = EvidenceOf(Z, eps_c, ev);
+  if (have_solution) {
+    out.last_shape = EvidenceOf(Z, eps_c, ev);
+    out.last_shape.growth_rate = stall_rate;
+  }
   if (have_solution && eps_c == target) {
     Failure why_not;
     if (!Resolved(Z, ev, &why_not)) {

@@ -317,6 +317,8 @@ struct CapsuleSolver::Impl {
   // Jacobian (frozen part plus the measured shape sensitivity). False if it cannot be formed.
   bool GrowthRate(const Problem& pr, const Eigen::VectorXd& Z, double eps, const Evaluation& ev,
                   double* rate);
+  // The same from a full Jacobian Jt (frozen part plus shape sensitivity) at a converged state.
+  bool RateOf(const Eigen::MatrixXd& Jt, double* rate) const;
 
   // A tension below zero somewhere: the equilibrium may be unstable (acceptance.check_stability).
   static bool Compressed(const MembraneState& s) {
@@ -388,9 +390,11 @@ struct CapsuleSolver::Impl {
   // stretch or length bounds) without turning again; kFailed with `why` otherwise. Every point
   // is resolved (TailScore <= 1), or the branch ends as kUnderResolved; the nodes are clustered
   // on the way as in the continuation in eps (AdaptNodes, counting *remaps).
+  // *start_rate is the growth rate (GrowthRate) at *last as given, from the full Jacobian the
+  // continuation measures there anyway (NaN when it could not be formed).
   BranchEnd FollowBranch(const Problem& pr, double tolerance, const Eigen::VectorXd& Z0,
                          double eps0, BranchPoint* last, int* remaps, double* fold_eps,
-                         Failure* why);
+                         double* start_rate, Failure* why);
 
   void Describe(const Problem& pr, const Eigen::VectorXd& Z, double eps, const Evaluation& ev,
                 CapsuleSolution* out) const;

@@ -43,8 +43,11 @@ bool CapsuleSolver::Impl::GrowthRate(const Problem& pr, const Eigen::VectorXd& Z
   }
   state.geometric = E;
   geometric_iteration = iterations;
+  return RateOf(J + E, rate);
+}
+
+bool CapsuleSolver::Impl::RateOf(const Eigen::MatrixXd& Jt, double* rate) const {
   const auto timer = Time(SolveComponent::kStability);
-  const Eigen::MatrixXd Jt = J + E;
   const int d = shape_unknowns();
   const Eigen::MatrixXd Jxx = Jt.topLeftCorner(d, d), Jxa = Jt.topRightCorner(d, 2);
   const Eigen::MatrixXd C = Jt.bottomLeftCorner(2, d);

@@ -52,7 +52,7 @@ CapsuleSolution SteadyModel() {
   s.volume_error = 1e-310;  // subnormal
   s.residual = 3e-9 / 7.0;
   s.max_growth_rate = -0.25 / 3.0;
-  s.last_shape = {0.05 / 7.0, 0.4 / 3.0, -0.02 / 3.0, 0.1 / 7.0, 40.0 / 3.0, 48};
+  s.last_shape = {0.05 / 7.0, 0.4 / 3.0, -0.02 / 3.0, 0.1 / 7.0, 40.0 / 3.0, 48, -0.3 / 7.0};
   s.iterations = 17;
   s.operator_evaluations = 23;
   s.continuation_steps = 5;
@@ -215,6 +215,7 @@ void ExpectSame(const CapsuleSolution& a, const CapsuleSolution& b, const std::s
   ExpectSame(a.last_shape.min_T1, b.last_shape.min_T1, w + ".last_shape.min_T1");
   ExpectSame(a.last_shape.min_T2, b.last_shape.min_T2, w + ".last_shape.min_T2");
   ExpectSame(a.last_shape.max_C1, b.last_shape.max_C1, w + ".last_shape.max_C1");
+  ExpectSame(a.last_shape.growth_rate, b.last_shape.growth_rate, w + ".last_shape.growth_rate");
   EXPECT_EQ(a.last_shape.intervals, b.last_shape.intervals) << w;
   EXPECT_EQ(a.iterations, b.iterations) << w;
   EXPECT_EQ(a.operator_evaluations, b.operator_evaluations) << w;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -43,6 +44,26 @@ TEST(ResultIo, JsonCarriesStatusUnitsAndHidesNumbersUnlessSteady) {
   j = ToJson(r);
   EXPECT_EQ(j["status"], "steady");
   EXPECT_DOUBLE_EQ(j["U"].get<double>(), 1.25);
+}
+
+// The evidence of a failed solve: the growth rate only where it was measured, the bending length
+// only for a compressed meridian.
+TEST(ResultIo, CapsuleJsonCarriesTheEvidenceMeasured) {
+  CapsuleSolution s;
+  s.parameters.bending = 1e-5;
+  s.last_shape.eps = 0.3;
+  s.last_shape.min_T1 = -0.1;
+  s.last_shape.intervals = 160;
+  nlohmann::json j = ToJson(s);
+  ASSERT_TRUE(j.contains("last_shape"));
+  EXPECT_FALSE(j["last_shape"].contains("growth_rate"));
+  EXPECT_DOUBLE_EQ(j["last_shape"]["bending_length"].get<double>(), std::sqrt(1e-4));
+  s.last_shape.growth_rate = -0.004;
+  s.last_shape.min_T1 = 0.2;
+  j = ToJson(s);
+  EXPECT_DOUBLE_EQ(j["last_shape"]["growth_rate"].get<double>(), -0.004);
+  EXPECT_FALSE(j["last_shape"].contains("bending_length"));
+  EXPECT_EQ(j["last_shape"]["membrane_intervals"], 160);
 }
 
 }  // namespace

@@ -202,13 +202,25 @@ TEST(Verdict, SlugFoldIsLocatedButNoVerdict) {
   CapsuleSolverOptions o = Options(48);
   o.routes.parachute = false;
   const CapsuleSolution s = CapsuleSolver(o).Solve(Skalak(0.01, 0.85, 0.05));
-  std::printf("fold at eps %.7f, last steady eps %.7f (%s)\n", s.fold_eps, s.eps,
-              ToString(s.failure));
+  std::printf("fold at eps %.7f, last steady eps %.7f (%s), growth rate there %.6g V/R\n",
+              s.fold_eps, s.eps, ToString(s.failure), s.last_shape.growth_rate);
   EXPECT_EQ(s.status, SolveStatus::kNotConverged) << s.message;
   EXPECT_NE(s.failure, SolveFailure::kFold) << s.message;
   ASSERT_TRUE(std::isfinite(s.fold_eps)) << s.message;
   EXPECT_GT(s.fold_eps, 0.015);
   EXPECT_LT(s.fold_eps, 0.0155);
+  // The evidence: where the continuation in eps stalled, the growth rate from the full Jacobian
+  // the arclength continuation measured there. The slug approaching this fold is unstable: the
+  // stability check of the slug converged at that eps to the velocity tolerance (the
+  // continuation's shape is converged to 1e-5 V only) gives +6.4627 V/R against the evidence's
+  // +6.4604, 3.6e-4 apart (+6.41 at eps 0.01513, +4.81 at 0.0148; measured 2026-12-23).
+  const ShapeEvidence& e = s.last_shape;
+  ASSERT_TRUE(std::isfinite(e.growth_rate)) << s.message;
+  const CapsuleSolution there = CapsuleSolver(o).Solve(Skalak(0.01, 0.85, e.eps));
+  std::printf("at eps %.7f: %s, growth rate %.6g V/R\n", e.eps, ToString(there.failure),
+              there.max_growth_rate);
+  EXPECT_EQ(there.failure, SolveFailure::kUnstable) << there.message;
+  EXPECT_NEAR(e.growth_rate, there.max_growth_rate, 1e-3 * std::abs(there.max_growth_rate));
 }
 
 }  // namespace
