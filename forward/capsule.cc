@@ -336,6 +336,14 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
           "a fold on the warm start's branch, not confirmed from the sphere: " + out.message;
     }
     if (!warm || fallback) {
+      // The solve from the sphere starts empty, whatever the warm start's continuation left in
+      // the solvers it used (its start's sensitivities and tube, a remap it rejected, a shape it
+      // handed over), so that the fallback's verdict is that of a solve from the sphere.
+      if (fallback)
+        for (Impl* s : used) {
+          s->Adopt(nullptr);
+          s->handover = {};
+        }
       solver = base;
       auto from_sphere = [&] { return from_sphere_on(base); };
       auto via_parachute = [&] { return base->ViaPreInflation(p, options_.routes.parachute_eps); };

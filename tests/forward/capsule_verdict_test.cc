@@ -191,6 +191,36 @@ TEST(Verdict, DetourFoldIsNoVerdict) {
   EXPECT_GT(s.Cr, 0.0);
 }
 
+// A warm start that fails falls back to the solve from the sphere, and that starts empty: what
+// the warm start's continuation left in the solvers it used (the start's sensitivities and tube,
+// a remap it rejected, a shape it handed over) does not steer it. ES A = 3, alpha 2%, a/R 0.75
+// at the standard preset, as a sweep reaches eps 0.6 from its steady shape at 0.4 (N = 72): the
+// warm start fails, and the fallback used to go on from N = 72's state to N = 160 and stall there
+// (coverage grid, 168 s), while the solve from the sphere is steady at N = 112 (96 s). With the
+// solvers emptied the fallback is that solve, node for node (measured 2026-12-23, 123 s).
+TEST(Verdict, FailedWarmStartFallsBackToTheSolveFromTheSphere) {
+  const CapsuleSolverOptions o = Preset("standard");
+  const CapsuleParameters before = Capsule(EvansSkalakLaw{3.0}, 0.02, 0.75, 0.4),
+                          p = Capsule(EvansSkalakLaw{3.0}, 0.02, 0.75, 0.6);
+  CapsuleSolver sweep(o);
+  const CapsuleSolution start = sweep.Solve(before);
+  ASSERT_EQ(start.status, SolveStatus::kSteady) << start.message;
+  const CapsuleSolution warm = sweep.Solve(p, start);
+  const CapsuleSolution sphere = CapsuleSolver(o).Solve(p);
+  std::printf("sweep: %s, N %d, Lx %.10f, %d evaluations; sphere: %s, N %d, Lx %.10f, %d\n",
+              ToString(warm.status), warm.membrane_intervals, warm.Lx, warm.operator_evaluations,
+              ToString(sphere.status), sphere.membrane_intervals, sphere.Lx,
+              sphere.operator_evaluations);
+  ASSERT_EQ(sphere.status, SolveStatus::kSteady) << sphere.message;
+  ASSERT_EQ(warm.status, SolveStatus::kSteady) << warm.message;
+  // The warm start's own evaluations come first: the fallback was taken.
+  EXPECT_GT(warm.operator_evaluations, sphere.operator_evaluations);
+  EXPECT_EQ(warm.membrane_intervals, sphere.membrane_intervals);
+  ASSERT_EQ(warm.nodes.cols(), sphere.nodes.cols());
+  EXPECT_EQ((warm.nodes - sphere.nodes).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(warm.Cr, sphere.Cr);
+}
+
 // The slug branch of Sk C = 1, alpha 1%, a/R 0.85 followed from the sphere (no parachute route,
 // N = 48) turns back at a fold (rear inversion), located by arclength continuation where t_eps
 // changes sign: just above the last eps the continuation in eps reached (measured: last steady
