@@ -195,9 +195,10 @@ TEST(Verdict, DetourFoldIsNoVerdict) {
 // the warm start's continuation left in the solvers it used (the start's sensitivities and tube,
 // a remap it rejected, a shape it handed over) does not steer it. ES A = 3, alpha 2%, a/R 0.75
 // at the standard preset, as a sweep reaches eps 0.6 from its steady shape at 0.4 (N = 72): the
-// warm start fails, and the fallback used to go on from N = 72's state to N = 160 and stall there
-// (coverage grid, 168 s), while the solve from the sphere is steady at N = 112 (96 s). With the
-// solvers emptied the fallback is that solve, node for node (measured 2026-12-23, 123 s).
+// warm start fails, and the fallback used to go on from N = 72's state to N = 160 and end there
+// (in the coverage grid stalled after 168 s; here not_converged after 10619 operator evaluations),
+// while the solve from the sphere is steady at N = 112 (4677 evaluations, 96 s). With the solvers
+// emptied the fallback is that solve, node for node (measured 2026-12-23; 163 s for the test).
 TEST(Verdict, FailedWarmStartFallsBackToTheSolveFromTheSphere) {
   const CapsuleSolverOptions o = Preset("standard");
   const CapsuleParameters before = Capsule(EvansSkalakLaw{3.0}, 0.02, 0.75, 0.4),
