@@ -172,14 +172,19 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   // Every solver this solve uses, each started once: the wall clock and its meter are the solve's.
   std::vector<Impl*> used;
   CostMeter meter;
+  // What a solver carries from one continuation to the next (its warm state, its hand-over),
+  // emptied at its first use in this solve and for the fallback from a failed warm start.
+  const auto empty = [](Impl* s) {
+    s->Adopt(nullptr);
+    s->handover = {};
+  };
   const auto begin = [&](Impl* s) {
     if (std::find(used.begin(), used.end(), s) != used.end()) return s;
     s->start = t0;
     s->meter = &meter;
     s->operator_evaluations = 0;
     s->iterations = 0;
-    s->Adopt(nullptr);
-    s->handover = {};
+    empty(s);
     used.push_back(s);
     return s;
   };
@@ -340,10 +345,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       // the solvers it used (its start's sensitivities and tube, a remap it rejected, a shape it
       // handed over), so that the fallback's verdict is that of a solve from the sphere.
       if (fallback)
-        for (Impl* s : used) {
-          s->Adopt(nullptr);
-          s->handover = {};
-        }
+        for (Impl* s : used) empty(s);
       solver = base;
       auto from_sphere = [&] { return from_sphere_on(base); };
       auto via_parachute = [&] { return base->ViaPreInflation(p, options_.routes.parachute_eps); };
