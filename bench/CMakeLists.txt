@@ -15,15 +15,22 @@ target_link_libraries(capsule_accuracy PRIVATE capfit::forward)
 add_executable(verdict_paths verdict_paths.cc)
 target_link_libraries(verdict_paths PRIVATE capfit::forward)
 
+# Follows a steady shape as the bending modulus is lowered at a fixed eps (docs/model.md, "Known
+# limitations"); --quick is its CTest smoke run.
+add_executable(bending_path bending_path.cc)
+target_link_libraries(bending_path PRIVATE capfit::forward)
+
 if(BUILD_TESTING)
   add_test(NAME numerics_tables_smoke COMMAND numerics_tables --quick)
   add_test(NAME capsule_accuracy_smoke COMMAND capsule_accuracy --quick)
   add_test(NAME verdict_paths_smoke COMMAND verdict_paths --quick --jobs 1)
+  add_test(NAME bending_path_smoke COMMAND bending_path --quick)
   capfit_label_tests(LABELS solver TESTS numerics_tables_smoke capsule_accuracy_smoke
-                     verdict_paths_smoke)
+                     verdict_paths_smoke bending_path_smoke)
   capfit_tier_target(solver numerics_tables)
   capfit_tier_target(solver capsule_accuracy)
   capfit_tier_target(solver verdict_paths)
+  capfit_tier_target(solver bending_path)
   capfit_check_test_labels()
 endif()
 
