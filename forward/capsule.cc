@@ -79,6 +79,7 @@ bool CapsuleRouteOptions::IsValid(std::string* error) const {
   if (!(alpha > 0.0 && parachute_eps > 0.0 && first_eps > 0.0))
     return Invalid(error, "routes.alpha, parachute_eps and first_eps must be > 0");
   if (!(es_A > 0.0 && es_eps > 0.0)) return Invalid(error, "routes.es_A and es_eps must be > 0");
+  if (!(bending >= 0.0)) return Invalid(error, "routes.bending must be >= 0");
   return true;
 }
 
@@ -306,6 +307,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   };
   Impl* const base = begin(impl_.get());
   Impl* solver = base;
+  bool from_sphere_solved = false;  // the routes were tried (not a warm start alone)
   if (p.eps == 0.0) {
     base->SetMap(MaterialMap{});
     out = base->Sphere(pr);
@@ -347,6 +349,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
       if (fallback)
         for (Impl* s : used) empty(s);
       solver = base;
+      from_sphere_solved = true;
       auto from_sphere = [&] { return from_sphere_on(base); };
       auto via_parachute = [&] { return base->ViaPreInflation(p, options_.routes.parachute_eps); };
       // (For a squeezed start from routes.parachute_eps on, the two routes are the same solve.)
@@ -412,6 +415,25 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     }
   }
   std::tie(out, solver) = refine(solver, std::move(out));
+  // The last route, for a compressed rim that the finest nodes the solve reached could not follow
+  // in eps (CapsuleRouteOptions::bending); after a fold or a stop it is not tried.
+  if (newton && from_sphere_solved && p.bending < options_.routes.bending &&
+      out.status != SolveStatus::kSteady && !IsStop(out.failure) &&
+      out.failure != SolveFailure::kFold && out.last_shape.valid() && out.last_shape.min_T1 < 0.0) {
+    solver->handover = {};
+    auto [bent, bent_solver] = refine(solver, solver->ViaStifferBending(p));
+    if (bent.status == SolveStatus::kSteady) {
+      out = std::move(bent);
+      solver = bent_solver;
+    } else {
+      char buf[80];
+      std::snprintf(buf, sizeof buf,
+                    "; via a stiffer bending modulus (B = %g at N = %d): ", options_.routes.bending,
+                    solver->n());
+      out.message += buf + bent.message;
+      if (IsStop(bent.failure)) out.failure = bent.failure;  // not every route was tried
+    }
+  }
   if (p.eps > 0.0) std::tie(out, solver) = refine_wall(solver, std::move(out));
   out.parameters = p;
   out.membrane_intervals = solver->n();

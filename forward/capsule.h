@@ -42,11 +42,11 @@
 //
 // Where the continuation in eps stalls on a resolved branch, the branch is followed in its
 // arclength through turning points (capsule_branch.cc). The routes (pre-inflated parachute,
-// stiffer area modulus) are paths through parameter space, and every one is tried before a
-// failure is reported; a shape the nodes do not resolve is handed to a solver with more
-// intervals, up to max_membrane_intervals (the parachute route's, when it reached the target's
-// eps, before the continuation from the sphere is tried). docs/model.md, "Verdicts, branches and
-// resolution".
+// stiffer area modulus, stiffer bending) are paths through parameter space, and every one is
+// tried before a failure is reported; a shape the nodes do not resolve is handed to a solver with
+// more intervals, up to max_membrane_intervals (the parachute route's, when it reached the
+// target's eps, before the continuation from the sphere is tried). docs/model.md, "Verdicts,
+// branches and resolution".
 //
 // Status: kSteady (converged, resolved by the N material nodes (see max_tension_tail) and, where
 // some tension is compressive, linearly stable (see check_stability)); kNoSteadyState only for a
@@ -227,6 +227,17 @@ struct CapsuleRouteOptions {
   // parachute branch continues down to eps 0.014 (measured, standard preset).
   double es_A = 3.0;
   double es_eps = 0.05;
+  // A compressed rim is a bending boundary layer of width about sqrt(B/|T1|), which at the
+  // paper's B = 1e-5 outgrows the nodes in strong flow: there the continuation in eps stalls,
+  // although a steady shape may exist. When a solve from the sphere (the routes above and the
+  // refinement) fails on a compressed shape (ShapeEvidence::min_T1 < 0) with B below `bending`,
+  // the capsule with B = `bending`, whose rim the nodes resolve, is solved at eps on the finest
+  // nodes the solve reached, and B lowered there to the requested one in geometric steps.
+  // ES A = 3, alpha 2%, a/R 0.9, eps 0.4: the continuation in eps stalls at eps 0.3924 at
+  // N = 160; from B = 1e-3 the path reaches B = 1e-5, steady and stable, at N = 112 and 160
+  // (bench/bending_path; docs/model.md, "Known limitations"). It costs a failing solve a minute
+  // or two there, so only the standard, fine and extra presets set it (presets.cc). 0: never.
+  double bending = 0.0;
 
   bool IsValid(std::string* error) const;
 };

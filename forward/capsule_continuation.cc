@@ -264,6 +264,34 @@ CapsuleSolution CapsuleSolver::Impl::ViaStifferArea(const CapsuleParameters& p) 
   return t;
 }
 
+CapsuleSolution CapsuleSolver::Impl::ViaStifferBending(const CapsuleParameters& p) {
+  // B lowered at p.eps by a factor of 2 a step; a failed step is tried again with the square
+  // root of its factor, from the last steady shape and what its solve learnt (a failed step's
+  // Broyden updates would lead the retry astray), until the factor is within 0.5% of 1: the steps
+  // of bench/bending_path. Fifths of the way with four halvings (Path) ran out of halvings at
+  // B = 1.12e-5 on ES A = 3, alpha 2%, a/R 0.9, eps 0.4 at N = 160, where these steps reach 1e-5.
+  CapsuleParameters q = p;
+  q.bending = options.routes.bending;
+  CapsuleSolution s = Continue(MakeProblem(q), ColdStart(p.size), 0.0);
+  CapsuleWarmState good = state;
+  for (double factor = 0.5; s.status == SolveStatus::kSteady && q.bending > p.bending;) {
+    CapsuleParameters next = q;
+    next.bending = std::max(p.bending, q.bending * factor);
+    SetMap(s.map);  // a failed step may have moved the nodes
+    CapsuleSolution trial = Continue(MakeProblem(next), Pack(s.nodes, s.U, 0.0), p.eps);
+    if (trial.status == SolveStatus::kSteady) {
+      s = std::move(trial);
+      q = next;
+      good = state;
+    } else {
+      Adopt(&good);
+      factor = std::sqrt(factor);
+      if (factor > 0.995 || IsStop(trial.failure)) return Intermediate(std::move(trial));
+    }
+  }
+  return Intermediate(std::move(s));
+}
+
 CapsuleSolution CapsuleSolver::Impl::Path(const CapsuleParameters& from, CapsuleSolution s,
                                           const CapsuleParameters& to) {
   // At s's eps, the pre-inflation and the law parameter moved from `from`'s to `to`'s in steps

@@ -407,6 +407,9 @@ struct CapsuleSolver::Impl {
   CapsuleSolution ViaPreInflation(const CapsuleParameters& p, double eps_detour);
   // The Evans-Skalak capsule with A = routes.es_A solved at p.eps, then along Path to p.
   CapsuleSolution ViaStifferArea(const CapsuleParameters& p);
+  // The capsule with B = routes.bending solved at p.eps from the sphere, then B lowered there to
+  // p's in geometric steps.
+  CapsuleSolution ViaStifferBending(const CapsuleParameters& p);
   // From the steady s of `from` (same law kind) to `to`: the pre-inflation and law parameter at
   // from.eps, then eps to to.eps; s's failure when it is not steady, or the first failing step.
   CapsuleSolution Path(const CapsuleParameters& from, CapsuleSolution s,

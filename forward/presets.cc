@@ -53,6 +53,8 @@ bool ApplyPreset(const std::string& name, CapsuleSolverOptions* o, std::string* 
   o->resolution.min_wall_h = r.min_wall_h;
   o->tube.wall_h = r.wall_h;
   o->tube.wall_h_max = r.wall_h_max;
+  // The stiffer-bending route costs a failing solve at large N a minute or two (capsule.h).
+  o->routes.bending = name == "fast" ? 0.0 : 1e-3;
   return true;
 }
 

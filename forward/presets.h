@@ -16,7 +16,8 @@ namespace capfit {
 
 const std::vector<std::string>& PresetNames();  // fast, standard, fine, extra
 
-// Sets the resolution fields of *options; false (with *error) for an unknown name.
+// Sets the resolution fields of *options (and, for a capsule, whether the stiffer-bending route
+// is tried: CapsuleRouteOptions::bending); false (with *error) for an unknown name.
 bool ApplyPreset(const std::string& name, RigidSphereOptions* options, std::string* error);
 bool ApplyPreset(const std::string& name, CapsuleSolverOptions* options, std::string* error);
 

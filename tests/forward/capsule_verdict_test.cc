@@ -222,6 +222,29 @@ TEST(Verdict, FailedWarmStartFallsBackToTheSolveFromTheSphere) {
   EXPECT_EQ(warm.Cr, sphere.Cr);
 }
 
+// The stiffer-bending route (CapsuleRouteOptions::bending, set by the standard preset): ES A = 3,
+// alpha 2%, a/R 0.9, eps 0.4 at N = 112 alone. Its continuation in eps from the sphere stalls at
+// eps 0.353 on shapes the nodes do not resolve, and the parachute route is under-resolved at eps
+// 0.4, so without this route the solve ends under_resolved (measured, 48 s). With B = 1e-3 the
+// compressed rim is wide enough for the nodes, and B lowered at eps 0.4 reaches 1e-5: steady and
+// stable. Reference: the same path at N = 160 (`bench/bending_path --eps 0.4 --A 3 --alpha 0.02
+// --size 0.9 --intervals 160`): Lx 2.723423, Cr -1.164014, growth rate -0.0101 V/R. The bench's
+// path (the route's steps) at N = 112 is 1e-6 R off in Lx and 0.13% in Cr, a route with other
+// steps at N = 96 9e-6 R and 0.5%, and at N = 160 2e-6 R and 0.19%: tolerances 2e-5 R and 0.5%.
+TEST(Verdict, CompressedRimIsReachedThroughAStifferBendingModulus) {
+  CapsuleSolverOptions o = Preset("standard");
+  o.resolution.membrane_intervals = 112;
+  o.resolution.max_membrane_intervals = 0;
+  ASSERT_GT(o.routes.bending, 0.0);
+  const CapsuleSolution s = CapsuleSolver(o).Solve(Capsule(EvansSkalakLaw{3.0}, 0.02, 0.9, 0.4));
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_EQ(s.membrane_intervals, 112);
+  EXPECT_NEAR(s.Lx, 2.723423, 2e-5);
+  EXPECT_NEAR(s.Cr, -1.164014, 0.005 * 1.164014);
+  EXPECT_LT(s.max_growth_rate, 0.0);
+  EXPECT_LT(s.last_shape.min_T1, 0.0);  // a compressed rim
+}
+
 // The slug branch of Sk C = 1, alpha 1%, a/R 0.85 followed from the sphere (no parachute route,
 // N = 48) turns back at a fold (rear inversion), located by arclength continuation where t_eps
 // changes sign: just above the last eps the continuation in eps reached (measured: last steady
