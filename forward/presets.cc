@@ -16,17 +16,20 @@ struct Resolution {
   // The film at the wall (CapsuleResolutionOptions): wall elements of at most this many film
   // thicknesses, refined down to min_wall_h.
   double max_wall_to_film, min_wall_h;
+  // CapsuleRouteOptions::bending, the stiffer-bending route's B (0: not tried). It costs a
+  // failing solve at large N a minute or two (capsule.h), so fast does without it.
+  double bending_route;
 };
 
 bool Lookup(const std::string& name, Resolution* r, std::string* error) {
   if (name == "fast") {
-    *r = {8, 32, 48, 0.2, 0.6, 6.0, 0.1};
+    *r = {8, 32, 48, 0.2, 0.6, 6.0, 0.1, 0.0};
   } else if (name == "standard") {
-    *r = {16, 48, 160, 0.1, 0.5, 3.0, 0.025};
+    *r = {16, 48, 160, 0.1, 0.5, 3.0, 0.025, 1e-3};
   } else if (name == "fine") {
-    *r = {32, 64, 160, 0.05, 0.25, 2.0, 0.0125};
+    *r = {32, 64, 160, 0.05, 0.25, 2.0, 0.0125, 1e-3};
   } else if (name == "extra") {
-    *r = {48, 96, 160, 0.05, 0.25, 2.0, 0.0125};
+    *r = {48, 96, 160, 0.05, 0.25, 2.0, 0.0125, 1e-3};
   } else {
     if (error) *error = "unknown preset '" + name + "' (expected fast, standard, fine or extra)";
     return false;
@@ -53,8 +56,7 @@ bool ApplyPreset(const std::string& name, CapsuleSolverOptions* o, std::string* 
   o->resolution.min_wall_h = r.min_wall_h;
   o->tube.wall_h = r.wall_h;
   o->tube.wall_h_max = r.wall_h_max;
-  // The stiffer-bending route costs a failing solve at large N a minute or two (capsule.h).
-  o->routes.bending = name == "fast" ? 0.0 : 1e-3;
+  o->routes.bending = r.bending_route;
   return true;
 }
 
