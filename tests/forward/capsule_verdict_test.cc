@@ -222,6 +222,20 @@ TEST(Verdict, FailedWarmStartFallsBackToTheSolveFromTheSphere) {
   EXPECT_EQ(warm.Cr, sphere.Cr);
 }
 
+// A steady, stable shape with a compressed rim on n intervals, at a reference's Lx and Cr, to the
+// tolerances the two tests below justify: 2e-5 R and 0.5%.
+void ExpectStableCompressedRim(const CapsuleSolution& s, int n, double Lx, double Cr) {
+  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
+  EXPECT_EQ(s.membrane_intervals, n);
+  EXPECT_NEAR(s.Lx, Lx, 2e-5);
+  EXPECT_NEAR(s.Cr, Cr, 0.005 * std::abs(Cr));
+  EXPECT_LT(s.max_growth_rate, 0.0);
+  EXPECT_LT(s.last_shape.min_T1, 0.0);
+  std::printf("N %d, Lx %.7f, Cr %.6f, growth rate %.4g V/R, min T1 %.4f G_s, %.1f s\n",
+              s.membrane_intervals, s.Lx, s.Cr, s.max_growth_rate, s.last_shape.min_T1,
+              s.wall_seconds);
+}
+
 // The stiffer-bending route (CapsuleRouteOptions::bending, set by the standard preset): ES A = 3,
 // alpha 2%, a/R 0.9, eps 0.4 at N = 112 alone. Its continuation in eps from the sphere stalls at
 // eps 0.353 on shapes the nodes do not resolve, and the parachute route is under-resolved at eps
@@ -236,13 +250,24 @@ TEST(Verdict, CompressedRimIsReachedThroughAStifferBendingModulus) {
   o.resolution.membrane_intervals = 112;
   o.resolution.max_membrane_intervals = 0;
   ASSERT_GT(o.routes.bending, 0.0);
-  const CapsuleSolution s = CapsuleSolver(o).Solve(Capsule(EvansSkalakLaw{3.0}, 0.02, 0.9, 0.4));
-  ASSERT_EQ(s.status, SolveStatus::kSteady) << s.message;
-  EXPECT_EQ(s.membrane_intervals, 112);
-  EXPECT_NEAR(s.Lx, 2.723423, 2e-5);
-  EXPECT_NEAR(s.Cr, -1.164014, 0.005 * 1.164014);
-  EXPECT_LT(s.max_growth_rate, 0.0);
-  EXPECT_LT(s.last_shape.min_T1, 0.0);  // a compressed rim
+  ExpectStableCompressedRim(CapsuleSolver(o).Solve(Capsule(EvansSkalakLaw{3.0}, 0.02, 0.9, 0.4)),
+                            112, 2.723423, -1.164014);
+}
+
+// The stiffer-bending route at the whole standard preset, against another path at another N:
+// Sk C = 0.3 (the softest area modulus of the grid), alpha 0, a/R 0.9, eps 0.4. Its continuations
+// stall: from the sphere at eps 0.0021 on N = 48, through the parachute route at eps 0.016, where
+// its shape refined to N = 112 stalls too (without the route: `stalled`, 53 s, measured
+// 2026-12-24). The route, on N = 112, is steady. Reference: B lowered from 1e-3 at eps 0.4 on
+// N = 160 by the public warm starts (`bench/bending_path --eps 0.4 --C 0.3 --alpha 0 --size 0.9
+// --intervals 160`): Lx 2.361158, Cr -1.091525, growth rate -0.0114 V/R. This solve was measured
+// 6e-6 R and 0.14% from it (N = 112: Lx 2.3611517, Cr -1.090043, growth rate -0.0113). Between
+// N and paths at such compressed rims Lx differs by up to 9e-6 R and Cr by up to 0.5% (the test
+// above): tolerances 2e-5 R and 0.5%.
+TEST(Verdict, SoftAreaCompressedRimAgreesWithTheBendingPathAtAFinerN) {
+  ExpectStableCompressedRim(
+      CapsuleSolver(Preset("standard")).Solve(Capsule(SkalakLaw{0.3}, 0.0, 0.9, 0.4)), 112,
+      2.361158, -1.091525);
 }
 
 // The slug branch of Sk C = 1, alpha 1%, a/R 0.85 followed from the sphere (no parachute route,
