@@ -565,7 +565,7 @@ int RunImport(const std::string& folder) {
 
 struct SynthArgs {
   SolveArgs law;
-  std::string eps, outline = "full", format = "csv", flow = "eps";
+  std::string eps, outline = "full", format = "csv", flow = "eps", noise = "normal";
   double pixel_size = 0.0;  // in R; > 0 rounds to pixel centres
   capfit::SynthOptions options;
 };
@@ -581,6 +581,7 @@ int RunSynth(SynthArgs& a) {
   o.preset = a.law.preset;
   o.outline = a.outline == "half" ? capfit::Outline::kHalf : capfit::Outline::kFull;
   capfit::ParseSynthFormat(a.format, &o.format);  // checked by CLI11
+  capfit::ParseSynthNoise(a.noise, &o.noise);      // checked by CLI11
   o.flow = a.flow == "Q" ? capfit::SynthFlow::kFlowRate : capfit::SynthFlow::kEps;
   if (a.pixel_size > 0) {
     o.pixels_per_R = 1.0 / a.pixel_size;
@@ -717,7 +718,9 @@ int main(int argc, char** argv) {
   synth_cmd->add_option("--bending", synth.law.bending, "Bending modulus B = B_s/(G_s R^2)");
   synth_cmd->add_option("--preset", synth.law.preset, "Resolution preset: fast, standard, fine, extra")
       ->check(CLI::IsMember(capfit::PresetNames()));
-  synth_cmd->add_option("--sigma", synth.options.sigma, "Gaussian noise normal to the curve, in R");
+  synth_cmd->add_option("--sigma", synth.options.sigma, "Gaussian noise level, in R (the points' RMS distance from the curve)");
+  synth_cmd->add_option("--noise", synth.noise, "normal: along the curve's normal; isotropic: independent in x and y")
+      ->check(CLI::IsMember({"normal", "isotropic"}));
   CLI::Option* pixel_size = synth_cmd->add_option(
       "--pixel-size", synth.pixel_size, "Pixel size in R: scale 1/P px per R, points rounded to pixel centres");
   synth_cmd->add_option("--pixels-per-R", synth.options.pixels_per_R, "Scale in px per R (default 100), no rounding")

@@ -75,10 +75,11 @@ struct Curve {
 // Figure of profile i: tube walls, measured points (both halves), the best law's model (solid)
 // and the other laws' (dashed), in R with equal scales; legend at the right.
 std::string ShapeFigure(const MeasuredProfile& measured, const std::vector<Curve>& curves) {
+  const Eigen::Matrix2Xd& points = measured.Samples();
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin;
-  for (Eigen::Index j = 0; j < measured.points.cols(); ++j) {
-    xmin = std::min(xmin, measured.points(0, j));
-    xmax = std::max(xmax, measured.points(0, j));
+  for (Eigen::Index j = 0; j < points.cols(); ++j) {
+    xmin = std::min(xmin, points(0, j));
+    xmax = std::max(xmax, points(0, j));
   }
   for (const Curve& c : curves)
     for (Eigen::Index j = 0; j < c.profile->model.nodes.cols(); ++j) {
@@ -119,10 +120,10 @@ std::string ShapeFigure(const MeasuredProfile& measured, const std::vector<Curve
                  : std::string("class=\"other\" stroke=\"") + kPalette[(k - 1) % 5] + "\"")
       << " data-law=\"" << ToString(c.law->law) << "\"/>\n";
   }
-  for (Eigen::Index j = 0; j < measured.points.cols(); ++j)
+  for (Eigen::Index j = 0; j < points.cols(); ++j)
     for (double sign : {-1.0, 1.0})
-      s << "<circle cx=\"" << Sig(measured.points(0, j)) << "\" cy=\""
-        << Sig(sign * measured.points(1, j)) << "\" r=\"0.012\" class=\"measured\"/>";
+      s << "<circle cx=\"" << Sig(points(0, j)) << "\" cy=\"" << Sig(sign * points(1, j))
+        << "\" r=\"0.012\" class=\"measured\"/>";
   s << "\n";
   // Legend: measured, then the laws in rank order.
   const double lx = xmax + 0.15;
@@ -250,7 +251,7 @@ void CapsuleSection(std::ostringstream& s, const FittedCapsule& c) {
     else if (std::isfinite(m.eps))
       s << ": &epsilon; = " << Cell(m.eps);
     s << "</figcaption>\n</figure>\n";
-    if (bp && bp->distances.size() > 0 && bp->distances.size() == m.points.cols())
+    if (bp && bp->distances.size() > 0 && bp->distances.size() == m.Samples().cols())
       s << "<figure>\n"
         << ResidualFigure(bp->distances) << "<figcaption>" << Escape(m.name)
         << ": distance of each measured point to the " << ToString(best->law)

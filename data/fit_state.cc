@@ -137,6 +137,7 @@ FieldsOf<S, CriticalRouteResult> Fields(IO& io, S& c) {
   io("alpha_high", c.alpha_high);
   io("alphas", c.alphas);
   io("eps_c", c.eps_c);
+  io("preset", c.preset);
   io("wall_seconds", c.wall_seconds);
 }
 
@@ -156,6 +157,7 @@ template <class IO, class S>
 FieldsOf<S, MeasuredProfile> Fields(IO& io, S& p) {
   io("name", p.name);
   io("points", p.points);
+  io("samples", p.samples);
   io("eps", p.eps);
   io("mu_V", p.mu_V);
   io("fold_rms", p.fold_rms);

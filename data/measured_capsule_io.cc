@@ -15,6 +15,11 @@ namespace {
 constexpr double kWallSlack = 0.01;  // a point may lie this far beyond the wall
 constexpr double kPoleGap = 0.1;     // a half outline's ends may lie this far from the axis
 constexpr double kLargestGap = 0.1;  // a gap (HalfProfileResult::gap_length) shorter is harmless
+// Loops and axis crossings of a contour within this distance are the pixel noise of a dense
+// outline, not crossings of the capsule's contour; at least this many pixels when the file is in
+// pixels (an edge detector's noise is about 0.5 px, its spacing 1 to 1.5 px).
+constexpr double kNoiseScale = 0.03;
+constexpr double kNoisePixels = 3.0;
 
 // All contours of one file as one point set, in file order, with each point's source line.
 struct FilePoints {
@@ -126,6 +131,10 @@ bool ToMeasuredCapsule(const CapsuleFolder& folder, MeasuredCapsule* out,
   out->Ks_over_Gs = m.Ks_over_Gs;
   out->sigma = m.sigma / m.R;
   const double slack = std::isnan(out->sigma) ? 0.0 : 3.0 * out->sigma;
+  const double noise_scale =
+      std::max(kNoiseScale, m.units == LengthUnit::kPixel ? kNoisePixels / m.R : 0.0) + slack;
+  HalfProfileOptions fold;
+  fold.noise_scale = noise_scale;
   const FrameTransform frame{m.R, m.axis, m.image_y_down, m.flow_direction};
   const double radius_m = m.RadiusInMetres();
   const char* unit = ToString(m.units);
@@ -159,7 +168,7 @@ bool ToMeasuredCapsule(const CapsuleFolder& folder, MeasuredCapsule* out,
     }
     // A half outline may be digitised on either side of the axis.
     if (entry.outline == Outline::kHalf && tube.row(1).sum() < 0) tube.row(1) *= -1.0;
-    const HalfProfileResult half = MakeHalfProfile(tube);
+    const HalfProfileResult half = MakeHalfProfile(tube, fold);
     if (half.status != ProfileStatus::kOk) {
       fail(0, half.message);
       continue;
@@ -211,14 +220,15 @@ bool ToMeasuredCapsule(const CapsuleFolder& folder, MeasuredCapsule* out,
                ": expected the outline of one capsule, on the axis at its two poles only");
       continue;
     }
-    if (!IsSimpleMeridian(half.profile)) {
+    if (!IsSimpleMeridian(half.profile, noise_scale)) {
       fail(0, "the contour crosses itself (its half-profile, closed along the axis, is not a "
-              "simple curve): expected the outline of one capsule");
+              "simple curve beyond the noise's scale): expected the outline of one capsule");
       continue;
     }
     MeasuredProfile p;
     p.name = entry.file;
     p.points = half.profile;
+    if (half.folded) p.samples = half.samples;
     p.fold_rms = half.fold_rms;
     if (!std::isnan(entry.eps)) p.eps = entry.eps;
     if (!std::isnan(entry.Ca)) p.eps = entry.Ca * m.Ks_over_Gs;  // Ca = eps G_s/K_s
@@ -228,7 +238,7 @@ bool ToMeasuredCapsule(const CapsuleFolder& folder, MeasuredCapsule* out,
     out->profiles.push_back(std::move(p));
   }
   if (!errors->empty()) return false;
-  const CapsuleRadiusResult radius = CapsuleRadius(halves);
+  const CapsuleRadiusResult radius = CapsuleRadius(halves, noise_scale);
   if (radius.status != ProfileStatus::kOk) {
     errors->push_back({m.file, 0, "capsule radius from the profiles' volumes: " + radius.message,
                        false});

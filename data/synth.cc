@@ -67,7 +67,14 @@ Eigen::Matrix2Xd PixelOutline(const CapsuleSolution& s, const SynthOptions& o, s
   std::mt19937_64 rng(seed);
   if (o.sigma > 0) {
     std::normal_distribution<double> noise(0.0, o.sigma);
-    for (Eigen::Index k = 0; k < total; ++k) p.col(k) += noise(rng) * normals.col(k);
+    for (Eigen::Index k = 0; k < total; ++k) {
+      if (o.noise == SynthNoise::kNormal) {
+        p.col(k) += noise(rng) * normals.col(k);
+      } else {
+        const double dx = noise(rng);
+        p.col(k) += Eigen::Vector2d(dx, noise(rng));
+      }
+    }
   }
   Eigen::Matrix2Xd px(2, total);
   px.row(0) = o.pixels_per_R * (p.row(0).array() + kXShiftR).matrix();
@@ -145,6 +152,19 @@ bool ParseSynthFormat(std::string_view name, SynthFormat* format) {
   for (SynthFormat f : {SynthFormat::kCsv, SynthFormat::kWpdCsv, SynthFormat::kWpdJson})
     if (name == ToString(f)) {
       *format = f;
+      return true;
+    }
+  return false;
+}
+
+const char* ToString(SynthNoise noise) {
+  return noise == SynthNoise::kNormal ? "normal" : "isotropic";
+}
+
+bool ParseSynthNoise(std::string_view name, SynthNoise* noise) {
+  for (SynthNoise n : {SynthNoise::kNormal, SynthNoise::kIsotropic})
+    if (name == ToString(n)) {
+      *noise = n;
       return true;
     }
   return false;
@@ -314,7 +334,9 @@ SynthResult WriteSynthFolder(const SynthOptions& o, const SynthResult& solved) {
       {"preset", o.preset},
       {"seed", o.seed},
       {"sigma_R", o.sigma},
-      {"noise", "Gaussian, along the normal of the model curve"},
+      {"noise", o.noise == SynthNoise::kNormal
+                    ? "Gaussian, along the normal of the model curve"
+                    : "Gaussian, independent in x and y (isotropic)"},
       {"points_per_half_profile", o.points},
       {"outline", ToString(o.outline)},
       {"format", ToString(o.format)},

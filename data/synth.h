@@ -8,9 +8,11 @@
 // Sampling: the solver's nodes are spectrally accurate (meridian_spectral.h), so the meridian is
 // evaluated from its Chebyshev series at kDenseSamples angles and resampled by arc length
 // (ResampleByArcLength) to `points` points from the front pole to the rear pole; a full outline
-// adds the mirror image (2 points - 2 in all, one closed contour). Noise: independent Gaussian
-// displacements N(0, sigma^2) along the local normal of the model curve (std::mt19937_64 seeded
-// with `seed`), so sigma is the RMS distance of the points from the curve. Pixels: X = (x + 3 R)
+// adds the mirror image (2 points - 2 in all, one closed contour). Noise (std::mt19937_64 seeded
+// with `seed`): kNormal, independent Gaussian displacements N(0, sigma^2) along the local normal of
+// the model curve; kIsotropic, independent N(0, sigma^2) in x and in y, as an edge detector's or a
+// careful hand digitisation's pixel noise. Either way sigma is the RMS distance of the points from
+// the curve (the tangential part of isotropic noise moves a point along it, to first order). Pixels: X = (x + 3 R)
 // pixels_per_R, Y = axis - r pixels_per_R with the axis at 1.5 pixels_per_R (image y down, flow
 // towards +X); with round_to_pixels each coordinate is moved to its pixel's centre (floor + 1/2).
 //
@@ -34,6 +36,10 @@ enum class SynthFormat { kCsv, kWpdCsv, kWpdJson };
 const char* ToString(SynthFormat format);  // "csv", "wpd-csv", "wpd-json"
 bool ParseSynthFormat(std::string_view name, SynthFormat* format);
 
+enum class SynthNoise { kNormal, kIsotropic };
+const char* ToString(SynthNoise noise);  // "normal", "isotropic"
+bool ParseSynthNoise(std::string_view name, SynthNoise* noise);
+
 enum class SynthFlow { kEps, kFlowRate };
 const char* ToString(SynthFlow flow);  // "eps", "Q"
 
@@ -43,7 +49,8 @@ struct SynthOptions {
   std::string preset = "standard";
   int points = 150;           // per half-profile, front pole to rear pole
   Outline outline = Outline::kFull;
-  double sigma = 0.0;         // noise normal to the curve, in R
+  double sigma = 0.0;         // noise level, in R (header comment)
+  SynthNoise noise = SynthNoise::kNormal;
   double pixels_per_R = 100.0;
   bool round_to_pixels = false;
   SynthFormat format = SynthFormat::kCsv;

@@ -56,7 +56,7 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
       return;
     }
     out[i].offset = d.offset;
-    out[i].distances = PointDistances(m.points, curve, d.offset);
+    out[i].distances = PointDistances(m.Samples(), curve, d.offset);
     if (!std::isfinite(d.offset) || !out[i].distances.allFinite()) {
       failure[i] = "profile distance: not finite";
       reason[i] = EvaluationFailure::kNonFinite;

@@ -52,7 +52,7 @@ class FitResidual {
       solvers_.push_back(std::make_unique<CapsuleSolver>(solver_options));
       last_.emplace_back();
     }
-    for (const MeasuredProfile& p : capsule.profiles) points_ += static_cast<int>(p.points.cols());
+    for (const MeasuredProfile& p : capsule.profiles) points_ += static_cast<int>(p.Samples().cols());
   }
 
   // Drops the last steady solutions, so that the next evaluation solves every profile afresh,

@@ -101,7 +101,7 @@ bool AtlasStart(const MeasuredCapsule& c, FitLaw law, const ParameterLayout& L, 
         break;
       }
       if (po.metric == ProfileMetric::kRmsClosestPoint)
-        cost += 0.5 * PointDistances(c.profiles[i].points, shape.curve, d.offset).squaredNorm() /
+        cost += 0.5 * PointDistances(c.profiles[i].Samples(), shape.curve, d.offset).squaredNorm() /
                 (sigma * sigma);
       else
         cost += d.value * d.value;

@@ -16,11 +16,18 @@ namespace capfit {
 struct MeasuredProfile {
   std::string name;         // the profile file, as the manifest names it
   Eigen::Matrix2Xd points;  // half-profile (x, r) in R, front pole first
+  // A full outline's measured points at (x, |r|) in R: its upper half, then its mirrored lower
+  // half, each front pole first; empty for a half outline, whose points are `points`. The fit's
+  // point residuals are these (Samples()); `points`, a full outline's two halves averaged, gives
+  // the descriptors, the model's offset and the area metric, which need one ordered polyline.
+  Eigen::Matrix2Xd samples;
   // Flow condition: a known capillary number mu V/G_s, or the mean velocity V = Q/(pi R^2) in m/s
   // times the viscosity mu in Pa s (then eps = mu V / G_s with G_s fitted); NaN when not given.
   double eps = std::numeric_limits<double>::quiet_NaN();
   double mu_V = std::numeric_limits<double>::quiet_NaN();  // mu Q/(pi R^2), in N/m
   double fold_rms = 0.0;    // disagreement of the two halves of a full outline, in R
+
+  const Eigen::Matrix2Xd& Samples() const { return samples.cols() > 0 ? samples : points; }
 };
 
 struct MeasuredCapsule {

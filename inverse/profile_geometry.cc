@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numeric>
 
@@ -80,17 +81,13 @@ Eigen::Matrix2Xd Gather(const Eigen::Matrix2Xd& p, const std::vector<int>& order
   return out;
 }
 
-Eigen::Matrix2Xd Mirrored(Eigen::Matrix2Xd p) {
-  p.row(1) = -p.row(1);
-  return p;
-}
-
 // The axis crossing on the segment from `inside` (r != 0) to `outside`: `outside` itself when it
-// is on the axis, else the linear interpolation to r = 0.
+// is on the axis, else the linear interpolation to r = 0 (set exactly: ResampleByArcLength treats
+// an end at r = 0 as a pole).
 Eigen::Vector2d AxisCap(const Eigen::Vector2d& inside, const Eigen::Vector2d& outside) {
   if (outside.y() == 0.0) return outside;
   const double t = inside.y() / (inside.y() - outside.y());
-  return inside + t * (outside - inside);
+  return {inside.x() + t * (outside.x() - inside.x()), 0.0};
 }
 
 struct Fold {
@@ -99,46 +96,91 @@ struct Fold {
   Eigen::Matrix2Xd upper, lower;  // both front pole first, lower mirrored to r >= 0
 };
 
-// Splits a closed ordered outline (signed r) at its two axis crossings.
-Fold SplitAtAxis(const Eigen::Matrix2Xd& ring) {
+// Splits a closed ordered outline (signed r) at its two axis crossings. Noise at a pole makes the
+// contour cross the axis back and forth there: a run of points on one side whose largest |r| is
+// below noise_scale is such an excursion, and joins the side around it (smallest runs first);
+// any other run beyond the two sides is a real crossing and fails. Every point keeps its side's
+// sign after the fold, r -> |r|: an excursion's points lie within noise of the axis either way.
+Fold SplitAtAxis(const Eigen::Matrix2Xd& ring, double noise_scale) {
   Fold f;
   const int m = static_cast<int>(ring.cols());
   const auto sign = [&](int i) {
     const double r = ring(1, ((i % m) + m) % m);
     return r > 0 ? 1 : (r < 0 ? -1 : 0);
   };
-  std::vector<int> nonzero;
+  // Runs of one sign in ring order, over the points off the axis (an on-axis point inside a run
+  // stays in it; one between runs only caps them).
+  struct Run {
+    int sign, first, last;  // ring indices, first <= last, unwrapped (first < 0 across index 0)
+    double height;          // largest |r|
+  };
+  std::vector<int> off;
   for (int i = 0; i < m; ++i)
-    if (sign(i) != 0) nonzero.push_back(sign(i));
-  int changes = 0;
-  for (size_t k = 0; k < nonzero.size(); ++k)
-    changes += nonzero[k] != nonzero[(k + 1) % nonzero.size()];
-  if (changes != 2) {
+    if (sign(i) != 0) off.push_back(i);
+  std::vector<Run> runs;
+  for (int i : off) {
+    if (!runs.empty() && runs.back().sign == sign(i)) {
+      runs.back().last = i;
+      runs.back().height = std::max(runs.back().height, std::abs(ring(1, i)));
+    } else {
+      runs.push_back({sign(i), i, i, std::abs(ring(1, i))});
+    }
+  }
+  if (runs.size() > 1 && runs.front().sign == runs.back().sign) {  // the run across index 0
+    runs.front().first = runs.back().first - m;
+    runs.front().height = std::max(runs.front().height, runs.back().height);
+    runs.pop_back();
+  }
+  const int changes = runs.size() > 1 ? static_cast<int>(runs.size()) : 0;
+  while (runs.size() > 2) {
+    const size_t n = runs.size();
+    const size_t k = static_cast<size_t>(
+        std::min_element(runs.begin(), runs.end(),
+                         [](const Run& a, const Run& b) { return a.height < b.height; }) -
+        runs.begin());
+    if (runs[k].height >= noise_scale) break;
+    // The excursion and the runs on either side (both of the other sign) become one run.
+    const size_t before = (k + n - 1) % n, after = (k + 1) % n;
+    Run joined{runs[before].sign, runs[before].first, runs[after].last,
+               std::max({runs[before].height, runs[k].height, runs[after].height})};
+    std::vector<Run> next;
+    if (k == 0) {  // the previous run is the list's last: the joined run crosses index 0
+      joined.first -= m;
+      next.push_back(joined);
+      next.insert(next.end(), runs.begin() + 2, runs.end() - 1);
+    } else if (k == n - 1) {  // the next run is the list's first
+      joined.last += m;
+      next.insert(next.end(), runs.begin() + 1, runs.end() - 2);
+      next.push_back(joined);
+    } else {
+      next.insert(next.end(), runs.begin(), runs.begin() + before);
+      next.push_back(joined);
+      next.insert(next.end(), runs.begin() + after + 1, runs.end());
+    }
+    runs = std::move(next);
+  }
+  if (runs.size() != 2) {
     f.message = "a full outline must cross the axis exactly twice; this one changes side " +
-                std::to_string(changes) + " times (noise at a pole, or a misplaced axis)";
+                std::to_string(changes) +
+                " times beyond the noise (a contour crossing the axis, or a misplaced axis)";
     return f;
   }
-  const auto previous_nonzero_sign = [&](int i) {
-    do --i;
-    while (sign(i) == 0);
-    return sign(i);
-  };
-  // Each side: from its first point after the other side's last one to its last point (points
-  // on the axis between them stay in).
-  const auto side = [&](int s) {
-    int first = 0;
-    while (!(sign(first) == s && previous_nonzero_sign(first) == -s)) ++first;
-    int last = first;
-    for (int i = first; sign(i) != -s; ++i)
-      if (sign(i) == s) last = i;
-    Eigen::Matrix2Xd out(2, last - first + 3);
-    out.col(0) = AxisCap(ring.col(first % m), ring.col((first - 1 + m) % m));
-    for (int i = first; i <= last; ++i) out.col(i - first + 1) = ring.col(i % m);
-    out.col(last - first + 2) = AxisCap(ring.col(last % m), ring.col((last + 1) % m));
+  // Each side: its run's points at |r|, capped by the axis crossings towards the neighbouring
+  // points of the other side.
+  const auto side = [&](const Run& run) {
+    const auto at = [&](int i) { return Eigen::Vector2d(ring.col(((i % m) + m) % m)); };
+    Eigen::Matrix2Xd out(2, run.last - run.first + 3);
+    out.col(0) = AxisCap(at(run.first), at(run.first - 1));
+    for (int i = run.first; i <= run.last; ++i)
+      out.col(i - run.first + 1) = Eigen::Vector2d(at(i).x(), std::abs(at(i).y()));
+    out.col(run.last - run.first + 2) = AxisCap(at(run.last), at(run.last + 1));
     return out;
   };
-  f.upper = OrientFrontFirst(side(1));
-  f.lower = OrientFrontFirst(Mirrored(side(-1)));
+  const Run& upper = runs[0].sign > 0 ? runs[0] : runs[1];
+  const Run& lower = runs[0].sign > 0 ? runs[1] : runs[0];
+  f.upper = OrientFrontFirst(side(upper));
+  f.lower = OrientFrontFirst(side(lower));
+  for (Eigen::Matrix2Xd* half : {&f.upper, &f.lower}) half->row(1) = half->row(1).cwiseAbs();
   f.status = ProfileStatus::kOk;
   return f;
 }
@@ -221,24 +263,66 @@ ProfileStatus CheckProfilePoints(const Eigen::Matrix2Xd& points, std::string* me
   return ProfileStatus::kOk;
 }
 
-std::vector<int> ContourOrder(const Eigen::Matrix2Xd& points, bool closed) {
+std::vector<int> ContourOrder(const Eigen::Matrix2Xd& points, bool closed, double scale) {
   const int n = static_cast<int>(points.cols());
   if (n < 3) {
     std::vector<int> order(n);
     std::iota(order.begin(), order.end(), 0);
     return order;
   }
-  std::vector<int> tour = NearestNeighbourChain(points, IndexOfLargestX(points));
+  // The skeleton: every point when scale is 0, else points at least scale apart (greedy, from
+  // the front pole), whose spacing is then large against the noise.
+  std::vector<int> skeleton{IndexOfLargestX(points)};
+  for (int i = 0; i < n; ++i) {
+    bool far = true;
+    for (int k : skeleton)
+      if ((points.col(i) - points.col(k)).squaredNorm() < scale * scale ||
+          points.col(i) == points.col(k)) {
+        far = false;
+        break;
+      }
+    if (far) skeleton.push_back(i);
+  }
+  const Eigen::Matrix2Xd nodes = Gather(points, skeleton);
+  const int m = static_cast<int>(skeleton.size());
+  std::vector<int> tour = NearestNeighbourChain(nodes, 0);
   if (closed) {
-    TwoOpt(points, -1, &tour);
+    TwoOpt(nodes, -1, &tour);
+  } else {
+    tour.push_back(m);  // the dummy node closes the path into a tour
+    TwoOpt(nodes, m, &tour);
+    const auto dummy = std::find(tour.begin(), tour.end(), m);
+    std::rotate(tour.begin(), dummy + 1, tour.end());
+    tour.pop_back();
+  }
+  if (m == n) {
+    for (int& k : tour) k = skeleton[k];
     return tour;
   }
-  tour.push_back(n);  // the dummy node closes the path into a tour
-  TwoOpt(points, n, &tour);
-  const auto dummy = std::find(tour.begin(), tour.end(), n);
-  std::rotate(tour.begin(), dummy + 1, tour.end());
-  tour.pop_back();
-  return tour;
+  // Every point at the arc length of its projection on the nearest edge of the skeleton's path
+  // (an open path's end edges extended beyond its ends), in the order of that arc length.
+  const int edges = closed ? m : m - 1;
+  std::vector<double> start(edges + 1, 0.0);
+  for (int e = 0; e < edges; ++e)
+    start[e + 1] = start[e] + (nodes.col(tour[(e + 1) % m]) - nodes.col(tour[e])).norm();
+  std::vector<std::pair<double, int>> along(n);
+  for (int i = 0; i < n; ++i) {
+    double best = std::numeric_limits<double>::infinity(), at = 0.0;
+    for (int e = 0; e < edges; ++e) {
+      const Eigen::Vector2d a = nodes.col(tour[e]), d = nodes.col(tour[(e + 1) % m]) - a;
+      const double length2 = d.squaredNorm();
+      double t = length2 > 0 ? (points.col(i) - a).dot(d) / length2 : 0.0;
+      if (closed || e > 0) t = std::max(t, 0.0);
+      if (closed || e + 1 < edges) t = std::min(t, 1.0);
+      const double d2 = (a + t * d - points.col(i)).squaredNorm();
+      if (d2 < best) best = d2, at = start[e] + t * std::sqrt(length2);
+    }
+    along[i] = {at, i};
+  }
+  std::stable_sort(along.begin(), along.end());
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = along[i].second;
+  return order;
 }
 
 bool IsFullOutline(const Eigen::Matrix2Xd& points, double fraction) {
@@ -263,9 +347,21 @@ Eigen::Matrix2Xd MeridianPolygon(const Eigen::Matrix2Xd& half_profile) {
   return out;
 }
 
-bool IsSimpleMeridian(const Eigen::Matrix2Xd& half_profile) {
-  // Repeated consecutive points are zero-length edges, not intersections.
-  const Eigen::Matrix2Xd all = MeridianPolygon(half_profile);
+bool IsSimpleMeridian(const Eigen::Matrix2Xd& half_profile, double scale) {
+  // Repeated consecutive points are zero-length edges, not intersections; with scale > 0, so is
+  // every point within scale of the last one kept (the profile's ends are kept).
+  const Eigen::Index n = half_profile.cols();
+  Eigen::Matrix2Xd thinned = half_profile;
+  if (scale > 0 && n > 2) {
+    Eigen::Index kept = 1;
+    for (Eigen::Index i = 1; i + 1 < n; ++i)
+      if ((half_profile.col(i) - thinned.col(kept - 1)).norm() >= scale)
+        thinned.col(kept++) = half_profile.col(i);
+    if (kept > 1 && (half_profile.col(n - 1) - thinned.col(kept - 1)).norm() < scale) --kept;
+    thinned.col(kept++) = half_profile.col(n - 1);
+    thinned.conservativeResize(2, kept);
+  }
+  const Eigen::Matrix2Xd all = MeridianPolygon(thinned);
   std::vector<Eigen::Vector2d> v;
   for (Eigen::Index i = 0; i < all.cols(); ++i)
     if (v.empty() || all.col(i) != v.back()) v.push_back(all.col(i));
@@ -357,6 +453,10 @@ bool HalfProfileOptions::IsValid(std::string* error) const {
     SetMessage(error, "HalfProfileOptions: resample_points must be 0 (keep) or at least 2");
     return false;
   }
+  if (!(noise_scale >= 0) || !std::isfinite(noise_scale)) {
+    SetMessage(error, "HalfProfileOptions: noise_scale must be finite and >= 0");
+    return false;
+  }
   if (!(gap_ratio > 1) || !std::isfinite(gap_ratio)) {
     SetMessage(error, "HalfProfileOptions: gap_ratio must be finite and > 1");
     return false;
@@ -376,7 +476,7 @@ HalfProfileResult MakeHalfProfile(const Eigen::Matrix2Xd& points,
   out.folded = IsFullOutline(points, options.full_outline_fraction);
   std::vector<int> order(points.cols());
   if (options.reorder)
-    order = ContourOrder(points, out.folded);
+    order = ContourOrder(points, out.folded, options.noise_scale);
   else
     std::iota(order.begin(), order.end(), 0);
   const Eigen::Matrix2Xd ordered = Gather(points, order);
@@ -384,6 +484,7 @@ HalfProfileResult MakeHalfProfile(const Eigen::Matrix2Xd& points,
   if (!out.folded) {
     Eigen::Matrix2Xd half = OrientFrontFirst(ordered);
     half.row(1) = half.row(1).cwiseMax(0.0);
+    out.samples = half;
     if (options.resample_points == 0) {
       out.profile = half;
       return out;
@@ -394,7 +495,7 @@ HalfProfileResult MakeHalfProfile(const Eigen::Matrix2Xd& points,
     out.profile = rs.points;
     return out;
   }
-  const Fold fold = SplitAtAxis(ordered);
+  const Fold fold = SplitAtAxis(ordered, options.noise_scale);
   if (fold.status != ProfileStatus::kOk) {
     out.status = fold.status;
     out.message = fold.message;
@@ -413,17 +514,20 @@ HalfProfileResult MakeHalfProfile(const Eigen::Matrix2Xd& points,
     }
   }
   out.profile = 0.5 * (upper.points + lower.points);
+  out.samples.resize(2, fold.upper.cols() + fold.lower.cols() - 4);  // without the axis caps
+  out.samples << fold.upper.middleCols(1, fold.upper.cols() - 2),
+      fold.lower.middleCols(1, fold.lower.cols() - 2);
   const Eigen::VectorXd gap = (upper.points - lower.points).colwise().norm();
   out.fold_rms = std::sqrt(gap.squaredNorm() / n);
   out.fold_max = gap.maxCoeff();
   return out;
 }
 
-VolumeResult MeridianVolume(const Eigen::Matrix2Xd& half_profile) {
+VolumeResult MeridianVolume(const Eigen::Matrix2Xd& half_profile, double crossing_scale) {
   VolumeResult out;
   out.status = CheckProfilePoints(half_profile, &out.message);
   if (out.status != ProfileStatus::kOk) return out;
-  if (!IsSimpleMeridian(half_profile)) {
+  if (!IsSimpleMeridian(half_profile, crossing_scale)) {
     out.status = ProfileStatus::kNotSimple;
     out.message = "the meridian polygon intersects itself: its volume is undefined";
     return out;
@@ -439,7 +543,8 @@ VolumeResult MeridianVolume(const Eigen::Matrix2Xd& half_profile) {
   return out;
 }
 
-CapsuleRadiusResult CapsuleRadius(const std::vector<Eigen::Matrix2Xd>& half_profiles) {
+CapsuleRadiusResult CapsuleRadius(const std::vector<Eigen::Matrix2Xd>& half_profiles,
+                                  double crossing_scale) {
   CapsuleRadiusResult out;
   const int n = static_cast<int>(half_profiles.size());
   if (n == 0) {
@@ -449,7 +554,7 @@ CapsuleRadiusResult CapsuleRadius(const std::vector<Eigen::Matrix2Xd>& half_prof
   out.volumes.resize(n);
   out.radii.resize(n);
   for (int i = 0; i < n; ++i) {
-    const VolumeResult v = MeridianVolume(half_profiles[i]);
+    const VolumeResult v = MeridianVolume(half_profiles[i], crossing_scale);
     if (v.status != ProfileStatus::kOk) {
       out.status = v.status;
       out.message = "profile " + std::to_string(i) + ": " + v.message;

@@ -14,7 +14,8 @@
 //
 // Ordering: points in arbitrary order are chained by nearest neighbours and cleaned by 2-opt
 // moves (reversals that shorten the path), i.e. the order is a locally shortest path (open, for a
-// half-profile; a closed tour for a full outline). It is the contour order when the spacing of
+// half-profile; a closed tour for a full outline); for dense noisy points, of a skeleton at the
+// noise's scale, on which the other points are projected (ContourOrder). It is the contour order when the spacing of
 // neighbouring points is small against the distance between distinct branches of the contour
 // (the two sides of a parachute rim, the front and rear poles). Unlike ordering by angle about the
 // centroid it does not need a star-shaped outline, so parachutes are ordered correctly.
@@ -22,7 +23,11 @@
 // Fold: the outline is split at its two axis crossings into an upper half and a mirrored lower
 // half, each resampled by arc length to the same number of points and matched by the normalised
 // arc-length parameter; the half-profile is their mean, and their distance at matched points
-// (RMS and maximum, in R) measures the outline's asymmetry about the axis.
+// (RMS and maximum, in R) measures the outline's asymmetry about the axis. Pixel noise at a pole
+// makes a dense contour cross the axis several times: a run of points on one side that never
+// gets farther than noise_scale from the axis joins the side around it (header of SplitAtAxis in
+// the source). The measured points of both halves, the lower one mirrored, are kept as they are
+// (HalfProfileResult::samples): they, not the mean, are the fit's data.
 //
 // Resampling: x(s) and r(s) through every point by GSL natural cubic splines in the cumulative
 // chord length s, sampled at n equal steps of s. An end on the axis is a pole of a symmetric
@@ -72,8 +77,11 @@ ProfileStatus CheckProfilePoints(const Eigen::Matrix2Xd& points, std::string* me
 
 // Contour order of points given in arbitrary order (see the header comment): indices into the
 // columns of points. closed = false: an open path (a half-profile), starting at one of its ends;
-// closed = true: a closed tour (a full outline). Expects finite points.
-std::vector<int> ContourOrder(const Eigen::Matrix2Xd& points, bool closed);
+// closed = true: a closed tour (a full outline). Expects finite points. scale > 0 orders dense,
+// noisy points: a skeleton of points at least scale apart is ordered, and every point follows
+// the arc length of its projection on the skeleton's path (within the noise, the points of a
+// dense outline are a band in which a shortest path would zigzag and double back).
+std::vector<int> ContourOrder(const Eigen::Matrix2Xd& points, bool closed, double scale = 0.0);
 
 // A full outline when the points reach below the axis by more than fraction * (largest r).
 bool IsFullOutline(const Eigen::Matrix2Xd& points, double fraction);
@@ -86,8 +94,10 @@ Eigen::Matrix2Xd OrientFrontFirst(const Eigen::Matrix2Xd& half_profile);
 Eigen::Matrix2Xd MeridianPolygon(const Eigen::Matrix2Xd& half_profile);
 
 // Is the meridian polygon (the half-profile, the drops of its ends to the axis and the axis
-// segment) free of self-intersections? O(n^2) segment tests.
-bool IsSimpleMeridian(const Eigen::Matrix2Xd& half_profile);
+// segment) free of self-intersections? O(n^2) segment tests. scale > 0 ignores crossings at that
+// scale and below (loops of noisy points): the profile is first thinned to points at least scale
+// apart along it, its ends kept, and that polyline is tested.
+bool IsSimpleMeridian(const Eigen::Matrix2Xd& half_profile, double scale = 0.0);
 
 struct ResampledProfile {
   ProfileStatus status = ProfileStatus::kTooFewPoints;
@@ -106,6 +116,8 @@ struct HalfProfileOptions {
                                        // points; a fold uses it, else the larger half's count
   double gap_ratio = 4.0;              // an edge this many times longer than both its neighbours
                                        // is a gap (see HalfProfileResult::gap_length)
+  double noise_scale = 0.0;            // a full outline's excursions across the axis that stay
+                                       // within this distance of it are noise, in R (Fold above)
 
   bool IsValid(std::string* error) const;
 };
@@ -114,6 +126,10 @@ struct HalfProfileResult {
   ProfileStatus status = ProfileStatus::kTooFewPoints;
   std::string message;
   Eigen::Matrix2Xd profile;  // front pole first, r >= 0, in R
+  // The input's points at (x, |r|), in contour order: a half outline's are the profile itself
+  // (before resampling), a full outline's are its upper half then its mirrored lower half, each
+  // front pole first, without the interpolated axis crossings.
+  Eigen::Matrix2Xd samples;
   bool folded = false;       // the input was a full outline
   double fold_rms = 0.0;     // RMS distance of the upper and mirrored lower halves, in R
   double fold_max = 0.0;     // their largest distance, in R
@@ -136,8 +152,11 @@ struct VolumeResult {
   double radius = std::numeric_limits<double>::quiet_NaN();  // (3 V/(4 pi))^(1/3), in R
 };
 
-// Exact volume of revolution of the polyline's meridian region (header comment).
-VolumeResult MeridianVolume(const Eigen::Matrix2Xd& half_profile);
+// Exact volume of revolution of the polyline's meridian region (header comment). A polygon that
+// crosses itself is refused (kNotSimple), crossings at crossing_scale and below excepted
+// (IsSimpleMeridian): a noisy profile's loops change the volume by their area, at the noise's
+// scale.
+VolumeResult MeridianVolume(const Eigen::Matrix2Xd& half_profile, double crossing_scale = 0.0);
 
 struct CapsuleRadiusResult {
   ProfileStatus status = ProfileStatus::kTooFewPoints;
@@ -152,7 +171,8 @@ struct CapsuleRadiusResult {
 
 // One capsule seen in several profiles (its volume is conserved): a from the mean volume. Fails
 // with the first failing profile's status, its index in the message.
-CapsuleRadiusResult CapsuleRadius(const std::vector<Eigen::Matrix2Xd>& half_profiles);
+CapsuleRadiusResult CapsuleRadius(const std::vector<Eigen::Matrix2Xd>& half_profiles,
+                                  double crossing_scale = 0.0);
 
 }  // namespace capfit
 

@@ -75,6 +75,7 @@ FittedCapsule Sample() {
     MeasuredProfile p;
     p.name = "p" + std::to_string(i) + ".csv";
     p.points = Outline(0.8 + i / 3.0, 9 + i);
+    if (i == 0) p.samples = Outline(0.81 / 3.0, 17);  // a full outline's halves; none for a half
     p.eps = i ? kNaN : 0.05 / 3.0;
     p.mu_V = i ? 0.01 / 7.0 : kNaN;
     p.fold_rms = 0.003 / 7.0;
@@ -273,6 +274,7 @@ void ExpectSame(const FittedCapsule& a, const FittedCapsule& b) {
     const std::string w = "measured.profiles[" + std::to_string(i) + "]";
     EXPECT_EQ(pa.name, pb.name) << w;
     ExpectSame(pa.points, pb.points, w + ".points");
+    ExpectSame(pa.samples, pb.samples, w + ".samples");
     ExpectSame(pa.eps, pb.eps, w + ".eps");
     ExpectSame(pa.mu_V, pb.mu_V, w + ".mu_V");
     ExpectSame(pa.fold_rms, pb.fold_rms, w + ".fold_rms");

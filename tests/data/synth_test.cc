@@ -124,6 +124,37 @@ TEST_F(SynthRoundTrip, FoldHalvesTheNoiseVariance) {
   }
 }
 
+// A dense full outline with isotropic pixel noise, as an edge detector gives it: 300 points per
+// half (0.0085 R apart at a/R 0.8, below 1 px at 100 px per R), 0.5 px of Gaussian noise in x
+// and in y, shuffled. It loads, every measured point is kept (2 x 300 - 2 per profile), and
+// their RMS distance to the model curve is sigma: the noise normal to the curve is N(0, sigma^2)
+// whatever its direction, and 598 points give a standard error of 1/sqrt(2 x 598) = 3%, so +-15%
+// is 5 standard errors (the dense model curve's own error is ~1e-12 R). The volume's a/R as
+// for the half outline above.
+TEST_F(SynthRoundTrip, DenseIsotropicNoiseKeepsBothHalves) {
+  ASSERT_EQ(solved_->status, SynthStatus::kOk);
+  SynthOptions o = Options("capfit_synth_dense");
+  o.sigma = 0.005;
+  o.noise = SynthNoise::kIsotropic;
+  o.points = 300;
+  o.shuffle = true;
+  o.seed = 3;
+  const MeasuredCapsule c = WriteAndLoad(o);
+  EXPECT_NEAR(c.size, 0.8, 3e-3);
+  for (int k = 0; k < 2; ++k) {
+    const MeasuredProfile& p = c.profiles[k];
+    ASSERT_EQ(p.Samples().cols(), 2 * 300 - 2) << "profile " << k;
+    const Eigen::Matrix2Xd curve = SampleModelProfile(solved_->profiles[k].solution, 4000);
+    const ProfileDistance d = ComputeProfileDistance(p.points, curve);
+    ASSERT_EQ(d.status, ProfileStatus::kOk) << d.message;
+    const Eigen::VectorXd r = PointDistances(p.Samples(), curve, d.offset);
+    const double rms = std::sqrt(r.squaredNorm() / r.size());
+    std::printf("profile %d: RMS distance of the samples %.3g R\n", k, rms);
+    EXPECT_GT(rms, 0.85 * o.sigma) << "profile " << k;
+    EXPECT_LT(rms, 1.15 * o.sigma) << "profile " << k;
+  }
+}
+
 TEST(Synth, InvalidOptionsNameTheField) {
   SynthOptions o = Options("capfit_synth_invalid");
   std::string error;

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "forward/capsule.h"
+#include "inverse/profile_metrics.h"
 #include "tests/inverse/shapes.h"
 
 namespace capfit {
@@ -240,6 +242,70 @@ TEST(ProfileGeometry, FoldsASymmetricParachuteOutline) {
   EXPECT_LT(r.fold_max, 1e-5);
   EXPECT_EQ(r.profile.cols(), 601);
   EXPECT_LT(RelativeVolumeError(r.profile, m.Volume()), 1e-4);
+}
+
+// The parachute's full outline as an edge detector gives it at R = 100 px: 1 px between points
+// (601 per half, its half arc length being 5.7 R) and 0.5 px = 0.005 R of independent Gaussian
+// noise in x and in y, shuffled.
+Eigen::Matrix2Xd DenseNoisyParachute(unsigned seed) {
+  const Eigen::Matrix2Xd half = test::Parachute().Profile(600);
+  Eigen::Matrix2Xd full = test::FullOutline(half, half);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  for (Eigen::Index k = 0; k < full.cols(); ++k) full.col(k) += Eigen::Vector2d(noise(rng), noise(rng));
+  return test::Shuffled(full, seed);
+}
+
+// Largest distance of the points from the dense analytic curve.
+double LargestDistanceFromTheCurve(const Eigen::Matrix2Xd& points, const Meridian& m) {
+  return PointDistances(points, m.Profile(20000), 0.0).cwiseAbs().maxCoeff();
+}
+
+// Dense noisy outlines fold: ordered by their skeleton at the noise's scale (0.045 R, what the
+// loader sets for sigma = 0.5 px at 100 px per R), the poles' back-and-forth crossings of the
+// axis are noise, and the halves keep every measured point. Five noise seeds:
+// - the mean of the halves lies within 0.0105 to 0.0142 R of the curve at worst (2 to 3 sigma;
+//   the mean of two points has sigma/sqrt(2)); tolerance 0.02 R = 4 sigma;
+// - its volume is 4/3 pi A B^2 to -0.36% ... +0.11%. The polyline through noisy points has a
+//   volume error of its own: the r noise times the spacing, 2 pi sum r dx dr, has a standard
+//   deviation of about sqrt(600) 2 (0.6)(0.01)(0.005) / 0.3 = 0.5% of V/pi per half (the halves
+//   alone were measured 0.3% apart); tolerance 0.6%;
+// - without the noise scale the same points are refused: the ring changes side 4 times.
+TEST(ProfileGeometry, FoldsADenseNoisyOutline) {
+  const Meridian m = test::Parachute();
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u}) {
+    const Eigen::Matrix2Xd points = DenseNoisyParachute(seed);
+    HalfProfileOptions o;
+    o.noise_scale = 0.045;
+    const HalfProfileResult r = MakeHalfProfile(points, o);
+    ASSERT_EQ(r.status, ProfileStatus::kOk) << r.message;
+    EXPECT_TRUE(r.folded);
+    ASSERT_EQ(r.samples.cols(), points.cols()) << "every measured point kept";
+    EXPECT_GE(r.samples.row(1).minCoeff(), 0.0);
+    EXPECT_LT(LargestDistanceFromTheCurve(r.profile, m), 0.02) << "seed " << seed;
+    EXPECT_TRUE(IsSimpleMeridian(r.profile, o.noise_scale));
+    const VolumeResult v = MeridianVolume(r.profile, o.noise_scale);
+    ASSERT_EQ(v.status, ProfileStatus::kOk) << v.message;
+    EXPECT_LT(std::abs(v.volume / m.Volume() - 1), 0.006) << "seed " << seed;
+    EXPECT_EQ(MakeHalfProfile(points).status, ProfileStatus::kBadOutline) << "seed " << seed;
+  }
+}
+
+// The noise scale forgives loops at its own scale only: a contour that crosses itself at the
+// capsule's scale is still not simple.
+TEST(ProfileGeometry, CrossingsAtTheCapsuleScaleAreNotNoise) {
+  Eigen::Matrix2Xd eight(2, 5);
+  eight << 1.0, -0.5, 0.5, -1.0, -1.0,
+           0.0, 0.6, 0.6, 0.2, 0.0;
+  EXPECT_FALSE(IsSimpleMeridian(eight, 0.045));
+  EXPECT_EQ(MeridianVolume(eight, 0.045).status, ProfileStatus::kNotSimple);
+  // A loop of 0.02 R in a sphere's profile is noise at 0.045 R, a crossing without it.
+  Eigen::Matrix2Xd loop = test::Sphere(0.8).Profile(200);
+  loop.col(100) = loop.col(99) + Eigen::Vector2d(0.02, 0.0);
+  loop.col(101) = loop.col(99) + Eigen::Vector2d(0.01, 0.01);
+  loop.col(102) = loop.col(99) + Eigen::Vector2d(0.01, -0.01);
+  EXPECT_FALSE(IsSimpleMeridian(loop));
+  EXPECT_TRUE(IsSimpleMeridian(loop, 0.045));
 }
 
 // An outline that changes side four times (two lobes below the axis) is refused.
