@@ -268,7 +268,8 @@ nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,
                             {"alpha_low", JsonNumber(cr.alpha_low)},
                             {"alpha_high", JsonNumber(cr.alpha_high)},
                             {"table_alpha", JsonMatrix(cr.alphas.transpose())[0]},
-                            {"table_eps_c", JsonMatrix(cr.eps_c.transpose())[0]}};
+                            {"table_eps_c", JsonMatrix(cr.eps_c.transpose())[0]},
+                            {"preset", cr.preset}};
     j["capsules"].push_back(cj);
   }
   return j;

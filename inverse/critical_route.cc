@@ -62,6 +62,7 @@ CriticalRouteResult EstimateAlphaFromTransition(const MeasuredCapsule& capsule,
                                                 const CriticalRouteOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   CriticalRouteResult r;
+  r.preset = options.preset;
   const auto done = [&](CriticalRouteResult::Status status, const std::string& message) {
     r.status = status;
     r.message = message;

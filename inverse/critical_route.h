@@ -40,6 +40,7 @@ struct CriticalRouteResult {
   double alpha_low = std::numeric_limits<double>::quiet_NaN();
   double alpha_high = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd alphas, eps_c;  // the table actually computed
+  std::string preset;             // the resolution its solves used (CriticalRouteOptions::preset)
   double wall_seconds = 0.0;
 };
 const char* ToString(CriticalRouteResult::Status status);  // "estimated", "no_transition", "failed"

@@ -378,6 +378,7 @@ CapsuleFit RankLawFits(const MeasuredCapsule& capsule, std::vector<LawFit> laws,
       std::vector<double> eps;
       for (const ProfileFit& p : best.profiles) eps.push_back(p.eps);
       CriticalRouteOptions route;
+      route.preset = options.preset;  // its eps_c bound alpha: a result, at the fit's resolution
       route.stop = options.stop;
       const double parameter = std::isfinite(best.law_parameter) ? best.law_parameter : 1.0;
       out.critical = EstimateAlphaFromTransition(capsule, eps, MakeLaw(best.law, parameter), route);

@@ -97,6 +97,7 @@ FittedCapsule Sample() {
   f.critical.alphas = Eigen::VectorXd{{0.01, 0.025, 0.05}};
   f.critical.eps_c = Eigen::VectorXd{{0.02 / 3.0, 0.031, 0.07}};
   f.critical.wall_seconds = 4.0 / 3.0;
+  f.critical.preset = "fine";
 
   LawFit sk;
   sk.law = FitLaw::kSkalak;
@@ -300,6 +301,7 @@ void ExpectSame(const FittedCapsule& a, const FittedCapsule& b) {
   EXPECT_EQ(ca.alphas, cb.alphas);
   EXPECT_EQ(ca.eps_c, cb.eps_c);
   ExpectSame(ca.wall_seconds, cb.wall_seconds, "critical.wall_seconds");
+  EXPECT_EQ(ca.preset, cb.preset);
   ASSERT_EQ(fa.laws.size(), fb.laws.size());
   for (std::size_t k = 0; k < fa.laws.size(); ++k)
     ExpectSame(fa.laws[k], fb.laws[k], "fit.laws[" + std::to_string(k) + "]");

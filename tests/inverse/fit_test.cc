@@ -209,5 +209,37 @@ TEST(CriticalRoute, BracketsThePreInflation) {
             CriticalRouteResult::Status::kNoTransition);
 }
 
+// The fit's preset reaches the critical route: its eps_c table bounds alpha, a result, so it is
+// computed at the fit's resolution (and says which). Two convex rears (circles) have no
+// transition, so no solve runs.
+TEST(CriticalRoute, RunsAtTheFitsPreset) {
+  MeasuredCapsule c;
+  c.size = 0.8;
+  for (double eps : {0.01, 0.02}) {
+    MeasuredProfile m;
+    m.eps = eps;
+    m.points.resize(2, 41);
+    for (int j = 0; j <= 40; ++j)
+      m.points.col(j) << 0.8 * std::cos(M_PI * j / 40), 0.8 * std::sin(M_PI * j / 40);
+    c.profiles.push_back(m);
+  }
+  LawFit sk;
+  sk.law = FitLaw::kSkalak;
+  sk.status = FitStatus::kConverged;
+  sk.law_parameter = 1.0;
+  for (double eps : {0.01, 0.02}) {
+    ProfileFit p;
+    p.eps = eps;
+    sk.profiles.push_back(p);
+  }
+  for (const char* preset : {"fast", "fine"}) {
+    FitOptions o;
+    o.preset = preset;
+    const CapsuleFit fit = RankLawFits(c, {sk}, o);
+    EXPECT_EQ(fit.critical.status, CriticalRouteResult::Status::kNoTransition);
+    EXPECT_EQ(fit.critical.preset, preset);
+  }
+}
+
 }  // namespace
 }  // namespace capfit
