@@ -53,6 +53,10 @@ target_compile_definitions(reader_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # Synthetic capsule folders, solved at the fast preset.
 capfit_add_test(synth_tests LABEL solver SOURCES data/synth_test.cc LIBS capfit::data)
+# Dense, noisy full and half outlines (capfit synth --noise isotropic) fitted with their
+# generating law at the standard preset: Sk, NH, ES, about 80 s in all.
+capfit_add_test(dense_outline_fit_tests LABEL slow SOURCES data/dense_outline_fit_test.cc
+                LIBS capfit::data capfit::inverse COST 300)
 
 # The command-line tests below run capfit, which every tier's build target builds.
 foreach(tier IN LISTS CAPFIT_TEST_TIERS)
