@@ -187,6 +187,23 @@ nlopt::result OptimizeKeepingPoint(nlopt::opt& opt, const std::exception_ptr& er
   return result;
 }
 
+NloptStageOutcome ClassifyNloptResult(nlopt::result result) {
+  switch (result) {
+    case nlopt::SUCCESS: return {true, "success"};
+    case nlopt::STOPVAL_REACHED: return {true, "stopval_reached"};
+    case nlopt::FTOL_REACHED: return {true, "ftol_reached"};
+    case nlopt::XTOL_REACHED: return {true, "xtol_reached"};
+    case nlopt::MAXEVAL_REACHED: return {true, "maxeval_reached"};
+    case nlopt::MAXTIME_REACHED: return {true, "maxtime_reached"};
+    case nlopt::ROUNDOFF_LIMITED: return {true, "roundoff_limited (the improved point kept)"};
+    case nlopt::FORCED_STOP: return {false, "forced_stop"};
+    case nlopt::FAILURE: return {false, "failure"};
+    case nlopt::INVALID_ARGS: return {false, "invalid_args"};
+    case nlopt::OUT_OF_MEMORY: return {false, "out_of_memory"};
+    default: return {false, "unknown result"};
+  }
+}
+
 // The global stage runs on `coarse` (the fast preset: its shapes are within 1e-3 R of the
 // standard ones, docs/accuracy.md, far below what separates the global stage's samples), the
 // local one on `residual`.
@@ -214,15 +231,14 @@ bool RunNlopt(FitResidual* residual, FitResidual* coarse, const MeasuredCapsule&
     opt.set_xtol_rel(1e-5);
     std::vector<double> trial = *x;
     double value = NloptObjective::kInfeasible;
-    const nlopt::result result = OptimizeKeepingPoint(opt, objective.error, &trial, &value);
-    log << name << ": result " << static_cast<int>(result) << ", objective " << value << "; ";
+    const NloptStageOutcome outcome =
+        ClassifyNloptResult(OptimizeKeepingPoint(opt, objective.error, &trial, &value));
+    log << name << ": " << outcome.name << ", objective " << value << "; ";
     if (value < best) {
       best = value;
       *x = trial;
     }
-    // Roundoff-limited still improved the point; a forced stop is the fit's halt, which the
-    // caller reports.
-    return result > 0 || result == nlopt::ROUNDOFF_LIMITED;
+    return outcome.usable;
   };
   if (o.global_evaluations > 0) {
     objective.residual = coarse;

@@ -43,6 +43,17 @@ bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& hal
 nlopt::result OptimizeKeepingPoint(nlopt::opt& opt, const std::exception_ptr& error,
                                    std::vector<double>* x, double* value);
 
+// What a stage's NLopt result means for the fit. The positive codes are NLopt's stopping criteria
+// met (stopval, ftol, xtol, maxeval, maxtime): the point is a result. roundoff_limited stopped
+// on round-off after improving the point: a result too, kept and named in the message.
+// forced_stop is the fit's halt (time limit, stop request) or the objective's stored exception,
+// reported by the caller; failure, invalid_args and out_of_memory give no result.
+struct NloptStageOutcome {
+  bool usable = false;  // the stage's point is a result
+  const char* name = "";  // NLopt's name of the result, for the fit's message
+};
+NloptStageOutcome ClassifyNloptResult(nlopt::result result);
+
 // The global stage runs on `coarse` (the fast preset: its shapes are within 1e-3 R of the
 // standard ones, docs/accuracy.md, far below what separates the global stage's samples), the
 // local one on `residual`.

@@ -9,6 +9,8 @@
 
 #include <exception>
 #include <nlopt.hpp>
+#include <set>
+#include <string>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -79,6 +81,29 @@ TEST(NloptOptimize, RethrowsTheObjectivesStoredException) {
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "the objective failed");
   }
+}
+
+// Every NLopt result code: its stopping criteria and roundoff_limited (after OptimizeKeepingPoint
+// kept the improved point, above) are a usable stage, so the fit converges on that point; a
+// forced stop (the fit's halt, reported by the caller) and NLopt's failures are not. Each has its
+// own name for the fit's message.
+TEST(NloptOptimize, EveryResultCodeIsClassified) {
+  const std::pair<nlopt::result, bool> codes[] = {
+      {nlopt::SUCCESS, true},          {nlopt::STOPVAL_REACHED, true},
+      {nlopt::FTOL_REACHED, true},     {nlopt::XTOL_REACHED, true},
+      {nlopt::MAXEVAL_REACHED, true},  {nlopt::MAXTIME_REACHED, true},
+      {nlopt::ROUNDOFF_LIMITED, true}, {nlopt::FORCED_STOP, false},
+      {nlopt::FAILURE, false},         {nlopt::INVALID_ARGS, false},
+      {nlopt::OUT_OF_MEMORY, false}};
+  std::set<std::string> names;
+  for (const auto& [code, usable] : codes) {
+    const fit_internal::NloptStageOutcome outcome = fit_internal::ClassifyNloptResult(code);
+    EXPECT_EQ(outcome.usable, usable) << outcome.name;
+    EXPECT_TRUE(names.insert(outcome.name).second) << outcome.name;
+  }
+  EXPECT_NE(std::string(fit_internal::ClassifyNloptResult(nlopt::ROUNDOFF_LIMITED).name)
+                .find("point kept"),
+            std::string::npos);
 }
 
 }  // namespace
