@@ -32,7 +32,7 @@
 //   import    checks a capsule folder (capsule.toml and its profiles, docs/formats.md) and prints
 //             what it understood, in file units, and the capsule's a/R from its profiles.
 //   synth     solves a capsule at several eps and writes its profiles as a digitised capsule
-//             folder (profile files in pixels, capsule.toml, truth.json); data/synth.h.
+//             folder (profile files in pixels, capsule.toml, truth.json); inverse/synth.h.
 //
 // Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
 // converge, 4 an output file could not be written (or an input file read), 5 no steady state
@@ -57,14 +57,14 @@
 #include "apps/exit_codes.h"
 #include "apps/fit_command.h"
 #include "apps/interrupt.h"
-#include "apps/parallel.h"
+#include "inverse/parallel.h"
 #include "apps/shard_option.h"
 #include "data/atomic_file.h"
 #include "data/manifest.h"
 #include "data/measured_capsule_io.h"
 #include "data/result_io.h"
 #include "data/sweep_io.h"
-#include "data/synth.h"
+#include "inverse/synth.h"
 #include "data/units.h"
 #include "data/version.h"
 #include "forward/capsule.h"
@@ -140,10 +140,12 @@ int SolveRigid(const SolveArgs& args) {
 }
 
 capfit::MembraneLaw MakeLaw(const SolveArgs& a) {
-  if (a.law == "mr") return capfit::MooneyRivlinLaw{a.psi};
-  if (a.law == "nh") return capfit::MooneyRivlinLaw{1.0};
-  if (a.law == "es") return capfit::EvansSkalakLaw{a.A};
-  return capfit::SkalakLaw{a.C};
+  using capfit::LawFamily;
+  LawFamily family = LawFamily::kSkalak;
+  capfit::ParseLawFamily(a.law, &family);  // checked by CLI11
+  return capfit::MakeLaw(family, family == LawFamily::kMooneyRivlin  ? a.psi
+                                 : family == LawFamily::kEvansSkalak ? a.A
+                                                                     : a.C);
 }
 
 // Maps the flags onto the solver options and the capsule parameters, both validated.
@@ -570,7 +572,7 @@ struct SynthArgs {
   capfit::SynthOptions options;
 };
 
-// capfit synth: flags onto SynthOptions; the work is in data/synth.h.
+// capfit synth: flags onto SynthOptions; the work is in inverse/synth.h.
 int RunSynth(SynthArgs& a) {
   capfit::SynthOptions& o = a.options;
   if (!ParseList(a.eps, &o.eps)) return Fail("--eps: expected 'a,b,c' or 'start:stop:step'", kUsage);

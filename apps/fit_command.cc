@@ -7,23 +7,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <memory>
-#include <mutex>
-#include <sstream>
 
 #include "apps/exit_codes.h"
 #include "apps/interrupt.h"
-#include "apps/parallel.h"
 #include "data/atlas_io.h"
-#include "data/atomic_file.h"
 #include "data/fit_io.h"
-#include "data/fit_report.h"
-#include "data/fit_state.h"
-#include "data/manifest.h"
-#include "data/measured_capsule_io.h"
 #include "forward/presets.h"
+#include "inverse/fit_batch.h"
 
 namespace fs = std::filesystem;
 
@@ -31,85 +23,36 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The capsule folders under path: path itself when it holds a manifest, else its subfolders that
-// do (sorted, so that the batch order and the output do not depend on the file system).
-std::vector<std::string> CapsuleFolders(const std::string& path, std::string* error) {
-  std::error_code ec;
-  if (fs::exists(fs::path(path) / capfit::kManifestName, ec)) return {path};
-  std::vector<std::string> folders;
-  if (!fs::is_directory(path, ec)) {
-    *error = path + ": not a capsule folder (no " + capfit::kManifestName + ") nor a directory";
-    return folders;
-  }
-  for (const fs::directory_entry& e : fs::directory_iterator(path, ec))
-    if (e.is_directory() && fs::exists(e.path() / capfit::kManifestName))
-      folders.push_back(e.path().string());
-  std::sort(folders.begin(), folders.end());
-  if (folders.empty()) *error = path + ": no capsule folder (with " + capfit::kManifestName + ") in it";
-  return folders;
-}
-
-// Identifies a capsule folder's content and the options that decide its fit: a stored result
-// with another fingerprint is stale and refitted.
-std::string Fingerprint(const std::string& folder, const FitArgs& a) {
-  std::vector<fs::path> files;
-  for (const fs::directory_entry& e : fs::directory_iterator(folder))
-    if (e.is_regular_file() && e.path().filename() != "truth.json") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  std::ostringstream all;
-  for (const fs::path& f : files) {
-    std::ifstream in(f, std::ios::binary);
-    all << f.filename().string() << '\0' << in.rdbuf() << '\0';
-  }
-  std::ostringstream key;
-  key << std::hex << std::hash<std::string>{}(all.str()) << "-" << a.laws << "-" << a.backend << "-"
-      << a.metric << "-" << a.preset << "-" << a.free_eps << "-" << a.starts << "-" << std::hexfloat
-      << a.max_seconds;
-  for (const std::string& atlas : a.atlases) key << "-atlas:" << atlas;
-  return key.str();
-}
-
-std::string SafeName(std::string id) {
-  for (char& c : id)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
-  return id.empty() ? "_" : id;
-}
-
 // Progress on stderr, counted in law fits (a capsule's laws may run on different threads): a
-// redrawn bar with ETA on a terminal, plain lines otherwise.
+// redrawn bar with ETA on a terminal, plain lines otherwise. The batch calls Show one call at a
+// time.
 class Progress {
  public:
-  Progress(int total, bool quiet) : total_(total), quiet_(quiet), tty_(isatty(2)), start_(Clock::now()) {}
-  // `units` law fits more are finished (0 for a capsule's closing line); what says which.
-  void Advance(int units, const std::string& what) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    done_ += units;
+  explicit Progress(bool quiet) : quiet_(quiet), tty_(isatty(2)), start_(Clock::now()) {}
+  void Show(const capfit::FitBatchProgress& p) {
     if (quiet_) return;
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const double eta = done_ > 0 && done_ < total_ ? elapsed / done_ * (total_ - done_) : 0.0;
+    const double eta = p.done > 0 && p.done < p.total ? elapsed / p.done * (p.total - p.done) : 0.0;
     if (tty_) {
-      const int width = 30, filled = total_ > 0 ? width * done_ / total_ : width;
+      const int width = 30, filled = p.total > 0 ? width * p.done / p.total : width;
       std::fprintf(stderr, "\r[%s%s] %d/%d law fits, %.0f s, ETA %.0f s  %s\033[K",
                    std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
-                   done_, total_, elapsed, eta, what.c_str());
+                   p.done, p.total, elapsed, eta, p.what.c_str());
       drawn_ = true;
     } else {
-      std::fprintf(stderr, "capfit fit: %d/%d law fits done (%.0f s, ETA %.0f s): %s\n", done_,
-                   total_, elapsed, eta, what.c_str());
+      std::fprintf(stderr, "capfit fit: %d/%d law fits done (%.0f s, ETA %.0f s): %s\n", p.done,
+                   p.total, elapsed, eta, p.what.c_str());
     }
   }
   // Ends the redrawn line.
   void Finish() {
-    std::lock_guard<std::mutex> lock(mutex_);
     if (drawn_) std::fprintf(stderr, "\n");
     drawn_ = false;
   }
 
  private:
-  int total_, done_ = 0;
   bool quiet_, tty_, drawn_ = false;
   Clock::time_point start_;
-  std::mutex mutex_;
 };
 
 constexpr capfit::ProfileMetric kMetrics[] = {
@@ -255,168 +198,46 @@ void AddFitOptions(CLI::App* cmd, FitArgs& a) {
 }
 
 int RunFit(const FitArgs& a) {
-  capfit::FitOptions options;
+  capfit::FitBatchOptions batch;
   std::string error;
-  if (!ParseOptions(a, &options, &error)) {
+  if (!ParseOptions(a, &batch.fit, &error)) {
     std::fprintf(stderr, "capfit fit: %s\n", error.c_str());
     return kUsage;
   }
-  if (const int code = LoadAtlases(a, &options, &error); code != kOk) {
+  if (const int code = LoadAtlases(a, &batch.fit, &error); code != kOk) {
     std::fprintf(stderr, "capfit fit: %s\n", error.c_str());
     return code;
   }
-  const std::vector<std::string> folders = CapsuleFolders(a.path, &error);
+  const std::vector<std::string> folders = capfit::CapsuleFolders(a.path, &error);
   if (folders.empty()) {
     std::fprintf(stderr, "capfit fit: %s\n", error.c_str());
     return kIoError;
   }
-  std::error_code ec;
-  fs::create_directories(fs::path(a.out) / "capsules", ec);
-  if (ec) {
-    std::fprintf(stderr, "capfit fit: cannot create %s: %s\n", a.out.c_str(), ec.message().c_str());
-    return kIoError;
-  }
-  // Left by a run that was killed while writing.
-  capfit::RemoveStaleTemporaries(a.out);
-  capfit::RemoveStaleTemporaries((fs::path(a.out) / "capsules").string());
-  const size_t n = folders.size(), laws = options.laws.size();
-  std::vector<capfit::FittedCapsule> results(n);
-  std::vector<bool> finished(n, false);
-  std::vector<std::string> bad;  // folders that could not be read, with why
-  bool io_failed = false;
-  std::mutex mutex;
-  Progress progress(static_cast<int>(n * laws), a.quiet);
-
-  // The aggregate files hold every capsule finished so far; rewritten (atomically) after each.
-  const auto write_outputs = [&]() {
-    std::vector<capfit::FittedCapsule> done;
-    for (size_t i = 0; i < n; ++i)
-      if (finished[i]) done.push_back(results[i]);
-    std::string e;
-    if (!capfit::WriteFitResultsJson(a.out, done, options, &e) ||
-        !capfit::WriteFitResultsCsv(a.out, done, &e) ||
-        !capfit::WriteFitResultsHdf5(a.out, done, options, &e) ||
-        !capfit::WriteFitReport(a.out, done, options, &e)) {
-      std::fprintf(stderr, "capfit fit: %s\n", e.c_str());
-      io_failed = true;
-    }
-  };
-  const auto best_of = [](const capfit::CapsuleFit& fit) {
-    const capfit::LawFit* best = capfit::BestLaw(fit);
-    return best ? std::string("best ") + capfit::ToString(best->law)
-                : std::string(capfit::ToString(fit.status));
-  };
-
-  // Reading the folders and the stored results is cheap: done first, in order.
-  std::vector<std::string> states(n), fingerprints(n);
-  std::vector<size_t> to_fit;
-  for (size_t i = 0; i < n; ++i) {
-    capfit::FittedCapsule& c = results[i];
-    std::vector<capfit::ReadError> errors;
-    if (!capfit::LoadMeasuredCapsule(folders[i], &c.measured, &errors)) {
-      std::string why;
-      for (const capfit::ReadError& r : errors) why += "\n  " + r.ToString();
-      bad.push_back(folders[i] + ":" + why);
-      progress.Advance(static_cast<int>(laws), folders[i] + " skipped (invalid input)");
-      continue;
-    }
-    states[i] = (fs::path(a.out) / "capsules" / (SafeName(c.measured.id) + ".json")).string();
-    fingerprints[i] = Fingerprint(folders[i], a);
-    capfit::FittedCapsule stored;
-    std::string stored_fingerprint, e;
-    if (capfit::ReadFitState(states[i], &stored, &stored_fingerprint, &e) &&
-        stored_fingerprint == fingerprints[i]) {
-      c = std::move(stored);
-      finished[i] = true;
-      progress.Advance(static_cast<int>(laws), c.fit.id + " (already done): " + best_of(c.fit));
-    } else {
-      to_fit.push_back(i);
-    }
-  }
-  if (to_fit.size() < n) write_outputs();
-
-  // The work is one task per (capsule, law). The capsules are handed out longest first by the
-  // summed FitCostEstimate of their laws, and each capsule's laws together, longest first (ties
-  // in folder and --laws order): a slow capsule's laws run side by side instead of one after the
-  // other at the end of the batch, and only about --jobs capsules are in progress at a time, so
-  // that an interrupted batch has stored the capsules it finished. The thread that finishes a
-  // capsule's last law ranks them, runs the critical route, and stores the capsule.
-  struct Task {
-    size_t capsule, law;
-    double capsule_cost, cost;
-  };
-  std::vector<Task> tasks;
-  for (size_t i : to_fit) {
-    const size_t first = tasks.size();
-    double total = 0.0;
-    for (size_t j = 0; j < laws; ++j) {
-      const double cost = capfit::FitCostEstimate(results[i].measured, options.laws[j], options);
-      tasks.push_back({i, j, 0.0, cost});
-      total += cost;
-    }
-    for (size_t t = first; t < tasks.size(); ++t) tasks[t].capsule_cost = total;
-  }
-  std::stable_sort(tasks.begin(), tasks.end(), [](const Task& x, const Task& y) {
-    if (x.capsule_cost != y.capsule_cost) return x.capsule_cost > y.capsule_cost;
-    if (x.capsule != y.capsule) return x.capsule < y.capsule;
-    return x.cost > y.cost;
-  });
-  // Fewer fits than threads (one capsule and one law, say): each fit solves its profiles on
-  // --jobs / fits threads, rounded down (FitOptions::threads; the results do not depend on it).
-  options.threads = std::max(1, a.jobs / static_cast<int>(std::max<size_t>(1, tasks.size())));
-  std::vector<std::vector<capfit::LawFit>> law_fits(n, std::vector<capfit::LawFit>(laws));
-  std::vector<size_t> laws_left(n, laws);
-
-  // After an interrupt the remaining tasks return at once; a fit cut short is neither kept nor
-  // written, nor is a capsule with a law missing.
-  ParallelFor(tasks.size(), a.jobs, [&](size_t t) {
-    const Task task = tasks[t];
-    if (Interrupted()) return;
-    capfit::FittedCapsule& c = results[task.capsule];
-    capfit::LawFit fit = capfit::FitLawToCapsule(c.measured, options.laws[task.law], options);
-    if (Interrupted()) return;
-    progress.Advance(1, c.measured.id + " " + capfit::ToString(fit.law) + ": " +
-                            capfit::ToString(fit.status));
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      law_fits[task.capsule][task.law] = std::move(fit);
-      if (--laws_left[task.capsule] > 0) return;
-    }
-    // This thread owns the capsule now: no other task touches it.
-    c.fit = capfit::RankLawFits(c.measured, std::move(law_fits[task.capsule]), options);
-    if (Interrupted()) return;
-    std::string e;
-    const bool stored =
-        capfit::WriteFitState(states[task.capsule], c, fingerprints[task.capsule], &e);
-    std::lock_guard<std::mutex> lock(mutex);
-    if (!stored) {
-      std::fprintf(stderr, "capfit fit: %s\n", e.c_str());
-      io_failed = true;
-    }
-    finished[task.capsule] = true;
-    write_outputs();
-    progress.Advance(0, c.fit.id + ": " + best_of(c.fit));
-  });
+  batch.out = a.out;
+  batch.jobs = a.jobs;
+  Progress progress(a.quiet);
+  batch.progress = [&progress](const capfit::FitBatchProgress& p) { progress.Show(p); };
+  const capfit::FitBatchResult r = capfit::RunFitBatch(folders, batch);
   progress.Finish();
-
-  std::vector<capfit::FittedCapsule> done;
-  bool all_converged = true;
-  for (size_t i = 0; i < n; ++i)
-    if (finished[i]) {
-      done.push_back(results[i]);
-      all_converged = all_converged && results[i].fit.status == capfit::FitStatus::kConverged;
-    }
-  if (done.empty()) write_outputs();
-  PrintTable(done);
-  std::printf("(alpha in %%, +- one standard error; results in %s)\n", a.out.c_str());
-  for (const std::string& b : bad) std::fprintf(stderr, "capfit fit: skipped %s\n", b.c_str());
-  if (io_failed) return kIoError;
-  if (Interrupted()) {
-    std::fprintf(stderr,
-                 "capfit fit: interrupted; %zu of %zu capsules finished and written to %s\n",
-                 done.size(), folders.size(), a.out.c_str());
-    return kInterrupted;
+  if (r.status == capfit::FitBatchStatus::kInvalidOptions) {
+    std::fprintf(stderr, "capfit fit: %s\n", r.message.c_str());
+    return kUsage;
   }
-  if (!bad.empty()) return kInvalidData;
-  return all_converged ? kOk : kNotConverged;
+  PrintTable(r.capsules);
+  std::printf("(alpha in %%, +- one standard error; results in %s)\n", a.out.c_str());
+  for (const std::string& b : r.skipped) std::fprintf(stderr, "capfit fit: skipped %s\n", b.c_str());
+  if (!r.message.empty()) std::fprintf(stderr, "capfit fit: %s\n", r.message.c_str());
+  switch (r.status) {
+    case capfit::FitBatchStatus::kConverged: return kOk;
+    case capfit::FitBatchStatus::kNotConverged: return kNotConverged;
+    case capfit::FitBatchStatus::kInvalidData: return kInvalidData;
+    case capfit::FitBatchStatus::kInterrupted:
+      std::fprintf(stderr,
+                   "capfit fit: interrupted; %zu of %zu capsules finished and written to %s\n",
+                   r.capsules.size(), folders.size(), a.out.c_str());
+      return kInterrupted;
+    case capfit::FitBatchStatus::kIoError:
+    case capfit::FitBatchStatus::kInvalidOptions: break;
+  }
+  return kIoError;
 }

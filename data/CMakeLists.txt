@@ -22,7 +22,7 @@ else()
 endif()
 
 add_library(capfit_data atlas_io.cc atomic_file.cc fit_io.cc fit_report.cc fit_state.cc hdf5_writer.cc
-            measured_capsule_io.cc result_io.cc shard.cc sweep_io.cc synth.cc version.cc)
+            measured_capsule_io.cc result_io.cc shard.cc sweep_io.cc version.cc)
 add_library(capfit::data ALIAS capfit_data)
 target_include_directories(capfit_data PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(capfit_data PUBLIC capfit::readers capfit::forward capfit::inverse

@@ -186,13 +186,6 @@ nlohmann::json ExactNumber(double v) {
   return JsonNumber(v);
 }
 
-// The law's parameter: C, Psi or A.
-double LawParameter(const MembraneLaw& law) {
-  if (const auto* sk = std::get_if<SkalakLaw>(&law)) return sk->C;
-  if (const auto* mr = std::get_if<MooneyRivlinLaw>(&law)) return mr->psi;
-  return std::get<EvansSkalakLaw>(law).A;
-}
-
 // fit.h has no parser for FitStatus; its names are the ToString ones.
 bool ParseFitStatus(const std::string& name, FitStatus* status) {
   for (FitStatus s : {FitStatus::kConverged, FitStatus::kNoSteadyState, FitStatus::kNotConverged,
@@ -268,7 +261,7 @@ class Reader {
   void operator()(const char* key, int& v) { j_.at(key).get_to(v); }
   void operator()(const char* key, std::string& v) { j_.at(key).get_to(v); }
   void operator()(const char* key, std::vector<std::string>& v) { j_.at(key).get_to(v); }
-  void operator()(const char* key, FitLaw& v) { Enum(key, &v, ParseFitLaw); }
+  void operator()(const char* key, FitLaw& v) { Enum(key, &v, ParseLawFamily); }
   void operator()(const char* key, FitStatus& v) { Enum(key, &v, ParseFitStatus); }
   void operator()(const char* key, SolveStatus& v) { Enum(key, &v, ParseSolveStatus); }
   void operator()(const char* key, SolveFailure& v) { Enum(key, &v, ParseSolveFailure); }
@@ -307,14 +300,10 @@ class Reader {
   void Law(MembraneLaw& law) {
     const std::string name = j_.at("law").get<std::string>();
     const double parameter = Number("law_parameter", j_.at("law_parameter"));
-    if (name == "sk") {
-      law = SkalakLaw{parameter};
-    } else if (name == "es") {
-      law = EvansSkalakLaw{parameter};
-    } else {
-      law = MooneyRivlinLaw{parameter};
-    }
-    if (LawName(law) != name)
+    LawFamily family;
+    if (ParseLawFamily(name, &family)) law = MakeLaw(family, parameter);
+    if (!ParseLawFamily(name, &family) || (family == LawFamily::kNeoHookean && parameter != 1.0) ||
+        LawName(law) != name)
       throw std::runtime_error("law '" + name + "' with parameter " +
                                j_.at("law_parameter").dump() + " is not a membrane law");
   }

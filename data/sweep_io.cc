@@ -11,7 +11,7 @@
 #include "data/atomic_file.h"
 #include "data/fit_state.h"
 #include "data/hdf5_writer.h"
-#include "data/synth.h"
+#include "inverse/atlas.h"
 #include "data/units.h"
 
 namespace capfit {

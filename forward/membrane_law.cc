@@ -10,10 +10,59 @@
 
 namespace capfit {
 
-std::string LawName(const MembraneLaw& law) {
-  if (const auto* mr = std::get_if<MooneyRivlinLaw>(&law)) return mr->psi == 1.0 ? "nh" : "mr";
-  return std::holds_alternative<SkalakLaw>(law) ? "sk" : "es";
+const char* ToString(LawFamily family) {
+  switch (family) {
+    case LawFamily::kSkalak: return "sk";
+    case LawFamily::kMooneyRivlin: return "mr";
+    case LawFamily::kNeoHookean: return "nh";
+    case LawFamily::kEvansSkalak: return "es";
+  }
+  return "?";
 }
+
+bool ParseLawFamily(const std::string& name, LawFamily* family) {
+  for (LawFamily f : {LawFamily::kSkalak, LawFamily::kMooneyRivlin, LawFamily::kNeoHookean,
+                      LawFamily::kEvansSkalak})
+    if (name == ToString(f)) {
+      *family = f;
+      return true;
+    }
+  return false;
+}
+
+const char* LawParameterName(LawFamily family) {
+  switch (family) {
+    case LawFamily::kSkalak: return "C";
+    case LawFamily::kMooneyRivlin: return "psi";
+    case LawFamily::kNeoHookean: return "";
+    case LawFamily::kEvansSkalak: return "A";
+  }
+  return "";
+}
+
+LawFamily FamilyOf(const MembraneLaw& law) {
+  if (const auto* mr = std::get_if<MooneyRivlinLaw>(&law))
+    return mr->psi == 1.0 ? LawFamily::kNeoHookean : LawFamily::kMooneyRivlin;
+  return std::holds_alternative<SkalakLaw>(law) ? LawFamily::kSkalak : LawFamily::kEvansSkalak;
+}
+
+MembraneLaw MakeLaw(LawFamily family, double parameter) {
+  switch (family) {
+    case LawFamily::kSkalak: return SkalakLaw{parameter};
+    case LawFamily::kMooneyRivlin: return MooneyRivlinLaw{parameter};
+    case LawFamily::kNeoHookean: return MooneyRivlinLaw{1.0};
+    case LawFamily::kEvansSkalak: return EvansSkalakLaw{parameter};
+  }
+  return SkalakLaw{parameter};
+}
+
+double LawParameter(const MembraneLaw& law) {
+  if (const auto* sk = std::get_if<SkalakLaw>(&law)) return sk->C;
+  if (const auto* mr = std::get_if<MooneyRivlinLaw>(&law)) return mr->psi;
+  return std::get<EvansSkalakLaw>(law).A;
+}
+
+std::string LawName(const MembraneLaw& law) { return ToString(FamilyOf(law)); }
 
 std::string LawLabel(const MembraneLaw& law) {
   char buf[64];

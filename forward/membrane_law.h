@@ -71,7 +71,19 @@ inline double IsotropicTension(const MembraneLaw& law, double alpha) {
   return Tensions(law, 1.0 + alpha, 1.0 + alpha).T1;
 }
 
-// "sk", "mr" or "es" and, for "mr", "nh" when Psi = 1; with the parameter, e.g. "Sk(C=1)".
+// The laws by name, the one mapping between names and laws: "sk" (Skalak, parameter C), "mr"
+// (Mooney-Rivlin, Psi), "nh" (neo-Hookean: MR at Psi = 1, no parameter), "es" (Evans-Skalak, A).
+// A family and a parameter value make a MembraneLaw; a MembraneLaw belongs to one family (an MR
+// law at Psi = 1 to nh).
+enum class LawFamily { kSkalak, kMooneyRivlin, kNeoHookean, kEvansSkalak };
+const char* ToString(LawFamily family);  // "sk", "mr", "nh", "es"
+bool ParseLawFamily(const std::string& name, LawFamily* family);
+const char* LawParameterName(LawFamily family);  // "C", "psi", "" (nh), "A"
+LawFamily FamilyOf(const MembraneLaw& law);
+MembraneLaw MakeLaw(LawFamily family, double parameter);  // nh ignores the parameter
+double LawParameter(const MembraneLaw& law);  // C, Psi or A
+
+// ToString(FamilyOf(law)); with the parameter, e.g. "Sk(C=1)", "NH".
 std::string LawName(const MembraneLaw& law);
 std::string LawLabel(const MembraneLaw& law);
 

@@ -4,7 +4,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "inverse/profile_geometry.h"
+
 namespace capfit {
+
+Eigen::Matrix2Xd SampleModelProfile(const CapsuleSolution& solution, int points) {
+  constexpr int kDenseSamples = 2001;
+  return ResampleByArcLength(CapsuleSolver::ProfileCurve(solution, kDenseSamples), points).points;
+}
 namespace {
 
 std::string Number(double v) {

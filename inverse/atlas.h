@@ -4,7 +4,7 @@
 // (FitOptions::atlases, inverse/fit.h).
 //
 // Each grid node holds its half-profile resampled to Atlas::points points equally spaced in arc
-// length from the front pole to the rear pole (data/synth.h, SampleModelProfile). Arc length, not
+// length from the front pole to the rear pole (SampleModelProfile, below). Arc length, not
 // the solver's material nodes or its spectral angle: the nodes' material map is re-clustered
 // from shape to shape (parachute rims), so node i of two neighbouring shapes is not the same
 // place, whereas point i at arc-length fraction i/(P-1) is, and it does not depend on the
@@ -24,7 +24,16 @@
 #include <string>
 #include <vector>
 
+#include "forward/capsule.h"
+
 namespace capfit {
+
+// The model's half-profile (x, r) in R at `points` equal arc-length steps, front pole first. The
+// solver's nodes are spectrally accurate (forward/meridian_spectral.h), so the meridian is
+// evaluated from its Chebyshev series at 2001 angles and resampled by arc length
+// (ResampleByArcLength, inverse/profile_geometry.h): the cubic spline's O(h^4) error is then
+// about 1e-12 R, far below any digitisation.
+Eigen::Matrix2Xd SampleModelProfile(const CapsuleSolution& solution, int points);
 
 // The axes, in the order of Atlas::axes and of the stored rows (eps fastest).
 enum AtlasAxis { kAtlasLawParameter = 0, kAtlasAlpha = 1, kAtlasSize = 2, kAtlasEps = 3 };

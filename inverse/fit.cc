@@ -26,54 +26,24 @@ using fit_internal::Halt;
 using fit_internal::HaltCheck;
 using fit_internal::kNaN;
 using fit_internal::MakeCeresProblem;
-using fit_internal::MakeLaw;
 using fit_internal::MakeLayout;
 using fit_internal::ParameterCovariance;
 using fit_internal::ParameterLayout;
 using fit_internal::RunCeres;
 using fit_internal::RunNlopt;
 using fit_internal::Seconds;
-const char* ToString(FitLaw law) {
-  switch (law) {
-    case FitLaw::kSkalak: return "sk";
-    case FitLaw::kMooneyRivlin: return "mr";
-    case FitLaw::kNeoHookean: return "nh";
-    case FitLaw::kEvansSkalak: return "es";
-  }
-  return "?";
-}
-
-bool ParseFitLaw(const std::string& name, FitLaw* law) {
-  for (FitLaw l : {FitLaw::kSkalak, FitLaw::kMooneyRivlin, FitLaw::kNeoHookean, FitLaw::kEvansSkalak})
-    if (name == ToString(l)) {
-      *law = l;
-      return true;
-    }
-  return false;
-}
-
 bool ParseFitLawList(const std::string& list, std::vector<FitLaw>* laws, std::string* error) {
   laws->clear();
   std::stringstream entries(list);
   for (std::string name; std::getline(entries, name, ',');) {
     FitLaw law;
-    if (!ParseFitLaw(name, &law)) {
+    if (!ParseLawFamily(name, &law)) {
       if (error) *error = "unknown law '" + name + "' (expected sk, mr, es, nh)";
       return false;
     }
     laws->push_back(law);
   }
   return true;
-}
-
-const char* LawParameterName(FitLaw law) {
-  switch (law) {
-    case FitLaw::kSkalak: return "C";
-    case FitLaw::kEvansSkalak: return "A";
-    case FitLaw::kMooneyRivlin: return "psi";
-    case FitLaw::kNeoHookean: return "";
-  }
-  return "";
 }
 
 const char* ToString(FitBackend backend) {

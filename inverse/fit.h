@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "forward/capsule.h"
+#include "forward/membrane_law.h"
 #include "inverse/atlas.h"
 #include "inverse/critical_route.h"
 #include "inverse/measured_capsule.h"
@@ -49,12 +50,10 @@
 
 namespace capfit {
 
-enum class FitLaw { kSkalak, kMooneyRivlin, kNeoHookean, kEvansSkalak };
-const char* ToString(FitLaw law);                     // "sk", "mr", "nh", "es"
-bool ParseFitLaw(const std::string& name, FitLaw* law);
+// A fitted law is a family (forward/membrane_law.h): its parameter, if any, is fitted.
+using FitLaw = LawFamily;
 // "sk,mr,es,nh" -> laws; false with *error naming the unknown entry.
 bool ParseFitLawList(const std::string& list, std::vector<FitLaw>* laws, std::string* error);
-const char* LawParameterName(FitLaw law);             // "C" (Sk), "A" (ES), "psi" (MR), "" (NH)
 enum class FitBackend { kCeres, kNlopt };
 const char* ToString(FitBackend backend);             // "ceres", "nlopt"
 enum class FitStatus { kConverged, kNoSteadyState, kNotConverged, kInvalidInput };

@@ -32,20 +32,6 @@ const FitParameter* LawParameterSpec(FitLaw law, const FitOptions& o) {
 
 }  // namespace
 
-MembraneLaw MakeLaw(FitLaw law, double parameter) {
-  switch (law) {
-    case FitLaw::kSkalak:
-      return SkalakLaw{parameter};
-    case FitLaw::kEvansSkalak:
-      return EvansSkalakLaw{parameter};
-    case FitLaw::kMooneyRivlin:
-      return MooneyRivlinLaw{parameter};
-    case FitLaw::kNeoHookean:
-      return MooneyRivlinLaw{1.0};
-  }
-  return SkalakLaw{};
-}
-
 double MedianMuV(const MeasuredCapsule& c) {
   std::vector<double> muV;
   for (const MeasuredProfile& p : c.profiles) muV.push_back(p.mu_V);

@@ -28,8 +28,6 @@ inline double Seconds(Clock::time_point t0) {
 // How the flow strength enters: known eps per profile, one G_s for the capsule, or free eps.
 enum class FlowMode { kKnownEps, kSharedModulus, kFreeEps };
 
-MembraneLaw MakeLaw(FitLaw law, double parameter);
-
 // The full parameter list of one law fit (alpha, law parameter, then G_s or one eps per profile)
 // and which of them are free; the optimisers see only the free ones.
 struct ParameterLayout {

@@ -52,11 +52,15 @@ capfit_add_test(reader_tests LABEL io
 target_compile_definitions(reader_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # Synthetic capsule folders, solved at the fast preset.
-capfit_add_test(synth_tests LABEL solver SOURCES data/synth_test.cc LIBS capfit::data)
+capfit_add_test(synth_tests LABEL solver SOURCES inverse/synth_test.cc LIBS capfit::workflows)
 # Dense, noisy full and half outlines (capfit synth --noise isotropic) fitted with their
 # generating law at the standard preset: Sk, NH, ES, about 80 s in all.
-capfit_add_test(dense_outline_fit_tests LABEL slow SOURCES data/dense_outline_fit_test.cc
-                LIBS capfit::data capfit::inverse COST 300)
+# The batch fit of capsule folders (capfit fit): folders, resume, bad folders, interrupts.
+capfit_add_test(fit_batch_tests LABEL solver SOURCES inverse/fit_batch_test.cc
+                LIBS capfit::workflows)
+target_include_directories(fit_batch_tests PRIVATE ${PROJECT_SOURCE_DIR})
+capfit_add_test(dense_outline_fit_tests LABEL slow SOURCES inverse/dense_outline_fit_test.cc
+                LIBS capfit::workflows COST 300)
 
 # The command-line tests below run capfit, which every tier's build target builds.
 foreach(tier IN LISTS CAPFIT_TEST_TIERS)

@@ -9,8 +9,8 @@
 
 #include "data/atlas_io.h"
 #include "data/sweep_io.h"
-#include "data/synth.h"
 #include "forward/presets.h"
+#include "inverse/atlas.h"
 #include "tests/temp_dir.h"
 
 namespace capfit {

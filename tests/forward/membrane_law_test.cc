@@ -145,5 +145,25 @@ TEST(MembraneLaw, RejectsParametersOutOfRange) {
   EXPECT_TRUE(IsValidLaw(SkalakLaw{0.0}, &error));
 }
 
+// The one mapping between names, families and laws: every law of AllLaws goes to its family's
+// name and back to the same law (MR at Psi = 1 is nh, and nh makes MR at Psi = 1); an unknown name
+// is refused.
+TEST(MembraneLaw, NamesMapBothWays) {
+  for (const MembraneLaw& law : AllLaws()) {
+    LawFamily family;
+    ASSERT_TRUE(ParseLawFamily(LawName(law), &family)) << LawName(law);
+    EXPECT_EQ(family, FamilyOf(law));
+    const MembraneLaw back = MakeLaw(family, LawParameter(law));
+    EXPECT_EQ(back.index(), law.index()) << LawLabel(law);
+    EXPECT_EQ(LawParameter(back), LawParameter(law)) << LawLabel(law);
+  }
+  EXPECT_EQ(LawName(MooneyRivlinLaw{1.0}), "nh");
+  EXPECT_EQ(LawParameter(MakeLaw(LawFamily::kNeoHookean, 0.3)), 1.0);
+  EXPECT_STREQ(LawParameterName(LawFamily::kEvansSkalak), "A");
+  EXPECT_STREQ(LawParameterName(LawFamily::kNeoHookean), "");
+  LawFamily family;
+  EXPECT_FALSE(ParseLawFamily("skalak", &family));
+}
+
 }  // namespace
 }  // namespace capfit

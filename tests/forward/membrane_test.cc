@@ -139,10 +139,10 @@ Eigen::Matrix2Xd ShapeNodes(const std::string& shape, const MeridianSpectral& sp
   return X;
 }
 
-MembraneLaw MakeLaw(const std::string& name, double p) {
-  if (name == "sk") return SkalakLaw{p};
-  if (name == "es") return EvansSkalakLaw{p};
-  return MooneyRivlinLaw{p};
+MembraneLaw LawNamed(const std::string& name, double p) {
+  LawFamily family = LawFamily::kSkalak;
+  EXPECT_TRUE(ParseLawFamily(name, &family)) << name;
+  return MakeLaw(family, p);
 }
 
 // Largest error, per quantity group, over all reference rows at resolution n.
@@ -158,7 +158,7 @@ Errors ReferenceErrors(int n, const std::vector<Reference>& ref, bool bending) {
     MembraneState s;
     std::string error;
     EXPECT_TRUE(ComputeMembraneState(ShapeNodes(r.shape, sp),
-                                     {MakeLaw(r.law, std::stod(r.param)), a0, r.bending}, sp, &s,
+                                     {LawNamed(r.law, std::stod(r.param)), a0, r.bending}, sp, &s,
                                      &error)) << error;
     const int i = r.j * n / 16;
     const double got[10] = {s.lambda1[i], s.lambda2[i], s.C1[i], s.C2[i], s.T1[i], s.T2[i],

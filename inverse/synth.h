@@ -5,9 +5,8 @@
 // perturbed and written as one profile file in pixels, with a capsule.toml manifest that
 // LoadMeasuredCapsule reads back and a truth.json that the fit never reads.
 //
-// Sampling: the solver's nodes are spectrally accurate (meridian_spectral.h), so the meridian is
-// evaluated from its Chebyshev series at kDenseSamples angles and resampled by arc length
-// (ResampleByArcLength) to `points` points from the front pole to the rear pole; a full outline
+// Sampling: SampleModelProfile (inverse/atlas.h) to `points` points from the front pole to the
+// rear pole; a full outline
 // adds the mirror image (2 points - 2 in all, one closed contour). Noise (std::mt19937_64 seeded
 // with `seed`): kNormal, independent Gaussian displacements N(0, sigma^2) along the local normal of
 // the model curve; kIsotropic, independent N(0, sigma^2) in x and in y, as an edge detector's or a
@@ -18,8 +17,8 @@
 //
 // Flow: kEps writes eps per profile; kFlowRate writes Q and mu for a physical tube radius,
 // viscosity and G_s with eps = mu Q/(pi R^2 G_s), so that G_s becomes a fit parameter.
-#ifndef CAPFIT_DATA_SYNTH_H_
-#define CAPFIT_DATA_SYNTH_H_
+#ifndef CAPFIT_INVERSE_SYNTH_H_
+#define CAPFIT_INVERSE_SYNTH_H_
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -29,6 +28,7 @@
 
 #include "data/manifest.h"
 #include "forward/capsule.h"
+#include "inverse/atlas.h"  // SampleModelProfile
 
 namespace capfit {
 
@@ -95,10 +95,6 @@ SynthResult WriteSynthFolder(const SynthOptions& options, const SynthResult& sol
 // SolveSynth, then WriteSynthFolder.
 SynthResult Synthesize(const SynthOptions& options);
 
-// The model's half-profile (x, r) in R at `points` equal arc-length steps, front pole first,
-// evaluated from the spectral series of a steady solution's nodes (header comment).
-Eigen::Matrix2Xd SampleModelProfile(const CapsuleSolution& solution, int points);
-
 }  // namespace capfit
 
-#endif  // CAPFIT_DATA_SYNTH_H_
+#endif  // CAPFIT_INVERSE_SYNTH_H_

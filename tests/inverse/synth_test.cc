@@ -1,4 +1,4 @@
-#include "data/synth.h"
+#include "inverse/synth.h"
 
 #include <gtest/gtest.h>
 

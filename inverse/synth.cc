@@ -1,4 +1,4 @@
-#include "data/synth.h"
+#include "inverse/synth.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,9 +18,6 @@
 namespace capfit {
 namespace {
 
-// Dense evaluation of the spectral meridian before the arc-length resampling: the cubic spline's
-// O(h^4) error is then ~1e-12 R, far below any digitisation.
-constexpr int kDenseSamples = 2001;
 // The model's x origin is at the capsule's mid-length (the solver's gauge); this shift keeps the
 // whole capsule at positive X, and the axis 1.5 R down leaves the lower wall inside the picture.
 constexpr double kXShiftR = 3.0, kAxisR = 1.5;
@@ -123,10 +120,10 @@ std::string ProfileText(const Eigen::Matrix2Xd& px, SynthFormat format, bool rou
   return text;
 }
 
-nlohmann::json LawParameter(const MembraneLaw& law) {
-  if (const auto* sk = std::get_if<SkalakLaw>(&law)) return {{"C", sk->C}};
-  if (const auto* es = std::get_if<EvansSkalakLaw>(&law)) return {{"A", es->A}};
-  return {{"psi", std::get<MooneyRivlinLaw>(law).psi}};
+// {"C": 1}, {"A": 3} or {"psi": 0.5}; NH as the MR law it is, {"psi": 1}.
+nlohmann::json LawParameterJson(const MembraneLaw& law) {
+  const char* name = LawParameterName(FamilyOf(law));
+  return {{*name ? name : "psi", LawParameter(law)}};
 }
 
 SynthStatus FromSolveStatus(SolveStatus s) {
@@ -207,10 +204,6 @@ bool SynthOptions::IsValid(std::string* error) const {
   if (id.find_first_of("\"\\\n\r\t") != std::string::npos)
     return bad("id: expected no quotes, backslashes or control characters");
   return true;
-}
-
-Eigen::Matrix2Xd SampleModelProfile(const CapsuleSolution& solution, int points) {
-  return ResampleByArcLength(CapsuleSolver::ProfileCurve(solution, kDenseSamples), points).points;
 }
 
 SynthResult SolveSynth(const SynthOptions& options) {
@@ -325,7 +318,7 @@ SynthResult WriteSynthFolder(const SynthOptions& o, const SynthResult& solved) {
       {"note", "the model's truth; the fit never reads this file"},
       {"law", LawName(o.capsule.law)},
       {"law_label", law},
-      {"law_parameter", LawParameter(o.capsule.law)},
+      {"law_parameter", LawParameterJson(o.capsule.law)},
       {"Ks_over_Gs", AreaModulusRatio(o.capsule.law)},
       {"alpha", o.capsule.alpha},
       {"size", o.capsule.size},

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "data/measured_capsule_io.h"
-#include "data/synth.h"
+#include "inverse/synth.h"
 #include "inverse/fit.h"
 
 namespace capfit {

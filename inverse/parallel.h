@@ -2,8 +2,8 @@
 // out in increasing order to `jobs` threads (the caller's among them), each item to exactly one
 // thread, as threads become free. The body synchronises what it shares; the caller puts results
 // back in item order, so output does not depend on which thread finished first.
-#ifndef CAPFIT_APPS_PARALLEL_H_
-#define CAPFIT_APPS_PARALLEL_H_
+#ifndef CAPFIT_INVERSE_PARALLEL_H_
+#define CAPFIT_INVERSE_PARALLEL_H_
 
 #include <algorithm>
 #include <atomic>
@@ -25,4 +25,4 @@ inline void ParallelFor(std::size_t n, int jobs, const std::function<void(std::s
   for (std::thread& t : threads) t.join();
 }
 
-#endif  // CAPFIT_APPS_PARALLEL_H_
+#endif  // CAPFIT_INVERSE_PARALLEL_H_
