@@ -55,8 +55,10 @@ target_compile_definitions(reader_tests PRIVATE
 capfit_add_test(synth_tests LABEL solver SOURCES inverse/synth_test.cc LIBS capfit::workflows)
 # Dense, noisy full and half outlines (capfit synth --noise isotropic) fitted with their
 # generating law at the standard preset: Sk, NH, ES, about 80 s in all.
-# The batch fit of capsule folders (capfit fit): folders, resume, bad folders, interrupts.
-capfit_add_test(fit_batch_tests LABEL solver SOURCES inverse/fit_batch_test.cc
+# The batch fit of capsule folders (capfit fit) and the sweep of a grid (capfit sweep): folders,
+# tasks, resume, shards, bad folders, interrupts.
+capfit_add_test(fit_batch_tests LABEL solver
+                SOURCES inverse/fit_batch_test.cc inverse/sweep_batch_test.cc
                 LIBS capfit::workflows)
 target_include_directories(fit_batch_tests PRIVATE ${PROJECT_SOURCE_DIR})
 capfit_add_test(dense_outline_fit_tests LABEL slow SOURCES inverse/dense_outline_fit_test.cc

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "forward/presets.h"
+#include "tests/inverse/shapes.h"
 
 namespace capfit {
 namespace {
@@ -218,9 +219,7 @@ TEST(CriticalRoute, RunsAtTheFitsPreset) {
   for (double eps : {0.01, 0.02}) {
     MeasuredProfile m;
     m.eps = eps;
-    m.points.resize(2, 41);
-    for (int j = 0; j <= 40; ++j)
-      m.points.col(j) << 0.8 * std::cos(M_PI * j / 40), 0.8 * std::sin(M_PI * j / 40);
+    m.points = test::Sphere(0.8).Profile(40);
     c.profiles.push_back(m);
   }
   LawFit sk;

@@ -1,0 +1,31 @@
+// `capfit sweep`, `capfit atlas build` and `capfit merge`: flags onto SweepBatchOptions
+// (inverse/sweep_batch.h), and a sharded sweep's files combined (data/sweep_io.h).
+#ifndef CAPFIT_APPS_SWEEP_COMMAND_H_
+#define CAPFIT_APPS_SWEEP_COMMAND_H_
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "apps/command_args.h"
+
+struct SweepArgs {
+  SolveArgs base;
+  std::string law_params = "", alphas = "0", sizes = "", eps = "", out, shard;
+  bool shard_given = false;  // --shard on the command line (else the SLURM variables decide)
+  int jobs = 1;
+  bool quiet = false;
+  // capfit atlas build: the sweep's files with an atlas's part (data/sweep_io.h).
+  int curve_points = 0;  // > 0: an atlas, with this many points per curve
+  std::string command;   // the command line, recorded in the atlas
+};
+
+// The grid and run flags of capfit sweep and capfit atlas build; returns --shard.
+CLI::Option* AddSweepOptions(CLI::App* cmd, SweepArgs& sweep, const std::string& law_param);
+int Sweep(const SweepArgs& a);
+// capfit merge OUT [INPUT...]: a sharded sweep's files (each INPUT a shard's sweep.h5, or a folder
+// standing for its shard-K-of-N/sweep.h5; default OUT) checked and combined into OUT/sweep.h5 and
+// OUT/sweep.csv, equal to the files of the sweep run whole.
+int Merge(const std::string& out, std::vector<std::string> inputs);
+
+#endif  // CAPFIT_APPS_SWEEP_COMMAND_H_
