@@ -247,7 +247,10 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     }
     // The profiles at the result (none when the fit was halted: they would fail at once).
     fits.clear();
-    ok = halt() == Halt::kNone && residual.Evaluate(x.data(), r.data(), &fits, &worst) && ok;
+    ok = halt() == Halt::kNone &&
+         (residual.Recall(x.data(), r.data(), &fits) ||
+          residual.Evaluate(x.data(), r.data(), &fits, &worst)) &&
+         ok;
   } else if (halt() == Halt::kNone) {
     std::ostringstream why;
     for (const auto& [what, count] : residual.failures()) why << what << "; ";

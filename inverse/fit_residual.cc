@@ -129,9 +129,34 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
       residuals[offset + j] = out[i].distances[j] / sigma_;
     offset += static_cast<int>(out[i].distances.size());
   }
-  if (!ok) ++failed_;
+  if (!ok) {
+    ++failed_;
+  } else {
+    const size_t free = layout_.free.size();
+    Evaluated e{std::vector<double>(x, x + free), std::vector<double>(residuals, residuals + points_),
+                out, 0.0};
+    // Without their warm states, which hold the tube's factorisation (megabytes): a recalled
+    // shape is a start like another profile's (Evaluate above), its sensitivity measured anew.
+    for (ProfileFit& f : e.fits) f.model.warm.reset();
+    for (double v : e.residuals) e.squared_norm += v * v;
+    if (best_.x.empty() || e.squared_norm < best_.squared_norm) best_ = e;
+    if (recent_.size() == kRecalled) recent_.erase(recent_.begin());
+    recent_.push_back(std::move(e));
+  }
   if (fits) *fits = std::move(out);
   return ok;
+}
+
+bool FitResidual::Recall(const double* x, double* residuals, std::vector<ProfileFit>* fits) {
+  const std::vector<double> key(x, x + layout_.free.size());
+  const Evaluated* found = best_.x == key ? &best_ : nullptr;
+  for (auto e = recent_.rbegin(); !found && e != recent_.rend(); ++e)
+    if (e->x == key) found = &*e;
+  if (!found) return false;
+  std::copy(found->residuals.begin(), found->residuals.end(), residuals);
+  if (fits) *fits = found->fits;
+  for (size_t i = 0; i < last_.size(); ++i) last_[i] = found->fits[i].model;
+  return true;
 }
 
 }  // namespace fit_internal

@@ -57,7 +57,11 @@ class FitResidual {
 
   // Drops the last steady solutions, so that the next evaluation solves every profile afresh,
   // as the first does (a new start must not depend on the one tried before it).
-  void Forget() { std::fill(last_.begin(), last_.end(), CapsuleSolution{}); }
+  void Forget() {
+    std::fill(last_.begin(), last_.end(), CapsuleSolution{});
+    recent_.clear();
+    best_ = Evaluated{};
+  }
 
   int points() const { return points_; }
   int evaluations() const { return evaluations_; }
@@ -75,6 +79,15 @@ class FitResidual {
   bool Evaluate(const double* x, double* residuals, std::vector<ProfileFit>* fits = nullptr,
                 SolveStatus* worst = nullptr);
 
+  // A successful evaluation at exactly x, from the last kRecalled ones (and the one of smallest
+  // |r|): its residuals and fits, and its steady shapes as the next starts (without their warm
+  // states); false when x is not among them. The optimisers end at a point they evaluated, but the solves since then
+  // (a Jacobian's perturbed points, rejected trial steps) have moved the warm starts, and solving
+  // that point again from them may fail where it succeeded: the fit's result must not depend on
+  // that path.
+  bool Recall(const double* x, double* residuals, std::vector<ProfileFit>* fits);
+  static constexpr size_t kRecalled = 32;
+
  private:
   const MeasuredCapsule& capsule_;
   FitLaw law_;
@@ -85,6 +98,13 @@ class FitResidual {
   int points_ = 0;
   std::vector<std::unique_ptr<CapsuleSolver>> solvers_;
   std::vector<CapsuleSolution> last_;
+  struct Evaluated {
+    std::vector<double> x, residuals;
+    std::vector<ProfileFit> fits;
+    double squared_norm = 0.0;
+  };
+  std::vector<Evaluated> recent_;  // the last kRecalled successful evaluations, oldest first
+  Evaluated best_;                 // the successful one of smallest |r| (empty x: none yet)
   int evaluations_ = 0, failed_ = 0;
   std::map<std::string, int> failures_;
   std::array<int, kEvaluationFailureKinds> reasons_{};

@@ -9,7 +9,9 @@
 #include <string>
 #include <utility>
 
+#include "forward/presets.h"
 #include "inverse/fit.h"
+#include "inverse/fit_residual.h"
 
 namespace capfit {
 namespace {
@@ -188,6 +190,43 @@ TEST(FitFailure, GroupsMessagesWithoutTheirNumbers) {
   EXPECT_EQ(FailureGroup("continuation stopped: last steady eps = 0.020962 (dLx/deps = 0 there)"),
             "continuation stopped");
   EXPECT_EQ(FailureGroup("wall-time limit reached"), "wall-time limit reached");
+}
+
+// The residual recalls a successful evaluation at exactly the same parameters: its residuals
+// bit for bit, without solving (the evaluation count stays), also after other points moved the
+// warm starts; a point it never evaluated, or one whose evaluation failed, is not recalled.
+// This is what the fit's result is taken from (fit_residual.h, Recall).
+TEST(FitResidual, RecallsAnEvaluatedPointExactly) {
+  const MeasuredCapsule c = Circles();
+  const FitOptions o = Options(FitBackend::kCeres);
+  const fit_internal::ParameterLayout L = fit_internal::MakeLayout(c, FitLaw::kSkalak, o);
+  CapsuleSolverOptions so;
+  ASSERT_TRUE(ApplyPreset("fast", &so, nullptr));
+  const fit_internal::HaltCheck halt;
+  fit_internal::FitResidual residual(c, FitLaw::kSkalak, L, so, 1.0, 1, &halt);
+  std::vector<double> x0;
+  for (int k : L.free) x0.push_back(L.specs[k].initial);
+  std::vector<double> r0(residual.points()), r(residual.points());
+  ASSERT_TRUE(residual.Evaluate(x0.data(), r0.data()));
+  std::vector<double> x1 = x0;
+  x1[0] += 0.01;  // alpha 4%: other steady shapes
+  ASSERT_TRUE(residual.Evaluate(x1.data(), r.data()));
+  const int evaluations = residual.evaluations();
+  std::vector<ProfileFit> fits;
+  ASSERT_TRUE(residual.Recall(x0.data(), r.data(), &fits));
+  EXPECT_EQ(r, r0);
+  ASSERT_EQ(fits.size(), c.profiles.size());
+  EXPECT_EQ(fits[0].model.status, SolveStatus::kSteady);
+  EXPECT_EQ(residual.evaluations(), evaluations);
+  std::vector<double> x2 = x0;
+  x2[0] += 0.02;
+  EXPECT_FALSE(residual.Recall(x2.data(), r.data(), &fits));
+  std::vector<double> bad = x0;
+  bad[0] = std::nan("");
+  EXPECT_FALSE(residual.Evaluate(bad.data(), r.data()));
+  EXPECT_FALSE(residual.Recall(bad.data(), r.data(), &fits));
+  residual.Forget();
+  EXPECT_FALSE(residual.Recall(x0.data(), r.data(), &fits));
 }
 
 }  // namespace
