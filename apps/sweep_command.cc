@@ -2,14 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 
 #include "apps/exit_codes.h"
 #include "apps/interrupt.h"
 #include "apps/shard_option.h"
-#include "data/atomic_file.h"
-#include "data/sweep_io.h"
 #include "forward/presets.h"
 #include "inverse/sweep_batch.h"
 
@@ -56,46 +52,18 @@ int Sweep(const SweepArgs& a) {
 }
 
 int Merge(const std::string& out, std::vector<std::string> inputs) {
-  namespace fs = std::filesystem;
   if (inputs.empty()) inputs.push_back(out);
-  std::vector<std::string> files;
-  std::error_code ec;
-  for (const std::string& input : inputs) {
-    if (!fs::is_directory(input, ec)) {
-      files.push_back(input);
-      continue;
-    }
-    std::vector<std::string> found;
-    for (const fs::directory_entry& e : fs::directory_iterator(input, ec)) {
-      const std::string name = e.path().filename().string();
-      if (e.is_directory() && name.rfind("shard-", 0) == 0 &&
-          name.find("-of-") != std::string::npos && fs::exists(e.path() / "sweep.h5"))
-        found.push_back((e.path() / "sweep.h5").string());
-    }
-    if (found.empty())
-      return Fail(input + ": no shard folder with a sweep.h5 (shard-K-of-N/sweep.h5) in it",
-                  kIoError);
-    std::sort(found.begin(), found.end());
-    files.insert(files.end(), found.begin(), found.end());
+  const capfit::SweepMergeResult r = capfit::MergeSweepFolders(out, inputs);
+  switch (r.status) {
+    case capfit::SweepMergeResult::Status::kIoError:
+      return Fail(r.message, kIoError);
+    case capfit::SweepMergeResult::Status::kInvalidData:
+      return Fail(r.message, kInvalidData);
+    case capfit::SweepMergeResult::Status::kMerged:
+      break;
   }
-  std::vector<capfit::SweepTable> shards(files.size());
-  std::string error;
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    if (!std::ifstream(files[i])) return Fail(files[i] + ": cannot open", kIoError);
-    if (!capfit::ReadSweepHdf5(files[i], &shards[i], &error)) return Fail(error, kInvalidData);
-  }
-  capfit::SweepTable merged;
-  if (!capfit::MergeSweepShards(shards, files, &merged, &error))
-    return Fail(error + "; nothing written", kInvalidData);
-  fs::create_directories(out, ec);
-  if (ec) return Fail(out + ": cannot create the output folder: " + ec.message(), kIoError);
-  capfit::RemoveStaleTemporaries(out);
-  if (!capfit::WriteSweepCsv(out + "/sweep.csv", merged, &error) ||
-      !capfit::WriteSweepHdf5(out + "/sweep.h5", merged, &error))
-    return Fail(error, kIoError);
-  std::printf("merged %zu shard%s: %d branches, %zu points; wrote %s/sweep.csv and %s/sweep.h5\n",
-              files.size(), files.size() == 1 ? "" : "s", merged.branches, merged.rows(),
-              out.c_str(), out.c_str());
+  std::printf("merged %d shard%s: %d branches, %zu points; wrote %s/sweep.csv and %s/sweep.h5\n",
+              r.shards, r.shards == 1 ? "" : "s", r.branches, r.rows, out.c_str(), out.c_str());
   return kOk;
 }
 

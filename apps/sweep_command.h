@@ -1,5 +1,5 @@
-// `capfit sweep`, `capfit atlas build` and `capfit merge`: flags onto SweepBatchOptions
-// (inverse/sweep_batch.h), and a sharded sweep's files combined (data/sweep_io.h).
+// `capfit sweep`, `capfit atlas build` and `capfit merge`: flags onto SweepBatchOptions and
+// MergeSweepFolders (inverse/sweep_batch.h).
 #ifndef CAPFIT_APPS_SWEEP_COMMAND_H_
 #define CAPFIT_APPS_SWEEP_COMMAND_H_
 

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <sstream>
 
@@ -227,6 +228,60 @@ SweepBatchResult RunSweepBatch(const SweepBatchOptions& o) {
   else
     result.status = SweepBatchStatus::kDone;
   return result;
+}
+
+SweepMergeResult MergeSweepFolders(const std::string& out, const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  SweepMergeResult r;
+  const auto fail = [&r](SweepMergeResult::Status status, const std::string& why) {
+    r.status = status;
+    r.message = why;
+    return r;
+  };
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const std::string& input : inputs) {
+    if (!fs::is_directory(input, ec)) {
+      files.push_back(input);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const fs::directory_entry& e : fs::directory_iterator(input, ec)) {
+      const std::string name = e.path().filename().string();
+      if (e.is_directory() && name.rfind("shard-", 0) == 0 &&
+          name.find("-of-") != std::string::npos && fs::exists(e.path() / "sweep.h5"))
+        found.push_back((e.path() / "sweep.h5").string());
+    }
+    if (found.empty())
+      return fail(SweepMergeResult::Status::kIoError,
+                  input + ": no shard folder with a sweep.h5 (shard-K-of-N/sweep.h5) in it");
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  std::vector<SweepTable> shards(files.size());
+  std::string error;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (!std::ifstream(files[i]))
+      return fail(SweepMergeResult::Status::kIoError, files[i] + ": cannot open");
+    if (!ReadSweepHdf5(files[i], &shards[i], &error))
+      return fail(SweepMergeResult::Status::kInvalidData, error);
+  }
+  SweepTable merged;
+  if (!MergeSweepShards(shards, files, &merged, &error))
+    return fail(SweepMergeResult::Status::kInvalidData, error + "; nothing written");
+  fs::create_directories(out, ec);
+  if (ec)
+    return fail(SweepMergeResult::Status::kIoError,
+                out + ": cannot create the output folder: " + ec.message());
+  RemoveStaleTemporaries(out);
+  if (!WriteSweepCsv(out + "/sweep.csv", merged, &error) ||
+      !WriteSweepHdf5(out + "/sweep.h5", merged, &error))
+    return fail(SweepMergeResult::Status::kIoError, error);
+  r.status = SweepMergeResult::Status::kMerged;
+  r.shards = static_cast<int>(files.size());
+  r.branches = merged.branches;
+  r.rows = merged.rows();
+  return r;
 }
 
 }  // namespace capfit

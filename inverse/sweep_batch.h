@@ -15,6 +15,7 @@
 #ifndef CAPFIT_INVERSE_SWEEP_BATCH_H_
 #define CAPFIT_INVERSE_SWEEP_BATCH_H_
 
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
@@ -61,6 +62,19 @@ struct SweepBatchResult {
 };
 
 SweepBatchResult RunSweepBatch(const SweepBatchOptions& options);
+
+// A sharded sweep's files combined (capfit merge): each input a shard's sweep.h5, or a folder
+// standing for its shard-K-of-N/sweep.h5 files (sorted); checked and merged (data/sweep_io.h,
+// MergeSweepShards) into out/sweep.csv and out/sweep.h5, equal to the files of the sweep run
+// whole. Nothing is written unless the shards make one whole sweep.
+struct SweepMergeResult {
+  enum class Status { kMerged, kIoError, kInvalidData };
+  Status status = Status::kIoError;
+  std::string message;  // why not merged
+  int shards = 0, branches = 0;
+  std::size_t rows = 0;
+};
+SweepMergeResult MergeSweepFolders(const std::string& out, const std::vector<std::string>& inputs);
 
 }  // namespace capfit
 

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "forward/presets.h"
@@ -62,6 +64,36 @@ TEST(SweepBatch, AShardSolvesItsShareIntoItsFolder) {
   EXPECT_EQ(r.out, dir / ("out/" + ShardName(*o.shard)));
   EXPECT_TRUE(fs::exists(r.out + "/branches/1.json"));
   EXPECT_FALSE(fs::exists(r.out + "/branches/0.json"));
+}
+
+std::string FileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Two shards merged give the whole sweep's sweep.csv byte for byte; one shard alone is refused
+// and nothing is written.
+TEST(SweepBatch, MergedShardsEqualTheWholeSweep) {
+  ScopedTempDir dir("capfit_sweep_batch");
+  ASSERT_EQ(RunSweepBatch(Options(dir / "whole")).status, SweepBatchStatus::kDone);
+  for (int k = 0; k < 2; ++k) {
+    SweepBatchOptions o = Options(dir / "sharded");
+    o.shard = Shard{k, 2};
+    ASSERT_EQ(RunSweepBatch(o).status, SweepBatchStatus::kDone);
+  }
+  const SweepMergeResult m = MergeSweepFolders(dir / "sharded", {dir / "sharded"});
+  ASSERT_EQ(m.status, SweepMergeResult::Status::kMerged) << m.message;
+  EXPECT_EQ(m.shards, 2);
+  EXPECT_EQ(m.branches, 2);
+  EXPECT_EQ(m.rows, 4u);
+  EXPECT_EQ(FileText(dir / "sharded/sweep.csv"), FileText(dir / "whole/sweep.csv"));
+  const SweepMergeResult one =
+      MergeSweepFolders(dir / "one", {dir / ("sharded/" + ShardName(Shard{0, 2}) + "/sweep.h5")});
+  EXPECT_EQ(one.status, SweepMergeResult::Status::kInvalidData);
+  EXPECT_NE(one.message.find("nothing written"), std::string::npos) << one.message;
+  EXPECT_FALSE(fs::exists(dir / "one/sweep.csv"));
+  EXPECT_EQ(MergeSweepFolders(dir / "x", {dir / "whole/branches"}).status,
+            SweepMergeResult::Status::kIoError);
 }
 
 TEST(SweepBatch, AnInterruptKeepsNoBranchCutShort) {
