@@ -111,7 +111,8 @@ Fold SplitAtAxis(const Eigen::Matrix2Xd& ring, double noise_scale) {
   // Runs of one sign in ring order, over the points off the axis (an on-axis point inside a run
   // stays in it; one between runs only caps them).
   struct Run {
-    int sign, first, last;  // ring indices, first <= last, unwrapped (first < 0 across index 0)
+    int sign, first, last;  // ring indices, first <= last, unwrapped across index 0 (first < 0,
+                            // or last >= m)
     double height;          // largest |r|
   };
   std::vector<int> off;
@@ -139,25 +140,14 @@ Fold SplitAtAxis(const Eigen::Matrix2Xd& ring, double noise_scale) {
                          [](const Run& a, const Run& b) { return a.height < b.height; }) -
         runs.begin());
     if (runs[k].height >= noise_scale) break;
-    // The excursion and the runs on either side (both of the other sign) become one run.
+    // The excursion and the next run join the one before (all three then on its side); past the
+    // list's end the next run's indices go on beyond m.
     const size_t before = (k + n - 1) % n, after = (k + 1) % n;
-    Run joined{runs[before].sign, runs[before].first, runs[after].last,
-               std::max({runs[before].height, runs[k].height, runs[after].height})};
-    std::vector<Run> next;
-    if (k == 0) {  // the previous run is the list's last: the joined run crosses index 0
-      joined.first -= m;
-      next.push_back(joined);
-      next.insert(next.end(), runs.begin() + 2, runs.end() - 1);
-    } else if (k == n - 1) {  // the next run is the list's first
-      joined.last += m;
-      next.insert(next.end(), runs.begin() + 1, runs.end() - 2);
-      next.push_back(joined);
-    } else {
-      next.insert(next.end(), runs.begin(), runs.begin() + before);
-      next.push_back(joined);
-      next.insert(next.end(), runs.begin() + after + 1, runs.end());
-    }
-    runs = std::move(next);
+    Run& joined = runs[before];
+    joined.last = runs[after].last + (after < before ? m : 0);
+    joined.height = std::max({joined.height, runs[k].height, runs[after].height});
+    runs.erase(runs.begin() + std::max(k, after));
+    runs.erase(runs.begin() + std::min(k, after));
   }
   if (runs.size() != 2) {
     f.message = "a full outline must cross the axis exactly twice; this one changes side " +
@@ -180,7 +170,6 @@ Fold SplitAtAxis(const Eigen::Matrix2Xd& ring, double noise_scale) {
   const Run& lower = runs[0].sign > 0 ? runs[1] : runs[0];
   f.upper = OrientFrontFirst(side(upper));
   f.lower = OrientFrontFirst(side(lower));
-  for (Eigen::Matrix2Xd* half : {&f.upper, &f.lower}) half->row(1) = half->row(1).cwiseAbs();
   f.status = ProfileStatus::kOk;
   return f;
 }
