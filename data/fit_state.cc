@@ -301,9 +301,9 @@ class Reader {
     const std::string name = j_.at("law").get<std::string>();
     const double parameter = Number("law_parameter", j_.at("law_parameter"));
     LawFamily family;
-    if (ParseLawFamily(name, &family)) law = MakeLaw(family, parameter);
-    if (!ParseLawFamily(name, &family) || (family == LawFamily::kNeoHookean && parameter != 1.0) ||
-        LawName(law) != name)
+    const bool known = ParseLawFamily(name, &family);
+    if (known) law = MakeLaw(family, parameter);
+    if (!known || (family == LawFamily::kNeoHookean && parameter != 1.0) || LawName(law) != name)
       throw std::runtime_error("law '" + name + "' with parameter " +
                                j_.at("law_parameter").dump() + " is not a membrane law");
   }

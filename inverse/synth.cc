@@ -13,7 +13,7 @@
 #include "data/result_io.h"
 #include "data/version.h"
 #include "forward/presets.h"
-#include "inverse/profile_geometry.h"
+#include "inverse/atlas.h"
 
 namespace capfit {
 namespace {

@@ -28,7 +28,6 @@
 
 #include "data/manifest.h"
 #include "forward/capsule.h"
-#include "inverse/atlas.h"  // SampleModelProfile
 
 namespace capfit {
 

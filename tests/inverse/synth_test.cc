@@ -8,6 +8,7 @@
 #include <string>
 
 #include "data/measured_capsule_io.h"
+#include "inverse/atlas.h"
 #include "inverse/profile_metrics.h"
 
 namespace capfit {
