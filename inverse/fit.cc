@@ -32,7 +32,6 @@ using fit_internal::ParameterLayout;
 using fit_internal::RunCeres;
 using fit_internal::RunNlopt;
 using fit_internal::Seconds;
-using fit_internal::WarmSolveBudget;
 bool ParseFitLawList(const std::string& list, std::vector<FitLaw>* laws, std::string* error) {
   laws->clear();
   std::stringstream entries(list);
@@ -124,8 +123,7 @@ bool FitOptions::IsValid(std::string* error) const {
   // max_wall_seconds up to 1e9 (30 years): a deadline the clock can represent.
   if (what.empty() &&
       !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds >= 0.0 &&
-        max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && warm_solve_factor >= 0.0 &&
-        min_warm_solve_seconds >= 0.0 && max_membrane_intervals >= 8 &&
+        max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && max_membrane_intervals >= 8 &&
         threads >= 1 && starts >= 1))
     what =
         "iteration, solve-time, start and thread limits must be positive, "
@@ -175,8 +173,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     halt.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                              std::chrono::duration<double>(options.max_wall_seconds));
   halt.stop = options.stop;
-  const WarmSolveBudget warm_budget{options.warm_solve_factor, options.min_warm_solve_seconds};
-  FitResidual residual(capsule, law, L, so, sigma, options.threads, &halt, warm_budget);
+  FitResidual residual(capsule, law, L, so, sigma, options.threads, &halt);
   std::vector<double> x;
   for (int k : L.free) x.push_back(L.specs[k].initial);
   bool atlas_start = false;
@@ -235,7 +232,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
         CapsuleSolverOptions fast;
         ApplyPreset("fast", &fast, nullptr);
         fast.max_wall_seconds = so.max_wall_seconds;
-        FitResidual coarse(capsule, law, L, fast, sigma, options.threads, &halt, warm_budget);
+        FitResidual coarse(capsule, law, L, fast, sigma, options.threads, &halt);
         FitOptions local = options;
         if (atlas_start) local.global_evaluations = 0;  // the atlas was the global stage
         ok = RunNlopt(&residual, &coarse, capsule, L, local, halt, &x, &message);

@@ -108,15 +108,6 @@ struct FitOptions {
   // Per forward solve: a solve that takes longer (a continuation crawling towards a turning
   // point) makes that evaluation infeasible rather than stalling the fit.
   double max_solve_seconds = 30.0;
-  // Per forward solve warm started from the profile's shape at an earlier evaluation (every
-  // solve after the first): at most warm_solve_factor times that profile's slowest successful
-  // solve in this fit, and at least min_warm_solve_seconds (fit_internal::WarmSolveBudget). A
-  // feasible small step takes 0.02 to 0.9 s at the standard preset on data/examples; a warm solve
-  // that ran into max_solve_seconds had been refining towards a fold beyond the point (MR on
-  // sk_c1_a083: two of its 85 evaluations, 62 of its 81 s). The point is infeasible either way.
-  // warm_solve_factor 0: no budget.
-  double warm_solve_factor = 10.0;
-  double min_warm_solve_seconds = 2.0;
   // Per forward solve: the most membrane intervals an under-resolved shape is refined to (the
   // preset's maximum when lower). A fit's evaluation is a solve at a point the search chose, and
   // its failure is one infeasible point: refining to N = 160, as a single solve may, costs it the

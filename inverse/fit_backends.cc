@@ -153,12 +153,6 @@ bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& hal
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = o.max_iterations;
   so.initial_trust_region_radius = 0.1;  // the default 1e4 jumps to the bounds at once
-  // No line search along the step projected on the bounds: Ceres's evaluates the gradient, a
-  // whole forward-difference Jacobian, at every trial point, and bisects towards the iterate
-  // where a trial fails, a forward solve each time. Without it a trial costs one evaluation, and
-  // a failed one shrinks the trust region instead (Sk on data/examples/sk_c1_a083, standard
-  // preset: 50 evaluations instead of 86, the same optimum to 4 digits).
-  so.max_num_line_search_step_size_iterations = 0;
   so.max_solver_time_in_seconds = SecondsLeft(halt);
   HaltCallback callback(&halt);
   so.callbacks.push_back(&callback);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <thread>
@@ -11,31 +10,6 @@
 
 namespace capfit {
 namespace fit_internal {
-
-FitResidual::FitResidual(const MeasuredCapsule& capsule, FitLaw law, const ParameterLayout& layout,
-                         const CapsuleSolverOptions& solver_options, double sigma, int threads,
-                         const HaltCheck* halt, WarmSolveBudget warm_budget)
-    : capsule_(capsule),
-      law_(law),
-      layout_(layout),
-      sigma_(sigma),
-      threads_(threads),
-      halt_(halt),
-      warm_budget_(warm_budget),
-      slowest_(capsule.profiles.size(), 0.0),
-      deadline_(capsule.profiles.size()) {
-  for (size_t i = 0; i < capsule.profiles.size(); ++i) {
-    deadline_[i] = Clock::time_point::max().time_since_epoch().count();
-    CapsuleSolverOptions o = solver_options;
-    o.stop = [this, i] {
-      return (*halt_)() != Halt::kNone ||
-             Clock::now().time_since_epoch().count() > deadline_[i].load();
-    };
-    solvers_.push_back(std::make_unique<CapsuleSolver>(o));
-    last_.emplace_back();
-  }
-  for (const MeasuredProfile& p : capsule.profiles) points_ += static_cast<int>(p.Samples().cols());
-}
 
 bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<ProfileFit>* fits,
                            SolveStatus* worst) {
@@ -60,32 +34,20 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
   std::vector<std::string> failure(n);
   std::vector<EvaluationFailure> reason(n, EvaluationFailure::kNotConverged);
   std::vector<bool> skipped(n, false);  // after a failure, in the first solves
-  // `warm`: started from this profile's own last steady shape (a later evaluation's solve).
-  const auto solve = [&](size_t i, const CapsuleSolution& start, bool warm) {
+  const auto solve = [&](size_t i, const CapsuleSolution& start) {
     const MeasuredProfile& m = capsule_.profiles[i];
     CapsuleParameters p;
     p.law = MakeLaw(law_, layout_.law_index >= 0 ? all[layout_.law_index] : 1.0);
     p.alpha = all[0];
     p.size = capsule_.size;
     p.eps = EpsOf(all, i);
-    const bool budgeted = warm && warm_budget_.factor > 0.0 && slowest_[i] > 0.0;
-    const double budget = std::max(warm_budget_.min_seconds, warm_budget_.factor * slowest_[i]);
-    deadline_[i] = budgeted ? (Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                  std::chrono::duration<double>(budget)))
-                                  .time_since_epoch()
-                                  .count()
-                            : Clock::time_point::max().time_since_epoch().count();
     out[i] = {m.name, p.eps, kNaN, 0.0, kNaN, {}, solvers_[i]->Solve(p, start)};
     const CapsuleSolution& s = out[i].model;
     if (s.status != SolveStatus::kSteady) {
-      // A stop that was not the fit's halt is this solve's budget.
-      const bool over_budget = s.failure == SolveFailure::kStopped && (*halt_)() == Halt::kNone;
-      failure[i] = over_budget ? "time_limit: warm solve budget"
-                               : std::string(ToString(s.failure)) + ": " + FailureGroup(s.message);
-      reason[i] = over_budget ? EvaluationFailure::kTimeLimit : EvaluationFailureOf(s.failure);
+      failure[i] = std::string(ToString(s.failure)) + ": " + FailureGroup(s.message);
+      reason[i] = EvaluationFailureOf(s.failure);
       return;
     }
-    slowest_[i] = std::max(slowest_[i], s.wall_seconds);
     const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(s, kCurvePoints);
     const ProfileDistance d = ComputeProfileDistance(m.points, curve);
     if (d.status != ProfileStatus::kOk) {
@@ -121,11 +83,11 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
       // the continuation: data/examples/sk_c1_a095's eps = 0.375 profile then came out
       // under-resolved at the fast preset, and no law could be fitted.
       if (last_[i].status == SolveStatus::kSteady || !start) {
-        solve(i, last_[i], last_[i].status == SolveStatus::kSteady);
+        solve(i, last_[i]);
       } else {
         CapsuleSolution shape = *start;
         shape.warm.reset();
-        solve(i, shape, false);
+        solve(i, shape);
       }
       if (!failure[i].empty()) break;
       start = &out[i].model;
@@ -136,7 +98,7 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
     std::vector<std::thread> pool;
     std::atomic<size_t> next{0};
     const auto work = [&]() {
-      for (size_t i = next++; i < n; i = next++) solve(i, last_[i], true);
+      for (size_t i = next++; i < n; i = next++) solve(i, last_[i]);
     };
     for (int t = 1; t < std::min<int>(threads_, static_cast<int>(n)); ++t) pool.emplace_back(work);
     work();

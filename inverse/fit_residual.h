@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <functional>
 #include <map>
 #include <memory>
@@ -33,18 +32,6 @@ struct HaltCheck {
   }
 };
 
-// How long a forward solve warm started from the profile's last steady shape may take: at most
-// `factor` times the slowest successful solve of that profile in this fit so far, and at least
-// `min_seconds` (FitOptions::warm_solve_factor, min_warm_solve_seconds). Such a solve is a small
-// step from a steady shape and converges in a fraction of a second where the step is feasible;
-// one that takes far longer is refining its way towards a fold it cannot confirm (a fit's warm
-// start has no fallback from the sphere, capsule.h), and the point is infeasible to the optimiser
-// whatever its end. The cold first solves keep the solver's own limit (max_solve_seconds).
-struct WarmSolveBudget {
-  double factor = 0.0;  // 0: no budget
-  double min_seconds = 0.0;
-};
-
 // The residual of the fit, shared by both backends: one forward solve per profile (warm started
 // from the last steady solution of that profile), then the distances of the measured points to
 // the model curve with the axial offset optimised, divided by sigma. Returns false when a
@@ -52,19 +39,26 @@ struct WarmSolveBudget {
 // infeasible point for the optimiser), and at once, without solving, once `halt` says so.
 class FitResidual {
  public:
-  // `warm_budget`: how long a solve warm started from the profile's last steady shape may take
-  // (WarmSolveBudget).
   FitResidual(const MeasuredCapsule& capsule, FitLaw law, const ParameterLayout& layout,
-              const CapsuleSolverOptions& solver_options, double sigma, int threads,
-              const HaltCheck* halt, WarmSolveBudget warm_budget = {});
-  FitResidual(const FitResidual&) = delete;  // its solvers' stop reads its deadlines
-  FitResidual& operator=(const FitResidual&) = delete;
+              CapsuleSolverOptions solver_options, double sigma, int threads, const HaltCheck* halt)
+      : capsule_(capsule),
+        law_(law),
+        layout_(layout),
+        sigma_(sigma),
+        threads_(threads),
+        halt_(halt) {
+    solver_options.stop = [halt] { return (*halt)() != Halt::kNone; };
+    for (size_t i = 0; i < capsule.profiles.size(); ++i) {
+      solvers_.push_back(std::make_unique<CapsuleSolver>(solver_options));
+      last_.emplace_back();
+    }
+    for (const MeasuredProfile& p : capsule.profiles) points_ += static_cast<int>(p.Samples().cols());
+  }
 
   // Drops the last steady solutions, so that the next evaluation solves every profile afresh,
   // as the first does (a new start must not depend on the one tried before it).
   void Forget() {
     std::fill(last_.begin(), last_.end(), CapsuleSolution{});
-    std::fill(slowest_.begin(), slowest_.end(), 0.0);
     recent_.clear();
     best_ = Evaluated{};
   }
@@ -104,11 +98,6 @@ class FitResidual {
   int points_ = 0;
   std::vector<std::unique_ptr<CapsuleSolver>> solvers_;
   std::vector<CapsuleSolution> last_;
-  WarmSolveBudget warm_budget_;
-  std::vector<double> slowest_;  // per profile, the slowest successful solve, in s
-  // Per profile, when its current solve must stop (WarmSolveBudget): read by its solver's stop,
-  // set before the solve on the thread that runs it.
-  std::vector<std::atomic<Clock::rep>> deadline_;
   struct Evaluated {
     std::vector<double> x, residuals;
     std::vector<ProfileFit> fits;

@@ -229,34 +229,5 @@ TEST(FitResidual, RecallsAnEvaluatedPointExactly) {
   EXPECT_FALSE(residual.Recall(x0.data(), r.data(), &fits));
 }
 
-// The warm-solve budget (fit_residual.h, WarmSolveBudget) limits the solves that start from the
-// profile's own last steady shape, never the first ones: with a budget of about nothing, the first
-// evaluation (continued from the sphere) succeeds, the next, warm started, fails at once as
-// time_limit (not as stopped: the fit was not halted); without a budget the same warm evaluation
-// succeeds; after Forget the next evaluation is a first one again.
-TEST(FitResidual, WarmSolveBudgetLimitsOnlyWarmSolves) {
-  const MeasuredCapsule c = Circles();
-  const FitOptions o = Options(FitBackend::kCeres);
-  const fit_internal::ParameterLayout L = fit_internal::MakeLayout(c, FitLaw::kSkalak, o);
-  CapsuleSolverOptions so;
-  ASSERT_TRUE(ApplyPreset("fast", &so, nullptr));
-  const fit_internal::HaltCheck halt;
-  std::vector<double> x0;
-  for (int k : L.free) x0.push_back(L.specs[k].initial);
-  std::vector<double> x1 = x0;
-  x1[0] += 0.01;
-  for (const double factor : {1e-12, 0.0}) {
-    fit_internal::FitResidual residual(c, FitLaw::kSkalak, L, so, 1.0, 1, &halt, {factor, 0.0});
-    std::vector<double> r(residual.points());
-    ASSERT_TRUE(residual.Evaluate(x0.data(), r.data()));
-    EXPECT_EQ(residual.Evaluate(x1.data(), r.data()), factor == 0.0) << factor;
-    const auto time_limits = residual.reasons()[static_cast<int>(EvaluationFailure::kTimeLimit)];
-    EXPECT_EQ(time_limits, factor == 0.0 ? 0 : 1) << factor;
-    EXPECT_EQ(residual.reasons()[static_cast<int>(EvaluationFailure::kStopped)], 0);
-    residual.Forget();
-    EXPECT_TRUE(residual.Evaluate(x1.data(), r.data())) << factor;
-  }
-}
-
 }  // namespace
 }  // namespace capfit
