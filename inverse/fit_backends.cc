@@ -153,6 +153,10 @@ bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& hal
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = o.max_iterations;
   so.initial_trust_region_radius = 0.1;  // the default 1e4 jumps to the bounds at once
+  // Ceres's line search along the step projected on the bounds stays on, although it evaluates
+  // a whole forward-difference Jacobian at every trial: without it the right law's fit takes 40%
+  // fewer evaluations, but a wrong law's fit along its feasibility boundary rejects most trial
+  // steps and crawls (MR on sk_c1_a077 not converged after 50 iterations; docs/results.md).
   so.max_solver_time_in_seconds = SecondsLeft(halt);
   HaltCallback callback(&halt);
   so.callbacks.push_back(&callback);
