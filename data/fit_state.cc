@@ -161,6 +161,7 @@ FieldsOf<S, MeasuredProfile> Fields(IO& io, S& p) {
   io("eps", p.eps);
   io("mu_V", p.mu_V);
   io("fold_rms", p.fold_rms);
+  io("crossing_scale", p.crossing_scale);
 }
 
 template <class IO, class S>

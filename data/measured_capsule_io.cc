@@ -230,6 +230,7 @@ bool ToMeasuredCapsule(const CapsuleFolder& folder, MeasuredCapsule* out,
     p.points = half.profile;
     if (half.folded) p.samples = half.samples;
     p.fold_rms = half.fold_rms;
+    p.crossing_scale = noise_scale;
     if (!std::isnan(entry.eps)) p.eps = entry.eps;
     if (!std::isnan(entry.Ca)) p.eps = entry.Ca * m.Ks_over_Gs;  // Ca = eps G_s/K_s
     if (entry.Q.Given() && entry.mu.Given())

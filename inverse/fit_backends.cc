@@ -92,6 +92,7 @@ struct NloptObjective {
     po.metric = metric;
     for (size_t i = 0; i < fits.size(); ++i) {
       const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(fits[i].model, kCurvePoints);
+      po.crossing_scale = capsule->profiles[i].crossing_scale;
       const ProfileDistance d = ComputeProfileDistance(capsule->profiles[i].points, curve, po);
       if (d.status != ProfileStatus::kOk || !std::isfinite(d.value)) return kInfeasible;
       sum += d.value * d.value;

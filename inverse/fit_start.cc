@@ -95,6 +95,7 @@ bool AtlasStart(const MeasuredCapsule& c, FitLaw law, const ParameterLayout& L, 
         cost = std::numeric_limits<double>::infinity();
         break;
       }
+      po.crossing_scale = c.profiles[i].crossing_scale;
       const ProfileDistance d = ComputeProfileDistance(c.profiles[i].points, shape.curve, po);
       if (d.status != ProfileStatus::kOk) {
         cost = std::numeric_limits<double>::infinity();

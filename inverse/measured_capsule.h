@@ -26,6 +26,9 @@ struct MeasuredProfile {
   double eps = std::numeric_limits<double>::quiet_NaN();
   double mu_V = std::numeric_limits<double>::quiet_NaN();  // mu Q/(pi R^2), in N/m
   double fold_rms = 0.0;    // disagreement of the two halves of a full outline, in R
+  // The size of the loops of `points` that are the noise's (the loader's noise scale, in R): they
+  // are not self-crossings (IsSimpleMeridian, ProfileDistanceOptions::crossing_scale).
+  double crossing_scale = 0.0;
 
   const Eigen::Matrix2Xd& Samples() const { return samples.cols() > 0 ? samples : points; }
 };

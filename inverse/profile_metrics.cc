@@ -76,13 +76,14 @@ void AddPolygonEdges(const Eigen::Matrix2Xd& polygon, int sign, std::vector<Wind
 double SymmetricDifferenceArea(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b) {
   std::vector<WindingEdge> edges;
   AddPolygonEdges(a, 1, &edges);
-  const size_t edges_of_a = edges.size();
   AddPolygonEdges(b, -1, &edges);
   std::vector<double> xs;
   for (Eigen::Index i = 0; i < a.cols(); ++i) xs.push_back(a(0, i));
   for (Eigen::Index i = 0; i < b.cols(); ++i) xs.push_back(b(0, i));
-  for (size_t i = 0; i < edges_of_a; ++i) {
-    for (size_t j = edges_of_a; j < edges.size(); ++j) {
+  // Every crossing, a polygon's own too (a noisy profile's loops): within a slab no two edges
+  // may change places, or the gaps at mid-slab are not the slab's trapezoids.
+  for (size_t i = 0; i < edges.size(); ++i) {
+    for (size_t j = i + 1; j < edges.size(); ++j) {
       Eigen::Vector2d at;
       if (segments::Crossing(edges[i].p, edges[i].q, edges[j].p, edges[j].q, &at))
         xs.push_back(at.x());
@@ -269,6 +270,10 @@ bool ProfileDistanceOptions::IsValid(std::string* error) const {
     SetMessage(error, "ProfileDistanceOptions: offset_range must be positive and finite");
     return false;
   }
+  if (!(crossing_scale >= 0) || !std::isfinite(crossing_scale)) {
+    SetMessage(error, "ProfileDistanceOptions: crossing_scale must be finite and >= 0");
+    return false;
+  }
   if (coarse_samples < 3 || coarse_samples % 2 == 0) {
     SetMessage(error, "ProfileDistanceOptions: coarse_samples must be odd and at least 3");
     return false;
@@ -330,11 +335,11 @@ ProfileDistance ComputeProfileDistance(const Eigen::Matrix2Xd& measured,
       break;
     case ProfileMetric::kSymmetricDifferenceArea: {
       for (const Eigen::Matrix2Xd* p : {&measured, &model}) {
-        if (!IsSimpleMeridian(*p)) {
+        if (!IsSimpleMeridian(*p, options.crossing_scale)) {
           out.status = ProfileStatus::kNotSimple;
           out.message = std::string(p == &measured ? "measured" : "model") +
-                        " profile: the meridian polygon intersects itself, so its region and "
-                        "the symmetric difference are undefined";
+                        " profile: the meridian polygon intersects itself beyond the crossing "
+                        "scale, so its region and the symmetric difference are undefined";
           return out;
         }
       }

@@ -15,7 +15,10 @@
 //                      for the polygons by vertical slabs: between consecutive vertex and
 //                      crossing abscissae no edge starts, ends or crosses another, so each
 //                      slab is a stack of trapezoids whose areas are width times the gap at
-//                      mid-slab. Needs both polygons simple (else kNotSimple);
+//                      mid-slab. Needs both polygons simple (else kNotSimple), but for
+//                      loops at crossing_scale and below (a noisy outline's, as the loader
+//                      accepts them, MeasuredProfile::crossing_scale): such a loop adds its
+//                      area, once per unit of winding, of the order of the scale squared;
 //   kDescriptors       sqrt( sum_k w_k (D_k(M) - D_k(S))^2 ), D = (Lx, Lfr, Ly, Cr) (below);
 //                      translation invariant, so dx is only the alignment of the x-extents.
 // Descriptors: Lx = max x - min x, Ly = 2 max r, Lfr = x(front pole) - x(rear pole) (the end
@@ -79,6 +82,9 @@ struct ProfileDistanceOptions {
   // minimum is too flat for Brent to narrow it to 1e-8 within max_iterations.
   double offset_tolerance = 1e-6;
   int max_iterations = 100;
+  // The area metric's tolerance of self-crossings, in R (IsSimpleMeridian's scale): 0 refuses
+  // every one.
+  double crossing_scale = 0.0;
   DescriptorOptions descriptors;
 
   bool IsValid(std::string* error) const;

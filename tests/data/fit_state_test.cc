@@ -79,6 +79,7 @@ FittedCapsule Sample() {
     p.eps = i ? kNaN : 0.05 / 3.0;
     p.mu_V = i ? 0.01 / 7.0 : kNaN;
     p.fold_rms = 0.003 / 7.0;
+    p.crossing_scale = 0.03 + 1.0 / 3.0;
     m.profiles.push_back(p);
   }
   CapsuleFit& f = c.fit;
@@ -279,6 +280,7 @@ void ExpectSame(const FittedCapsule& a, const FittedCapsule& b) {
     ExpectSame(pa.eps, pb.eps, w + ".eps");
     ExpectSame(pa.mu_V, pb.mu_V, w + ".mu_V");
     ExpectSame(pa.fold_rms, pb.fold_rms, w + ".fold_rms");
+    ExpectSame(pa.crossing_scale, pb.crossing_scale, w + ".crossing_scale");
   }
   ExpectSame(ma.size, mb.size, "measured.size");
   ExpectSame(ma.size_spread, mb.size_spread, "measured.size_spread");

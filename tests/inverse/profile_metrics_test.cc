@@ -250,6 +250,9 @@ TEST(ProfileMetrics, Statuses) {
   const ProfileDistance not_simple = ComputeProfileDistance(good, eight, o);
   EXPECT_EQ(not_simple.status, ProfileStatus::kNotSimple);
   EXPECT_TRUE(std::isnan(not_simple.value));
+  o.crossing_scale = -1.0;
+  EXPECT_EQ(ComputeProfileDistance(good, good, o).status, ProfileStatus::kInvalidOptions);
+  o.crossing_scale = 0.0;
   o.coarse_samples = 4;
   EXPECT_EQ(ComputeProfileDistance(good, good, o).status, ProfileStatus::kInvalidOptions);
   o = {};
@@ -267,6 +270,52 @@ TEST(ProfileMetrics, Statuses) {
       ComputeProfileDistance(test::Parachute().Profile(120), test::Sphere(0.7).Profile(150), o);
   EXPECT_EQ(edge.status, ProfileStatus::kNotConverged);
   EXPECT_NE(edge.message.find("edge"), std::string::npos) << edge.message;
+}
+
+// The area metric for a meridian that crosses itself within its crossing scale (a noisy
+// outline's loops): the integral of |w_M - w_S| is exact with the polygon's own crossings among
+// the slabs' abscissae. S: the semicircle of radius 0.8 through 41 points; M: the same with its
+// apex replaced by a twist 2 rho = 0.02 wide about x0 = 0.005 (off S's apex vertex at x = 0),
+// A (x0 + rho, 0.8), B (x0 - rho, 0.82), C (x0 + rho, 0.82), D (x0 - rho, 0.8), whose edges AB
+// and CD cross at X (x0, 0.81). M's region exceeds S's by the sliver under A and D (winding +1)
+// and by the loop XBC (winding -1, area rho^2), so the integral is A(M) - A(S) + 2 rho^2, A the
+// signed (shoelace) areas of the closed meridian polygons, at the model's offset 0. Without X
+// among the abscissae the slab (0, x0 + rho) is summed at its mid-point, across the kink at X.
+// Refused with crossing scale 0, accepted at 0.05.
+TEST(ProfileMetrics, AreaCountsLoopsWithinTheCrossingScaleExactly) {
+  const double rho = 0.01, x0 = 0.005;
+  Eigen::Matrix2Xd circle(2, 41);
+  std::vector<Eigen::Vector2d> m;
+  for (int j = 0; j <= 40; ++j) {
+    circle.col(j) << 0.8 * std::cos(M_PI * j / 40), 0.8 * std::sin(M_PI * j / 40);
+    if (j != 20) {
+      m.push_back(circle.col(j));
+      continue;
+    }
+    for (const Eigen::Vector2d& q :
+         {Eigen::Vector2d(x0 + rho, 0.8), Eigen::Vector2d(x0 - rho, 0.8 + 2 * rho),
+          Eigen::Vector2d(x0 + rho, 0.8 + 2 * rho), Eigen::Vector2d(x0 - rho, 0.8)})
+      m.push_back(q);
+  }
+  Eigen::Matrix2Xd twisted(2, m.size());
+  for (size_t k = 0; k < m.size(); ++k) twisted.col(k) = m[k];
+  const auto signed_area = [](const Eigen::Matrix2Xd& p) {  // closed along the axis
+    double twice = 0.0;
+    for (Eigen::Index i = 0; i < p.cols(); ++i) {
+      const Eigen::Index k = (i + 1) % p.cols();
+      twice += p(0, i) * p(1, k) - p(0, k) * p(1, i);
+    }
+    return 0.5 * twice;
+  };
+  const double expected = signed_area(twisted) - signed_area(circle) + 2 * rho * rho;
+  ProfileDistanceOptions o;
+  o.metric = ProfileMetric::kSymmetricDifferenceArea;
+  o.optimise_offset = false;
+  EXPECT_EQ(ComputeProfileDistance(twisted, circle, o).status, ProfileStatus::kNotSimple);
+  o.crossing_scale = 0.05;
+  const ProfileDistance d = ComputeProfileDistance(twisted, circle, o);
+  ASSERT_EQ(d.status, ProfileStatus::kOk) << d.message;
+  EXPECT_NEAR(d.value, expected, 1e-12);
 }
 
 }  // namespace

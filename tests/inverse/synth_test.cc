@@ -125,26 +125,27 @@ TEST_F(SynthRoundTrip, FoldHalvesTheNoiseVariance) {
   }
 }
 
-// A dense full outline with isotropic pixel noise, as an edge detector gives it: 300 points per
-// half (0.0085 R apart at a/R 0.8, below 1 px at 100 px per R), 0.5 px of Gaussian noise in x
-// and in y, shuffled. It loads, every measured point is kept (2 x 300 - 2 per profile), and
-// their RMS distance to the model curve is sigma: the noise normal to the curve is N(0, sigma^2)
-// whatever its direction, and 598 points give a standard error of 1/sqrt(2 x 598) = 3%, so +-15%
-// is 5 standard errors (the dense model curve's own error is ~1e-12 R). The volume's a/R as
-// for the half outline above.
+// A dense full outline with isotropic pixel noise, as an edge detector gives it: 600 points per
+// half (0.0042 R apart at a/R 0.8, 0.4 px at 100 px per R), 0.5 px of Gaussian noise in x and in
+// y, shuffled. It loads, every measured point is kept (2 x 600 - 2 per profile), and their RMS
+// distance to the model curve is sigma: the noise normal to the curve is N(0, sigma^2) whatever
+// its direction, and 1198 points give a standard error of 1/sqrt(2 x 1198) = 2%, so +-15% is 7
+// standard errors (the dense model curve's own error is ~1e-12 R). The volume's a/R as for the
+// half outline above.
 TEST_F(SynthRoundTrip, DenseIsotropicNoiseKeepsBothHalves) {
   ASSERT_EQ(solved_->status, SynthStatus::kOk);
   SynthOptions o = Options("capfit_synth_dense");
   o.sigma = 0.005;
   o.noise = SynthNoise::kIsotropic;
-  o.points = 300;
+  o.points = 600;
   o.shuffle = true;
   o.seed = 3;
   const MeasuredCapsule c = WriteAndLoad(o);
   EXPECT_NEAR(c.size, 0.8, 3e-3);
+  int refused = 0;  // by the area metric without the crossing scale
   for (int k = 0; k < 2; ++k) {
     const MeasuredProfile& p = c.profiles[k];
-    ASSERT_EQ(p.Samples().cols(), 2 * 300 - 2) << "profile " << k;
+    ASSERT_EQ(p.Samples().cols(), 2 * o.points - 2) << "profile " << k;
     const Eigen::Matrix2Xd curve = SampleModelProfile(solved_->profiles[k].solution, 4000);
     const ProfileDistance d = ComputeProfileDistance(p.points, curve);
     ASSERT_EQ(d.status, ProfileStatus::kOk) << d.message;
@@ -153,7 +154,25 @@ TEST_F(SynthRoundTrip, DenseIsotropicNoiseKeepsBothHalves) {
     std::printf("profile %d: RMS distance of the samples %.3g R\n", k, rms);
     EXPECT_GT(rms, 0.85 * o.sigma) << "profile " << k;
     EXPECT_LT(rms, 1.15 * o.sigma) << "profile " << k;
+    // The area metric (NLopt's --metric symmetric_difference_area) takes the mean of the halves
+    // with its noise loops at the loader's crossing scale; without it, it refuses one of the two
+    // here (seed 3). Its value is about the length L of the mean half-profile times the mean
+    // |deviation| of the mean of two halves, L sigma/sqrt(2) sqrt(2/pi) = L sigma/sqrt(pi);
+    // bound: twice that (measured 0.0061 and 0.0063 R^2, L 3.4 and 3.5 R, the noise's length).
+    ProfileDistanceOptions area;
+    area.metric = ProfileMetric::kSymmetricDifferenceArea;
+    area.crossing_scale = p.crossing_scale;
+    EXPECT_GT(p.crossing_scale, 0.0);
+    const ProfileDistance a = ComputeProfileDistance(p.points, curve, area);
+    ASSERT_EQ(a.status, ProfileStatus::kOk) << a.message;
+    const double length = (p.points.rightCols(p.points.cols() - 1) -
+                           p.points.leftCols(p.points.cols() - 1)).colwise().norm().sum();
+    std::printf("profile %d: area metric %.3g R^2 (length %.3g R)\n", k, a.value, length);
+    EXPECT_LT(a.value, 2.0 * length * o.sigma / std::sqrt(M_PI)) << "profile " << k;
+    area.crossing_scale = 0.0;
+    refused += ComputeProfileDistance(p.points, curve, area).status == ProfileStatus::kNotSimple;
   }
+  EXPECT_GT(refused, 0) << "no noise loop: the crossing scale is not exercised";
 }
 
 TEST(Synth, InvalidOptionsNameTheField) {
