@@ -186,10 +186,13 @@ void CapsuleGroup(H5::Group& capsules, const FittedCapsule& c) {
   DoubleAttribute(g, "sigma", c.measured.sigma);
   DoubleAttribute(g, "wall_seconds", fit.wall_seconds);
   H5::Group measured = g.createGroup("measured");
+  H5::Group samples = g.createGroup("samples");  // the fit's data: every measured point
   for (const MeasuredProfile& p : c.measured.profiles) {
     H5::DataSet d = ProfileDataset(measured, p.name, p.points);
     DoubleAttribute(d, "eps", p.eps);
     DoubleAttribute(d, "mu_V", p.mu_V);
+    DoubleAttribute(d, "fold_rms", p.fold_rms);
+    ProfileDataset(samples, p.name, p.Samples());
   }
   H5::Group laws = g.createGroup("laws");
   for (std::size_t k = 0; k < fit.laws.size(); ++k) LawGroup(laws, fit, k);

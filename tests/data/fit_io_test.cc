@@ -235,6 +235,17 @@ TEST(FitIo, Hdf5ReadsBack) {
   ASSERT_EQ(cols, 2u);
   EXPECT_DOUBLE_EQ(m[2 * 4 + 0], c.measured.profiles[0].points(0, 4));  // row 4: x, r
   EXPECT_DOUBLE_EQ(m[2 * 4 + 1], c.measured.profiles[0].points(1, 4));
+  // A half outline's samples are its points; a full outline's, both halves (the fit's data).
+  std::vector<double> half = ReadMatrix(g.openDataSet("samples/p1.csv"), &rows, &cols);
+  EXPECT_EQ(half, m);
+  FittedCapsule full = c;
+  full.measured.profiles[0].samples = HalfCircle(0.81, 17);
+  ASSERT_TRUE(WriteFitResultsHdf5(dir, {full}, options, &error)) << error;
+  H5::H5File f2(dir + "/results.h5", H5F_ACC_RDONLY);
+  std::vector<double> both =
+      ReadMatrix(f2.openDataSet("capsules/a<b&\"c\"/samples/p1.csv"), &rows, &cols);
+  ASSERT_EQ(rows, 17u);
+  EXPECT_DOUBLE_EQ(both[2 * 16 + 1], full.measured.profiles[0].samples(1, 16));
   H5::Group sk = g.openGroup("laws/sk");
   EXPECT_DOUBLE_EQ(ReadDouble(sk, "alpha"), 0.025);
   EXPECT_DOUBLE_EQ(ReadDouble(sk, "aic"), -60.0);
