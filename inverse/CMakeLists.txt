@@ -1,6 +1,7 @@
 # Profile geometry and distances, and the NLopt and Ceres fits of the forward model to them.
 add_library(capfit_inverse
   atlas.cc
+  contour_order.cc
   critical_route.cc
   fit.cc
   fit_backends.cc

@@ -12,13 +12,7 @@
 // (image files), s_flow = +-1 the flow direction in the file. No x origin: the capsule's axial
 // position in the picture is arbitrary, and the metrics (profile_metrics.h) optimise it.
 //
-// Ordering: points in arbitrary order are chained by nearest neighbours and cleaned by 2-opt
-// moves (reversals that shorten the path), i.e. the order is a locally shortest path (open, for a
-// half-profile; a closed tour for a full outline); for dense noisy points, of a skeleton at the
-// noise's scale, on which the other points are projected (ContourOrder). It is the contour order when the spacing of
-// neighbouring points is small against the distance between distinct branches of the contour
-// (the two sides of a parachute rim, the front and rear poles). Unlike ordering by angle about the
-// centroid it does not need a star-shaped outline, so parachutes are ordered correctly.
+// Ordering: points in arbitrary order are put in contour order first (contour_order.h).
 //
 // Fold: the outline is split at its two axis crossings into an upper half and a mirrored lower
 // half, each resampled by arc length to the same number of points and matched by the normalised
@@ -74,14 +68,6 @@ ProfileStatus ToTubeFrame(const Eigen::Matrix2Xd& raw, const FrameTransform& fra
 // Checks shared by every kernel: at least 3 points, not all the same, all finite, not all on the
 // axis.
 ProfileStatus CheckProfilePoints(const Eigen::Matrix2Xd& points, std::string* message);
-
-// Contour order of points given in arbitrary order (see the header comment): indices into the
-// columns of points. closed = false: an open path (a half-profile), starting at one of its ends;
-// closed = true: a closed tour (a full outline). Expects finite points. scale > 0 orders dense,
-// noisy points: a skeleton of points at least scale apart is ordered, and every point follows
-// the arc length of its projection on the skeleton's path (within the noise, the points of a
-// dense outline are a band in which a shortest path would zigzag and double back).
-std::vector<int> ContourOrder(const Eigen::Matrix2Xd& points, bool closed, double scale = 0.0);
 
 // A full outline when the points reach below the axis by more than fraction * (largest r).
 bool IsFullOutline(const Eigen::Matrix2Xd& points, double fraction);

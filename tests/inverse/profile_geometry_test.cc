@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "forward/capsule.h"
+#include "inverse/contour_order.h"
 #include "inverse/profile_metrics.h"
 #include "tests/inverse/shapes.h"
 
