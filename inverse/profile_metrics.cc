@@ -73,9 +73,12 @@ void AddPolygonEdges(const Eigen::Matrix2Xd& polygon, int sign, std::vector<Wind
 }
 
 // |A sym. diff. B| = integral of |w_A - w_B| (header comment), exact for polygons.
-double SymmetricDifferenceArea(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b) {
+// `loops`: the polygons may cross themselves (ProfileDistanceOptions::crossing_scale > 0), so
+// their own crossings are abscissae too; simple ones have none, and skip the O(n^2) search.
+double SymmetricDifferenceArea(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b, bool loops) {
   std::vector<WindingEdge> edges;
   AddPolygonEdges(a, 1, &edges);
+  const size_t edges_of_a = edges.size();
   AddPolygonEdges(b, -1, &edges);
   std::vector<double> xs;
   for (Eigen::Index i = 0; i < a.cols(); ++i) xs.push_back(a(0, i));
@@ -83,7 +86,7 @@ double SymmetricDifferenceArea(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd
   // Every crossing, a polygon's own too (a noisy profile's loops): within a slab no two edges
   // may change places, or the gaps at mid-slab are not the slab's trapezoids.
   for (size_t i = 0; i < edges.size(); ++i) {
-    for (size_t j = i + 1; j < edges.size(); ++j) {
+    for (size_t j = loops ? i + 1 : std::max(i + 1, edges_of_a); j < edges.size(); ++j) {
       Eigen::Vector2d at;
       if (segments::Crossing(edges[i].p, edges[i].q, edges[j].p, edges[j].q, &at))
         xs.push_back(at.x());
@@ -343,8 +346,9 @@ ProfileDistance ComputeProfileDistance(const Eigen::Matrix2Xd& measured,
           return out;
         }
       }
-      objective.f = [a = MeridianPolygon(measured), b = MeridianPolygon(model)](double dx) {
-        return SymmetricDifferenceArea(a, Shifted(b, dx));
+      objective.f = [a = MeridianPolygon(measured), b = MeridianPolygon(model),
+                     loops = options.crossing_scale > 0](double dx) {
+        return SymmetricDifferenceArea(a, Shifted(b, dx), loops);
       };
       break;
     }
