@@ -72,21 +72,36 @@ void AddPolygonEdges(const Eigen::Matrix2Xd& polygon, int sign, std::vector<Wind
   }
 }
 
-// |A sym. diff. B| = integral of |w_A - w_B| (header comment), exact for polygons.
-// `loops`: the polygons may cross themselves (ProfileDistanceOptions::crossing_scale > 0), so
-// their own crossings are abscissae too; simple ones have none, and skip the O(n^2) search.
-double SymmetricDifferenceArea(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b, bool loops) {
+// The abscissae where a polygon crosses itself (a noisy profile's loops; none for a simple one).
+// They do not move with the model's offset but by it, so the offset search finds them once.
+std::vector<double> OwnCrossings(const Eigen::Matrix2Xd& polygon) {
+  std::vector<WindingEdge> edges;
+  AddPolygonEdges(polygon, 1, &edges);
+  std::vector<double> xs;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    for (size_t j = i + 1; j < edges.size(); ++j) {
+      Eigen::Vector2d at;
+      if (segments::Crossing(edges[i].p, edges[i].q, edges[j].p, edges[j].q, &at))
+        xs.push_back(at.x());
+    }
+  }
+  return xs;
+}
+
+// |A sym. diff. B| = integral of |w_A - w_B| (header comment), exact for polygons. `own`: the
+// polygons' own crossings (OwnCrossings, where they are allowed to cross themselves), which are
+// abscissae too: within a slab no two edges may change places, or the gaps at mid-slab are not
+// the slab's trapezoids.
+double SymmetricDifferenceArea(const Eigen::Matrix2Xd& a, const Eigen::Matrix2Xd& b,
+                               std::vector<double> xs) {
   std::vector<WindingEdge> edges;
   AddPolygonEdges(a, 1, &edges);
   const size_t edges_of_a = edges.size();
   AddPolygonEdges(b, -1, &edges);
-  std::vector<double> xs;
   for (Eigen::Index i = 0; i < a.cols(); ++i) xs.push_back(a(0, i));
   for (Eigen::Index i = 0; i < b.cols(); ++i) xs.push_back(b(0, i));
-  // Every crossing, a polygon's own too (a noisy profile's loops): within a slab no two edges
-  // may change places, or the gaps at mid-slab are not the slab's trapezoids.
-  for (size_t i = 0; i < edges.size(); ++i) {
-    for (size_t j = loops ? i + 1 : std::max(i + 1, edges_of_a); j < edges.size(); ++j) {
+  for (size_t i = 0; i < edges_of_a; ++i) {
+    for (size_t j = edges_of_a; j < edges.size(); ++j) {
       Eigen::Vector2d at;
       if (segments::Crossing(edges[i].p, edges[i].q, edges[j].p, edges[j].q, &at))
         xs.push_back(at.x());
@@ -346,9 +361,13 @@ ProfileDistance ComputeProfileDistance(const Eigen::Matrix2Xd& measured,
           return out;
         }
       }
-      objective.f = [a = MeridianPolygon(measured), b = MeridianPolygon(model),
-                     loops = options.crossing_scale > 0](double dx) {
-        return SymmetricDifferenceArea(a, Shifted(b, dx), loops);
+      const Eigen::Matrix2Xd a = MeridianPolygon(measured), b = MeridianPolygon(model);
+      const bool loops = options.crossing_scale > 0;
+      objective.f = [a, b, own_a = loops ? OwnCrossings(a) : std::vector<double>{},
+                     own_b = loops ? OwnCrossings(b) : std::vector<double>{}](double dx) {
+        std::vector<double> own = own_a;
+        for (double x : own_b) own.push_back(x + dx);
+        return SymmetricDifferenceArea(a, Shifted(b, dx), std::move(own));
       };
       break;
     }
