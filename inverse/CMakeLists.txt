@@ -9,7 +9,8 @@ add_library(capfit_inverse
   fit_residual.cc
   fit_start.cc
   profile_geometry.cc
-  profile_metrics.cc)
+  profile_metrics.cc
+  shape_predictor.cc)
 add_library(capfit::inverse ALIAS capfit_inverse)
 target_include_directories(capfit_inverse PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(capfit_inverse PUBLIC capfit::forward Eigen3::Eigen GSL::gsl

@@ -13,6 +13,14 @@ namespace fit_internal {
 
 bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<ProfileFit>* fits,
                            SolveStatus* worst) {
+  // Ceres evaluates an accepted trial point again with its Jacobian: the same point, the same
+  // answer, from memory (the solves from the point's own shapes would end where they start).
+  if (const Evaluated* e = Find(x); e && (*halt_)() == Halt::kNone) {
+    ++repeated_;
+    std::copy(e->residuals.begin(), e->residuals.end(), residuals);
+    if (fits) *fits = e->fits;
+    return true;
+  }
   ++evaluations_;
   const std::vector<double> all = layout_.Full(x);
   const size_t n = capsule_.profiles.size();
@@ -36,11 +44,7 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
   std::vector<bool> skipped(n, false);  // after a failure, in the first solves
   const auto solve = [&](size_t i, const CapsuleSolution& start) {
     const MeasuredProfile& m = capsule_.profiles[i];
-    CapsuleParameters p;
-    p.law = MakeLaw(law_, layout_.law_index >= 0 ? all[layout_.law_index] : 1.0);
-    p.alpha = all[0];
-    p.size = capsule_.size;
-    p.eps = EpsOf(all, i);
+    const CapsuleParameters p = ParametersOf(all, i);
     out[i] = {m.name, p.eps, kNaN, 0.0, kNaN, {}, solvers_[i]->Solve(p, start)};
     const CapsuleSolution& s = out[i].model;
     if (s.status != SolveStatus::kSteady) {
@@ -64,6 +68,7 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
     }
     out[i].rms = std::sqrt(out[i].distances.squaredNorm() / out[i].distances.size());
     last_[i] = s;
+    near_[i].Add(s);
   };
   const bool cold = std::any_of(last_.begin(), last_.end(), [](const CapsuleSolution& s) {
     return s.status != SolveStatus::kSteady;
@@ -97,8 +102,24 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
   } else {
     std::vector<std::thread> pool;
     std::atomic<size_t> next{0};
+    // Each profile from its shape predicted at these parameters (shape_predictor.h); where
+    // Newton does not converge from there, from the nearest steady shape itself.
     const auto work = [&]() {
-      for (size_t i = next++; i < n; i = next++) solve(i, last_[i]);
+      for (size_t i = next++; i < n; i = next++) {
+        const ShapeStart start = near_[i].StartFor(ParametersOf(all, i));
+        if (!start.moved) {
+          solve(i, start.nearest.status == SolveStatus::kSteady ? start.nearest : last_[i]);
+          continue;
+        }
+        solve(i, start.predicted);
+        if (out[i].model.status != SolveStatus::kSteady &&
+            out[i].model.failure != SolveFailure::kTimeLimit &&
+            out[i].model.failure != SolveFailure::kStopped) {
+          failure[i].clear();
+          reason[i] = EvaluationFailure::kNotConverged;
+          solve(i, start.nearest);
+        }
+      }
     };
     for (int t = 1; t < std::min<int>(threads_, static_cast<int>(n)); ++t) pool.emplace_back(work);
     work();
@@ -147,15 +168,23 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
   return ok;
 }
 
-bool FitResidual::Recall(const double* x, double* residuals, std::vector<ProfileFit>* fits) {
+const FitResidual::Evaluated* FitResidual::Find(const double* x) const {
   const std::vector<double> key(x, x + layout_.free.size());
-  const Evaluated* found = best_.x == key ? &best_ : nullptr;
-  for (auto e = recent_.rbegin(); !found && e != recent_.rend(); ++e)
-    if (e->x == key) found = &*e;
+  if (best_.x == key) return &best_;
+  for (auto e = recent_.rbegin(); e != recent_.rend(); ++e)
+    if (e->x == key) return &*e;
+  return nullptr;
+}
+
+bool FitResidual::Recall(const double* x, double* residuals, std::vector<ProfileFit>* fits) {
+  const Evaluated* found = Find(x);
   if (!found) return false;
   std::copy(found->residuals.begin(), found->residuals.end(), residuals);
   if (fits) *fits = found->fits;
-  for (size_t i = 0; i < last_.size(); ++i) last_[i] = found->fits[i].model;
+  for (size_t i = 0; i < last_.size(); ++i) {
+    last_[i] = found->fits[i].model;
+    near_[i].Add(last_[i]);
+  }
   return true;
 }
 

@@ -15,6 +15,7 @@
 
 #include "forward/capsule.h"
 #include "inverse/fit_layout.h"
+#include "inverse/shape_predictor.h"
 
 namespace capfit {
 namespace fit_internal {
@@ -33,10 +34,12 @@ struct HaltCheck {
 };
 
 // The residual of the fit, shared by both backends: one forward solve per profile (warm started
-// from the last steady solution of that profile), then the distances of the measured points to
-// the model curve with the axial offset optimised, divided by sigma. Returns false when a
-// profile has no steady shape at these parameters, or a number on the way is not finite (an
-// infeasible point for the optimiser), and at once, without solving, once `halt` says so.
+// from that profile's steady shape predicted at these parameters from the ones solved nearby,
+// shape_predictor.h), then the distances of the measured points to the model curve with the
+// axial offset optimised, divided by sigma. Returns false when a profile has no steady shape at
+// these parameters, or a number on the way is not finite (an infeasible point for the
+// optimiser), and at once, without solving, once `halt` says so. A point evaluated successfully
+// before is answered from memory (repeated()), not solved again.
 class FitResidual {
  public:
   FitResidual(const MeasuredCapsule& capsule, FitLaw law, const ParameterLayout& layout,
@@ -51,6 +54,7 @@ class FitResidual {
     for (size_t i = 0; i < capsule.profiles.size(); ++i) {
       solvers_.push_back(std::make_unique<CapsuleSolver>(solver_options));
       last_.emplace_back();
+      near_.emplace_back();
     }
     for (const MeasuredProfile& p : capsule.profiles) points_ += static_cast<int>(p.Samples().cols());
   }
@@ -59,18 +63,29 @@ class FitResidual {
   // as the first does (a new start must not depend on the one tried before it).
   void Forget() {
     std::fill(last_.begin(), last_.end(), CapsuleSolution{});
+    for (ShapePredictor& p : near_) p.Clear();
     recent_.clear();
     best_ = Evaluated{};
   }
 
   int points() const { return points_; }
-  int evaluations() const { return evaluations_; }
+  int evaluations() const { return evaluations_; }  // solved, not repeated
+  int repeated() const { return repeated_; }        // points evaluated before, from memory
   int failed() const { return failed_; }
   const std::map<std::string, int>& failures() const { return failures_; }
   const std::array<int, kEvaluationFailureKinds>& reasons() const { return reasons_; }
 
   double EpsOf(const std::vector<double>& all, size_t i) const {
     return layout_.Eps(capsule_, all, i);
+  }
+  // The forward model's parameters of profile i at the full parameter vector `all`.
+  CapsuleParameters ParametersOf(const std::vector<double>& all, size_t i) const {
+    CapsuleParameters p;
+    p.law = MakeLaw(law_, layout_.law_index >= 0 ? all[layout_.law_index] : 1.0);
+    p.alpha = all[0];
+    p.size = capsule_.size;
+    p.eps = EpsOf(all, i);
+    return p;
   }
 
   // Solves every profile at the free parameters x (on up to `threads` threads: the profiles'
@@ -98,6 +113,7 @@ class FitResidual {
   int points_ = 0;
   std::vector<std::unique_ptr<CapsuleSolver>> solvers_;
   std::vector<CapsuleSolution> last_;
+  std::vector<ShapePredictor> near_;  // per profile, the steady shapes solved nearby
   struct Evaluated {
     std::vector<double> x, residuals;
     std::vector<ProfileFit> fits;
@@ -105,7 +121,9 @@ class FitResidual {
   };
   std::vector<Evaluated> recent_;  // the last kRecalled successful evaluations, oldest first
   Evaluated best_;                 // the successful one of smallest |r| (empty x: none yet)
-  int evaluations_ = 0, failed_ = 0;
+  // The successful evaluation at exactly x (recent_ or best_), or nullptr.
+  const Evaluated* Find(const double* x) const;
+  int evaluations_ = 0, failed_ = 0, repeated_ = 0;
   std::map<std::string, int> failures_;
   std::array<int, kEvaluationFailureKinds> reasons_{};
 };

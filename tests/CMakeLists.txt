@@ -176,6 +176,7 @@ target_include_directories(fit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # starts.
 capfit_add_test(fit_failure_tests LABEL solver
                 SOURCES inverse/fit_failure_test.cc inverse/fit_start_test.cc
+                        inverse/shape_predictor_test.cc
                 LIBS capfit::inverse)
 target_include_directories(fit_failure_tests PRIVATE ${PROJECT_SOURCE_DIR})
 

@@ -193,8 +193,9 @@ TEST(FitFailure, GroupsMessagesWithoutTheirNumbers) {
 }
 
 // The residual recalls a successful evaluation at exactly the same parameters: its residuals
-// bit for bit, without solving (the evaluation count stays), also after other points moved the
-// warm starts; a point it never evaluated, or one whose evaluation failed, is not recalled.
+// bit for bit, without solving (the evaluation count stays; so does a repeated Evaluate's),
+// also after other points moved the warm starts; a point it never evaluated, or one whose
+// evaluation failed, is not recalled.
 // This is what the fit's result is taken from (fit_residual.h, Recall).
 TEST(FitResidual, RecallsAnEvaluatedPointExactly) {
   const MeasuredCapsule c = Circles();
@@ -212,6 +213,11 @@ TEST(FitResidual, RecallsAnEvaluatedPointExactly) {
   x1[0] += 0.01;  // alpha 4%: other steady shapes
   ASSERT_TRUE(residual.Evaluate(x1.data(), r.data()));
   const int evaluations = residual.evaluations();
+  // Evaluated again (as Ceres does at an accepted step), x0 is answered from memory.
+  ASSERT_TRUE(residual.Evaluate(x0.data(), r.data()));
+  EXPECT_EQ(r, r0);
+  EXPECT_EQ(residual.evaluations(), evaluations);
+  EXPECT_EQ(residual.repeated(), 1);
   std::vector<ProfileFit> fits;
   ASSERT_TRUE(residual.Recall(x0.data(), r.data(), &fits));
   EXPECT_EQ(r, r0);
