@@ -123,7 +123,8 @@ bool FitOptions::IsValid(std::string* error) const {
   // max_wall_seconds up to 1e9 (30 years): a deadline the clock can represent.
   if (what.empty() &&
       !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds >= 0.0 &&
-        max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && max_membrane_intervals >= 8 &&
+        max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && start_solve_seconds > 0.0 &&
+        max_membrane_intervals >= 8 &&
         threads >= 1 && starts >= 1))
     what =
         "iteration, solve-time, start and thread limits must be positive, "
@@ -183,11 +184,16 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   // The starting point must have a steady shape at every profile. When it has none, a few
   // stiffer starts are tried (OtherStarts); a law that has none at any of them is reported so,
   // as no_steady_state only when every start ended at a located fold (the paper's argument
-  // against the neo-Hookean law).
+  // against the neo-Hookean law). The starts are tried in two passes: first each with at most
+  // start_solve_seconds per forward solve, so that a start whose continuation crawls for the
+  // whole max_solve_seconds does not hold up a later one whose shapes come at once; then, when
+  // none had a steady shape at every profile, the ones that reached that limit again with the
+  // full one. A solve's result does not depend on its limit unless it reaches it, so the verdict is
+  // that of every start tried with the full limit.
   std::vector<double> r(residual.points());
   SolveStatus worst = SolveStatus::kSteady;
   std::vector<ProfileFit> fits;
-  const auto start_from = [&](const std::vector<double>& y, std::ostream& log) {
+  const auto start_from = [&](const std::vector<double>& y, std::ostream& log, bool* timed_out) {
     const std::array<int, kEvaluationFailureKinds> before = residual.reasons();
     worst = SolveStatus::kSteady;
     fits.clear();
@@ -196,31 +202,59 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     // evaluation's reason (a profile distance that failed).
     std::ostringstream why;
     for (const ProfileFit& f : fits)
-      if (!f.name.empty() && f.model.status != SolveStatus::kSteady)
+      if (!f.name.empty() && f.model.status != SolveStatus::kSteady) {
         why << (why.tellp() > 0 ? ", " : "") << ToString(f.model.failure) << " at eps " << f.eps;
+        *timed_out = *timed_out || f.model.failure == SolveFailure::kTimeLimit;
+      }
     for (int k = 0; k < kEvaluationFailureKinds && why.tellp() == 0; ++k)
       if (residual.reasons()[k] > before[k]) why << ToString(EvaluationFailure(k));
     log << (log.tellp() > 0 ? "; " : "") << DescribeStart(L, y) << ": " << why.str();
     return false;
   };
+  std::vector<std::vector<double>> candidates{x};
+  if (options.starts > 1)
+    for (std::vector<double>& y : OtherStarts(law, L, x, options.starts - 1))
+      candidates.push_back(std::move(y));
+  std::vector<char> timed_out(candidates.size(), false);
+  std::vector<SolveStatus> ended(candidates.size(), SolveStatus::kNotConverged);
   std::ostringstream failed_starts;
-  bool ok = start_from(x, failed_starts);
-  bool every_start_folds = !ok && worst == SolveStatus::kNoSteadyState;
-  int starts = 1;
-  if (!ok)
-    for (const std::vector<double>& y : OtherStarts(law, L, x, options.starts - 1)) {
-      if (halt() != Halt::kNone) break;
-      ++starts;
-      residual.Forget();
-      if ((ok = start_from(y, failed_starts))) {
-        out.global_stage += (out.global_stage.empty() ? "" : "; ") + std::string("start at ") +
-                            DescribeStart(L, y) + " (start " + std::to_string(starts) +
-                            "; no steady shape at: " + failed_starts.str() + ")";
-        x = y;
-        break;
+  bool ok = false;
+  int tried = 0;
+  const double quick = std::min(options.start_solve_seconds, so.max_wall_seconds);
+  for (const double limit : {quick, so.max_wall_seconds}) {
+    const bool again = tried > 0;
+    if (again && (limit <= quick ||
+                  std::none_of(timed_out.begin(), timed_out.end(), [](char t) { return t; })))
+      break;
+    residual.LimitSolveSeconds(limit);
+    for (size_t k = 0; k < candidates.size() && !ok; ++k) {
+      if (again && !timed_out[k]) continue;
+      if (tried > 0 && halt() != Halt::kNone) break;  // (the first evaluation says why)
+      if (tried++ > 0) residual.Forget();
+      bool reached_limit = false;
+      std::ostringstream log;
+      ok = start_from(candidates[k], log, &reached_limit);
+      timed_out[k] = reached_limit;
+      if (ok) {
+        if (k > 0 || again)
+          out.global_stage += (out.global_stage.empty() ? "" : "; ") + std::string("start at ") +
+                              DescribeStart(L, candidates[k]) + " (start " +
+                              std::to_string(k + 1) + "; no steady shape at: " +
+                              failed_starts.str() + ")";
+        x = candidates[k];
+      } else {
+        ended[k] = worst;
+        failed_starts << (failed_starts.tellp() > 0 ? "; " : "") << log.str();
+        if (timed_out[k] && !again) failed_starts << " (" << limit << " s per solve)";
       }
-      every_start_folds = every_start_folds && worst == SolveStatus::kNoSteadyState;
     }
+    if (ok) break;
+  }
+  residual.LimitSolveSeconds(so.max_wall_seconds);
+  const bool every_start_folds =
+      !ok && std::all_of(ended.begin(), ended.end(),
+                         [](SolveStatus e) { return e == SolveStatus::kNoSteadyState; });
+  const int starts = static_cast<int>(candidates.size());
   std::string message;
   std::unique_ptr<ceres::Problem> problem;
   if (ok) {

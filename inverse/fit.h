@@ -118,6 +118,10 @@ struct FitOptions {
   // strain-hardening end, alpha 8% or its upper bound, G_s x 3, the stiffest of all last;
   // docs/results.md, "Where a fit starts").
   int starts = 4;
+  // Per forward solve of the starts' first pass (docs/results.md, "Where a fit starts"): a start
+  // whose solve takes longer is tried again with max_solve_seconds only when no start has a
+  // steady shape at every profile within it.
+  double start_solve_seconds = 5.0;
   int threads = 1;               // profiles solved in parallel within one residual evaluation
   bool critical_route = true;    // also bound alpha from the slug-to-parachute transition
   // Shape atlases (one per law at most is used: the first of the fitted law) for the global

@@ -102,23 +102,16 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
   } else {
     std::vector<std::thread> pool;
     std::atomic<size_t> next{0};
-    // Each profile from its shape predicted at these parameters (shape_predictor.h); where
-    // Newton does not converge from there, from the nearest steady shape itself.
+    // Each profile from its shape predicted at these parameters (shape_predictor.h). Where
+    // Newton does not converge from there, the point is infeasible: solving it again from the
+    // nearest shape itself rescued 3 of 16 such points of MR's fit of sk_c1_a077 and doubled
+    // the cost of the 13 others (docs/results.md, "Warm starts").
     const auto work = [&]() {
       for (size_t i = next++; i < n; i = next++) {
         const ShapeStart start = near_[i].StartFor(ParametersOf(all, i));
-        if (!start.moved) {
-          solve(i, start.nearest.status == SolveStatus::kSteady ? start.nearest : last_[i]);
-          continue;
-        }
-        solve(i, start.predicted);
-        if (out[i].model.status != SolveStatus::kSteady &&
-            out[i].model.failure != SolveFailure::kTimeLimit &&
-            out[i].model.failure != SolveFailure::kStopped) {
-          failure[i].clear();
-          reason[i] = EvaluationFailure::kNotConverged;
-          solve(i, start.nearest);
-        }
+        solve(i, start.moved                                   ? start.predicted
+                 : start.nearest.status == SolveStatus::kSteady ? start.nearest
+                                                                : last_[i]);
       }
     };
     for (int t = 1; t < std::min<int>(threads_, static_cast<int>(n)); ++t) pool.emplace_back(work);

@@ -51,6 +51,7 @@ class FitResidual {
         threads_(threads),
         halt_(halt) {
     solver_options.stop = [halt] { return (*halt)() != Halt::kNone; };
+    solver_options_ = solver_options;
     for (size_t i = 0; i < capsule.profiles.size(); ++i) {
       solvers_.push_back(std::make_unique<CapsuleSolver>(solver_options));
       last_.emplace_back();
@@ -66,6 +67,14 @@ class FitResidual {
     for (ShapePredictor& p : near_) p.Clear();
     recent_.clear();
     best_ = Evaluated{};
+  }
+
+  // Each forward solve from now on stops at `seconds` (at most the solver options' own limit),
+  // as time_limit. The solvers are made anew: they hold working state only.
+  void LimitSolveSeconds(double seconds) {
+    CapsuleSolverOptions o = solver_options_;
+    o.max_wall_seconds = std::min(o.max_wall_seconds, seconds);
+    for (auto& s : solvers_) s = std::make_unique<CapsuleSolver>(o);
   }
 
   int points() const { return points_; }
@@ -111,6 +120,7 @@ class FitResidual {
   int threads_;
   const HaltCheck* halt_;
   int points_ = 0;
+  CapsuleSolverOptions solver_options_;
   std::vector<std::unique_ptr<CapsuleSolver>> solvers_;
   std::vector<CapsuleSolution> last_;
   std::vector<ShapePredictor> near_;  // per profile, the steady shapes solved nearby
