@@ -124,8 +124,7 @@ bool FitOptions::IsValid(std::string* error) const {
   if (what.empty() &&
       !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds >= 0.0 &&
         max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && start_solve_seconds > 0.0 &&
-        max_membrane_intervals >= 8 &&
-        threads >= 1 && starts >= 1))
+        max_membrane_intervals >= 8 && threads >= 1 && starts >= 1))
     what =
         "iteration, solve-time, start and thread limits must be positive, "
         "max_membrane_intervals at least 8, max_wall_seconds in [0, 1e9]";
@@ -188,8 +187,8 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   // start_solve_seconds per forward solve, so that a start whose continuation crawls for the
   // whole max_solve_seconds does not hold up a later one whose shapes come at once; then, when
   // none had a steady shape at every profile, the ones that reached that limit again with the
-  // full one. A solve's result does not depend on its limit unless it reaches it, so the verdict is
-  // that of every start tried with the full limit.
+  // full one. A solve's result does not depend on its limit unless it reaches it, so the verdict
+  // is that of every start tried with the full limit.
   std::vector<double> r(residual.points());
   SolveStatus worst = SolveStatus::kSteady;
   std::vector<ProfileFit> fits;
@@ -208,7 +207,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
       }
     for (int k = 0; k < kEvaluationFailureKinds && why.tellp() == 0; ++k)
       if (residual.reasons()[k] > before[k]) why << ToString(EvaluationFailure(k));
-    log << (log.tellp() > 0 ? "; " : "") << DescribeStart(L, y) << ": " << why.str();
+    log << DescribeStart(L, y) << ": " << why.str();
     return false;
   };
   std::vector<std::vector<double>> candidates{x};
