@@ -103,15 +103,27 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
     std::vector<std::thread> pool;
     std::atomic<size_t> next{0};
     // Each profile from its shape predicted at these parameters (shape_predictor.h). Where
-    // Newton does not converge from there, the point is infeasible: solving it again from the
-    // nearest shape itself rescued 3 of 16 such points of MR's fit of sk_c1_a077 and doubled
-    // the cost of the 13 others (docs/results.md, "Warm starts").
+    // Newton does not converge from there, the profile is continued to them from the nearest
+    // steady shape (Approach); only where that fails too is the point infeasible.
     const auto work = [&]() {
       for (size_t i = next++; i < n; i = next++) {
-        const ShapeStart start = near_[i].StartFor(ParametersOf(all, i));
+        const CapsuleParameters p = ParametersOf(all, i);
+        const ShapeStart start = near_[i].StartFor(p);
         solve(i, start.moved                                   ? start.predicted
                  : start.nearest.status == SolveStatus::kSteady ? start.nearest
                                                                 : last_[i]);
+        const SolveFailure why = out[i].model.failure;
+        if (failure[i].empty() || start.nearest.status != SolveStatus::kSteady ||
+            why == SolveFailure::kTimeLimit || why == SolveFailure::kStopped)
+          continue;
+        std::string on_the_way;
+        const CapsuleSolution s = Approach(i, start.nearest, p, &on_the_way);
+        if (on_the_way.empty()) {
+          failure[i].clear();
+          solve(i, s);
+        } else {
+          failure[i] += "; " + on_the_way;
+        }
       }
     };
     for (int t = 1; t < std::min<int>(threads_, static_cast<int>(n)); ++t) pool.emplace_back(work);
@@ -159,6 +171,26 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
   }
   if (fits) *fits = std::move(out);
   return ok;
+}
+
+CapsuleSolution FitResidual::Approach(size_t i, CapsuleSolution s, const CapsuleParameters& p,
+                                      std::string* failure) {
+  const CapsuleParameters a = s.parameters;
+  const double la = LawParameter(a.law), lp = LawParameter(p.law);
+  for (int k = 1; k < kApproachSteps; ++k) {
+    const double t = static_cast<double>(k) / kApproachSteps;
+    CapsuleParameters q = p;
+    q.alpha = a.alpha + t * (p.alpha - a.alpha);
+    q.eps = a.eps + t * (p.eps - a.eps);
+    q.law = MakeLaw(law_, la + t * (lp - la));
+    CapsuleSolution next = solvers_[i]->Solve(q, s);
+    if (next.status != SolveStatus::kSteady) {
+      *failure = "continued from the nearest steady shape: " + std::string(ToString(next.failure));
+      return next;
+    }
+    s = std::move(next);
+  }
+  return s;
 }
 
 const FitResidual::Evaluated* FitResidual::Find(const double* x) const {

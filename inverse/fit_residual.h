@@ -35,8 +35,9 @@ struct HaltCheck {
 
 // The residual of the fit, shared by both backends: one forward solve per profile (warm started
 // from that profile's steady shape predicted at these parameters from the ones solved nearby,
-// shape_predictor.h), then the distances of the measured points to the model curve with the
-// axial offset optimised, divided by sigma. Returns false when a profile has no steady shape at
+// shape_predictor.h, or, where Newton does not converge from there, continued to these
+// parameters from the nearest steady shape in kApproachSteps steps), then the distances of the
+// measured points to the model curve with the axial offset optimised, divided by sigma. Returns false when a profile has no steady shape at
 // these parameters, or a number on the way is not finite (an infeasible point for the
 // optimiser), and at once, without solving, once `halt` says so. A point evaluated successfully
 // before is answered from memory (repeated()), not solved again.
@@ -131,6 +132,15 @@ class FitResidual {
   };
   std::vector<Evaluated> recent_;  // the last kRecalled successful evaluations, oldest first
   Evaluated best_;                 // the successful one of smallest |r| (empty x: none yet)
+  // Profile i continued from its steady shape s to the parameters p in kApproachSteps equal
+  // steps of (alpha, law parameter, eps), each a warm solve from the last, the last step left to
+  // the caller: its shape at the second to last step, or, with *failure set, the failed solve.
+  // Newton's basin can be smaller than a fit's step: MR of data/examples/sk_c1_a095 at eps 0.375
+  // does not converge from (alpha, Psi) = (0.25, 0) at (0.2427, 0.0528) in one step, but does in
+  // four (FitResidual.ContinuesWhereNewtonDoesNotConverge; docs/results.md, "Warm starts").
+  CapsuleSolution Approach(size_t i, CapsuleSolution s, const CapsuleParameters& p,
+                           std::string* failure);
+  static constexpr int kApproachSteps = 4;
   // The successful evaluation at exactly x (recent_ or best_), or nullptr.
   const Evaluated* Find(const double* x) const;
   int evaluations_ = 0, failed_ = 0, repeated_ = 0;

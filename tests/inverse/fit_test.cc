@@ -1,5 +1,6 @@
 // The fit (fit.h) on synthetic profiles with known parameters: the model's own steady shapes,
-// sampled at the measured points' density, must give back the parameters that made them.
+// sampled at the measured points' density, must give back the parameters that made them; and
+// its residual's warm solves at the standard preset (fit_residual.h).
 #include "inverse/fit.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,8 @@
 #include <random>
 
 #include "forward/presets.h"
+#include "inverse/fit_layout.h"
+#include "inverse/fit_residual.h"
 #include "tests/inverse/shapes.h"
 
 namespace capfit {
@@ -238,6 +241,49 @@ TEST(CriticalRoute, RunsAtTheFitsPreset) {
     EXPECT_EQ(fit.critical.status, CriticalRouteResult::Status::kNoTransition);
     EXPECT_EQ(fit.critical.preset, preset);
   }
+}
+
+// A fit's step can be longer than Newton's basin (docs/results.md, "Warm starts"): MR at a/R 0.95 and eps 0.375 (data/examples/sk_c1_a095's last profile) does not converge from the
+// steady shape at (alpha, Psi) = (0.25, 0) to (0.2427, 0.0528) in one solve, but the residual
+// continues it there in FitResidual::kApproachSteps steps (with one step, the evaluation
+// fails). The shape it reaches is the one the solve from the sphere gives: both at N = 72, each
+// on its own node map, their Lx differ by 2.0e-6 R (measured), held to 1e-5 R.
+TEST(FitResidual, ContinuesWhereNewtonDoesNotConverge) {
+  MeasuredCapsule c;
+  c.id = "mr_edge";
+  c.size = 0.9500103;
+  MeasuredProfile m;
+  m.name = "eps0.375";
+  m.eps = 0.375;
+  m.points.resize(2, 41);  // any points: only the solves are checked
+  for (int j = 0; j <= 40; ++j)
+    m.points.col(j) << 0.95 * std::cos(M_PI * j / 40), 0.95 * std::sin(M_PI * j / 40);
+  c.profiles.push_back(m);
+  FitOptions o;
+  o.preset = "standard";
+  const fit_internal::ParameterLayout L = fit_internal::MakeLayout(c, FitLaw::kMooneyRivlin, o);
+  ASSERT_EQ(L.free.size(), 2u);  // alpha and Psi, eps given
+  CapsuleSolverOptions so;
+  ASSERT_TRUE(ApplyPreset("standard", &so, nullptr));
+  so.resolution.max_membrane_intervals = o.max_membrane_intervals;
+  so.routes.cold_fallback = false;  // as in a fit (FitLawToCapsule)
+  const fit_internal::HaltCheck halt;
+  fit_internal::FitResidual residual(c, FitLaw::kMooneyRivlin, L, so, 1.0, 1, &halt);
+  std::vector<double> r(residual.points());
+  std::vector<ProfileFit> from, to;
+  const std::vector<double> x0{0.25, 0.0}, x1{0.2427, 0.0528};
+  ASSERT_TRUE(residual.Evaluate(x0.data(), r.data(), &from));
+  const CapsuleParameters p1 = residual.ParametersOf(L.Full(x1.data()), 0);
+  CapsuleSolver direct(so);
+  EXPECT_NE(direct.Solve(p1, from[0].model).status, SolveStatus::kSteady);
+  ASSERT_TRUE(residual.Evaluate(x1.data(), r.data(), &to)) << to[0].model.message;
+  EXPECT_EQ(residual.failed(), 0);
+  CapsuleSolverOptions cold;
+  ASSERT_TRUE(ApplyPreset("standard", &cold, nullptr));
+  const CapsuleSolution sphere = CapsuleSolver(cold).Solve(p1);
+  ASSERT_EQ(sphere.status, SolveStatus::kSteady) << sphere.message;
+  EXPECT_EQ(to[0].model.membrane_intervals, sphere.membrane_intervals);
+  EXPECT_NEAR(to[0].model.Lx, sphere.Lx, 1e-5);
 }
 
 }  // namespace
