@@ -2,9 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <type_traits>
 #include <utility>
-#include <variant>
 #include <vector>
 
 #include "forward/capsule_impl.h"
@@ -300,18 +298,7 @@ CapsuleSolution CapsuleSolver::Impl::Path(const CapsuleParameters& from, Capsule
     CapsuleParameters q = to;
     q.eps = from.eps;
     q.alpha = t == 1.0 ? to.alpha : from.alpha + t * (to.alpha - from.alpha);
-    if (t < 1.0)
-      q.law = std::visit(
-          [&](auto a) -> MembraneLaw {
-            const auto& b = std::get<decltype(a)>(to.law);
-            if constexpr (std::is_same_v<decltype(a), SkalakLaw>)
-              return SkalakLaw{a.C + t * (b.C - a.C)};
-            else if constexpr (std::is_same_v<decltype(a), EvansSkalakLaw>)
-              return EvansSkalakLaw{a.A + t * (b.A - a.A)};
-            else
-              return MooneyRivlinLaw{a.psi + t * (b.psi - a.psi)};
-          },
-          from.law);
+    q.law = BlendLaws(from.law, to.law, t);
     return q;
   };
   double t = 0.0, step = 0.2;

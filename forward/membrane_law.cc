@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
+#include <variant>
 
 #include "forward/gsl_errors.h"
 
@@ -60,6 +62,21 @@ double LawParameter(const MembraneLaw& law) {
   if (const auto* sk = std::get_if<SkalakLaw>(&law)) return sk->C;
   if (const auto* mr = std::get_if<MooneyRivlinLaw>(&law)) return mr->psi;
   return std::get<EvansSkalakLaw>(law).A;
+}
+
+MembraneLaw BlendLaws(const MembraneLaw& a, const MembraneLaw& b, double t) {
+  if (t >= 1.0) return b;
+  return std::visit(
+      [&](auto from) -> MembraneLaw {
+        const auto& to = std::get<decltype(from)>(b);
+        if constexpr (std::is_same_v<decltype(from), SkalakLaw>)
+          return SkalakLaw{from.C + t * (to.C - from.C)};
+        else if constexpr (std::is_same_v<decltype(from), EvansSkalakLaw>)
+          return EvansSkalakLaw{from.A + t * (to.A - from.A)};
+        else
+          return MooneyRivlinLaw{from.psi + t * (to.psi - from.psi)};
+      },
+      a);
 }
 
 std::string LawName(const MembraneLaw& law) { return ToString(FamilyOf(law)); }

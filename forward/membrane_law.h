@@ -82,6 +82,9 @@ const char* LawParameterName(LawFamily family);  // "C", "psi", "" (nh), "A"
 LawFamily FamilyOf(const MembraneLaw& law);
 MembraneLaw MakeLaw(LawFamily family, double parameter);  // nh ignores the parameter
 double LawParameter(const MembraneLaw& law);  // C, Psi or A
+// The law a fraction t of the way from a to b in its parameter, a and b of the same kind (a
+// continuation's path through the law parameter); b itself at t >= 1.
+MembraneLaw BlendLaws(const MembraneLaw& a, const MembraneLaw& b, double t);
 
 // ToString(FamilyOf(law)); with the parameter, e.g. "Sk(C=1)", "NH".
 std::string LawName(const MembraneLaw& law);

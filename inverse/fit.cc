@@ -22,6 +22,7 @@ namespace capfit {
 using fit_internal::AtlasStart;
 using fit_internal::Clock;
 using fit_internal::FitResidual;
+using fit_internal::FitSolverOptions;
 using fit_internal::Halt;
 using fit_internal::HaltCheck;
 using fit_internal::kNaN;
@@ -141,7 +142,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   out.law = law;
   std::string error;
   CapsuleSolverOptions so;
-  if (!options.IsValid(&error) || !ApplyPreset(options.preset, &so, &error)) {
+  if (!options.IsValid(&error) || !FitSolverOptions(options, &so, &error)) {
     out.status = FitStatus::kInvalidInput;
     out.message = error;
     return out;
@@ -151,11 +152,6 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     out.message = capsule.profiles.empty() ? "no profiles" : "capsule size a/R must be in (0, 1)";
     return out;
   }
-  so.max_wall_seconds = std::min(so.max_wall_seconds, options.max_solve_seconds);
-  so.resolution.max_membrane_intervals =
-      std::max(so.resolution.membrane_intervals,
-               std::min(so.resolution.max_membrane_intervals, options.max_membrane_intervals));
-  so.routes.cold_fallback = false;
   const ParameterLayout L = MakeLayout(capsule, law, options);
   for (size_t i = 0; i < L.specs.size(); ++i) {
     const FitParameter& spec = L.specs[i];

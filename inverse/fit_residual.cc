@@ -6,10 +6,21 @@
 #include <numeric>
 #include <thread>
 
+#include "forward/presets.h"
 #include "inverse/profile_metrics.h"
 
 namespace capfit {
 namespace fit_internal {
+
+bool FitSolverOptions(const FitOptions& options, CapsuleSolverOptions* so, std::string* error) {
+  if (!ApplyPreset(options.preset, so, error)) return false;
+  so->max_wall_seconds = std::min(so->max_wall_seconds, options.max_solve_seconds);
+  so->resolution.max_membrane_intervals =
+      std::max(so->resolution.membrane_intervals,
+               std::min(so->resolution.max_membrane_intervals, options.max_membrane_intervals));
+  so->routes.cold_fallback = false;
+  return true;
+}
 
 bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<ProfileFit>* fits,
                            SolveStatus* worst) {
@@ -176,13 +187,12 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
 CapsuleSolution FitResidual::Approach(size_t i, CapsuleSolution s, const CapsuleParameters& p,
                                       std::string* failure) {
   const CapsuleParameters a = s.parameters;
-  const double la = LawParameter(a.law), lp = LawParameter(p.law);
   for (int k = 1; k < kApproachSteps; ++k) {
     const double t = static_cast<double>(k) / kApproachSteps;
     CapsuleParameters q = p;
     q.alpha = a.alpha + t * (p.alpha - a.alpha);
     q.eps = a.eps + t * (p.eps - a.eps);
-    q.law = MakeLaw(law_, la + t * (lp - la));
+    q.law = BlendLaws(a.law, p.law, t);
     CapsuleSolution next = solvers_[i]->Solve(q, s);
     if (next.status != SolveStatus::kSteady) {
       *failure = "continued from the nearest steady shape: " + std::string(ToString(next.failure));

@@ -33,14 +33,21 @@ struct HaltCheck {
   }
 };
 
+// The forward solver's options in a fit: the preset's, each solve limited to
+// FitOptions::max_solve_seconds and refined to at most max_membrane_intervals, and no solve from
+// the sphere after a failed warm start (the optimiser treats the failure as an infeasible point
+// and steps back). False, with *error, for an unknown preset.
+bool FitSolverOptions(const FitOptions& options, CapsuleSolverOptions* so, std::string* error);
+
 // The residual of the fit, shared by both backends: one forward solve per profile (warm started
 // from that profile's steady shape predicted at these parameters from the ones solved nearby,
 // shape_predictor.h, or, where Newton does not converge from there, continued to these
 // parameters from the nearest steady shape in kApproachSteps steps), then the distances of the
-// measured points to the model curve with the axial offset optimised, divided by sigma. Returns false when a profile has no steady shape at
-// these parameters, or a number on the way is not finite (an infeasible point for the
-// optimiser), and at once, without solving, once `halt` says so. A point evaluated successfully
-// before is answered from memory (repeated()), not solved again.
+// measured points to the model curve with the axial offset optimised, divided by sigma. Returns
+// false when a profile has no steady shape at these parameters, or a number on the way is not
+// finite (an infeasible point for the optimiser), and at once, without solving, once `halt` says
+// so. A point evaluated successfully before is answered from memory (repeated()), not solved
+// again.
 class FitResidual {
  public:
   FitResidual(const MeasuredCapsule& capsule, FitLaw law, const ParameterLayout& layout,

@@ -243,7 +243,8 @@ TEST(CriticalRoute, RunsAtTheFitsPreset) {
   }
 }
 
-// A fit's step can be longer than Newton's basin (docs/results.md, "Warm starts"): MR at a/R 0.95 and eps 0.375 (data/examples/sk_c1_a095's last profile) does not converge from the
+// A fit's step can be longer than Newton's basin (docs/results.md, "Warm starts"): MR at a/R
+// 0.95 and eps 0.375 (data/examples/sk_c1_a095's last profile) does not converge from the
 // steady shape at (alpha, Psi) = (0.25, 0) to (0.2427, 0.0528) in one solve, but the residual
 // continues it there in FitResidual::kApproachSteps steps (with one step, the evaluation
 // fails). The shape it reaches is the one the solve from the sphere gives: both at N = 72, each
@@ -264,9 +265,7 @@ TEST(FitResidual, ContinuesWhereNewtonDoesNotConverge) {
   const fit_internal::ParameterLayout L = fit_internal::MakeLayout(c, FitLaw::kMooneyRivlin, o);
   ASSERT_EQ(L.free.size(), 2u);  // alpha and Psi, eps given
   CapsuleSolverOptions so;
-  ASSERT_TRUE(ApplyPreset("standard", &so, nullptr));
-  so.resolution.max_membrane_intervals = o.max_membrane_intervals;
-  so.routes.cold_fallback = false;  // as in a fit (FitLawToCapsule)
+  ASSERT_TRUE(fit_internal::FitSolverOptions(o, &so, nullptr));
   const fit_internal::HaltCheck halt;
   fit_internal::FitResidual residual(c, FitLaw::kMooneyRivlin, L, so, 1.0, 1, &halt);
   std::vector<double> r(residual.points());
