@@ -137,9 +137,13 @@ void PrintTable(const std::vector<capfit::FittedCapsule>& done) {
       }
     std::string others;
     for (const capfit::LawFit& l : c.fit.laws)
-      if (l.status != capfit::FitStatus::kConverged)
+      if (l.status != capfit::FitStatus::kConverged) {
         others += std::string(others.empty() ? "" : ", ") + capfit::ToString(l.law) + " " +
                   capfit::ToString(l.status);
+        // At the solver's edge the law's AIC is an upper bound: so is its difference.
+        if (l.status == capfit::FitStatus::kSolverEdge)
+          others += " (dAIC <= " + Value(capfit::DeltaAic(c.fit, l), NAN, 1.0, "%.0f") + ")";
+      }
     std::printf("%-16s %-5s %-16s %-18s %-18s %-10.2e %-9s %s%s%s\n", c.fit.id.c_str(),
                 capfit::ToString(best->law), Value(best->alpha, best->alpha_error, 100.0, "%.2f").c_str(),
                 param.c_str(), Value(best->shear_modulus, best->shear_modulus_error, 1.0, "%.3g").c_str(),

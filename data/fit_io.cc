@@ -66,6 +66,7 @@ nlohmann::json LawJson(const CapsuleFit& fit, std::size_t rank) {
   j["failed_evaluations"] = l.failed_evaluations;
   j["failures"] = FailureCountsJson(l.failures);
   j["failure_summary"] = l.failure_summary;
+  if (l.status == FitStatus::kSolverEdge) j["edge_failure"] = ToString(l.edge_failure);
   j["wall_seconds"] = JsonNumber(l.wall_seconds);
   j["parameter_names"] = l.parameter_names;
   j["covariance"] = JsonMatrix(l.covariance);
@@ -137,6 +138,8 @@ void LawGroup(H5::Group& laws, const CapsuleFit& fit, std::size_t rank) {
   StringAttribute(g, "status", ToString(l.status));
   StringAttribute(g, "message", l.message);
   StringAttribute(g, "failure_summary", l.failure_summary);
+  if (l.status == FitStatus::kSolverEdge)
+    StringAttribute(g, "edge_failure", ToString(l.edge_failure));
   StringAttribute(g, "law_parameter_name", LawParameterName(l.law));
   StringAttribute(g, "parameter_names", Join(l.parameter_names));
   const std::pair<const char*, double> numbers[] = {{"alpha", l.alpha},
@@ -227,10 +230,8 @@ const LawFit* BestLaw(const CapsuleFit& fit) {
 }
 
 double DeltaAic(const CapsuleFit& fit, const LawFit& law) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const LawFit& l : fit.laws)
-    if (std::isfinite(l.aic)) best = std::min(best, l.aic);
-  return law.aic - best;  // a finite law.aic means a finite best; a NaN one stays NaN
+  const LawFit* best = BestLaw(fit);
+  return best ? law.aic - best->aic : std::numeric_limits<double>::quiet_NaN();  // NaN stays NaN
 }
 
 nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,

@@ -40,7 +40,8 @@ const LawFit* BestLaw(const CapsuleFit& fit);
 // that occurred ("3 no_steady_state, 1 time_limit"; empty when none).
 nlohmann::json FailureCountsJson(const std::array<int, kEvaluationFailureKinds>& counts);
 std::string FailureCountsText(const std::array<int, kEvaluationFailureKinds>& counts);
-// AIC of the law minus the best finite AIC among the capsule's laws; NaN if either is missing.
+// AIC of the law minus the best law's (BestLaw); NaN when either is missing. At the solver's edge
+// (FitStatus::kSolverEdge) the law's AIC is an upper bound, and so is its difference.
 double DeltaAic(const CapsuleFit& fit, const LawFit& law);
 
 nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,

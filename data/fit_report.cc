@@ -169,6 +169,11 @@ std::string ResidualFigure(const Eigen::VectorXd& d) {
 std::string StatusCell(const LawFit& l) {
   if (l.status == FitStatus::kNoSteadyState)
     return "<b>no steady state</b> at the measured flow strengths: " + Escape(l.message);
+  if (l.status == FitStatus::kSolverEdge)
+    return "<b>solver edge</b> (" + std::string(ToString(l.edge_failure)) +
+           "): the best point the forward solves reached, not a minimum; its AIC is an upper "
+           "bound of the law's: " +
+           Escape(l.message);
   return Escape(ToString(l.status)) + (l.message.empty() ? "" : ": " + Escape(l.message));
 }
 
@@ -179,6 +184,7 @@ void ComparisonTable(std::ostringstream& s, const CapsuleFit& fit) {
     const LawFit& l = fit.laws[k];
     const char* row = l.status == FitStatus::kConverged       ? "ok"
                       : l.status == FitStatus::kNoSteadyState ? "nss"
+                      : l.status == FitStatus::kSolverEdge    ? "edge"
                                                               : "failed";
     s << "<tr class=\"" << row << "\"><td>" << k + 1 << "</td><td>" << ToString(l.law)
       << "</td><td>" << StatusCell(l) << "</td><td>" << Cell(l.rms) << "</td><td>" << Cell(l.aic)
@@ -269,7 +275,8 @@ std::string FitReportHtml(const std::vector<FittedCapsule>& capsules, const FitO
     << "body{font-family:sans-serif;max-width:70em;margin:1em auto;padding:0 1em}\n"
     << "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;"
     << "padding:0.2em 0.5em;text-align:left}\n"
-    << "tr.nss{background:#fde0dc}tr.failed{background:#eee;color:#666}\n"
+    << "tr.nss{background:#fde0dc}tr.edge{background:#fff4d6}"
+    << "tr.failed{background:#eee;color:#666}\n"
     << "figure{display:inline-block;margin:0.5em}\n"
     // The shape figures are drawn in R (170 px per R): their stroke widths are in R too.
     << ".wall{stroke:#333;stroke-width:0.012}.tick{stroke:#999;stroke-width:0.006}\n"

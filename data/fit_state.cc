@@ -125,6 +125,7 @@ FieldsOf<S, LawFit> Fields(IO& io, S& l) {
   io("failed_evaluations", l.failed_evaluations);
   io("failures", l.failures);
   io("failure_summary", l.failure_summary);
+  io("edge_failure", l.edge_failure);
 }
 
 template <class IO, class S>
@@ -190,7 +191,7 @@ nlohmann::json ExactNumber(double v) {
 // fit.h has no parser for FitStatus; its names are the ToString ones.
 bool ParseFitStatus(const std::string& name, FitStatus* status) {
   for (FitStatus s : {FitStatus::kConverged, FitStatus::kNoSteadyState, FitStatus::kNotConverged,
-                      FitStatus::kInvalidInput})
+                      FitStatus::kInvalidInput, FitStatus::kSolverEdge})
     if (name == ToString(s)) {
       *status = s;
       return true;
@@ -208,6 +209,7 @@ class Writer {
   void operator()(const char* key, const std::vector<std::string>& v) { j_[key] = v; }
   void operator()(const char* key, FitLaw v) { j_[key] = ToString(v); }
   void operator()(const char* key, FitStatus v) { j_[key] = ToString(v); }
+  void operator()(const char* key, EvaluationFailure v) { j_[key] = ToString(v); }
   void operator()(const char* key, SolveStatus v) { j_[key] = ToString(v); }
   void operator()(const char* key, SolveFailure v) { j_[key] = ToString(v); }
   void operator()(const char* key, CriticalRouteResult::Status v) { j_[key] = ToString(v); }
@@ -264,6 +266,7 @@ class Reader {
   void operator()(const char* key, std::vector<std::string>& v) { j_.at(key).get_to(v); }
   void operator()(const char* key, FitLaw& v) { Enum(key, &v, ParseLawFamily); }
   void operator()(const char* key, FitStatus& v) { Enum(key, &v, ParseFitStatus); }
+  void operator()(const char* key, EvaluationFailure& v) { Enum(key, &v, ParseEvaluationFailure); }
   void operator()(const char* key, SolveStatus& v) { Enum(key, &v, ParseSolveStatus); }
   void operator()(const char* key, SolveFailure& v) { Enum(key, &v, ParseSolveFailure); }
   void operator()(const char* key, CriticalRouteResult::Status& v) {

@@ -5,6 +5,7 @@ add_library(capfit_inverse
   critical_route.cc
   fit.cc
   fit_backends.cc
+  fit_minimum.cc
   fit_layout.cc
   fit_residual.cc
   fit_start.cc

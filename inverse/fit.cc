@@ -9,11 +9,13 @@
 #include <exception>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <sstream>
 
 #include "forward/presets.h"
 #include "inverse/fit_backends.h"
 #include "inverse/fit_layout.h"
+#include "inverse/fit_minimum.h"
 #include "inverse/fit_residual.h"
 #include "inverse/fit_start.h"
 
@@ -28,8 +30,13 @@ using fit_internal::HaltCheck;
 using fit_internal::kNaN;
 using fit_internal::MakeCeresProblem;
 using fit_internal::MakeLayout;
+using fit_internal::MinimumTest;
+using fit_internal::MinimumVerdict;
 using fit_internal::ParameterCovariance;
+using fit_internal::ParameterJacobian;
 using fit_internal::ParameterLayout;
+using fit_internal::TestMinimum;
+using fit_internal::VarianceScale;
 using fit_internal::RunCeres;
 using fit_internal::RunNlopt;
 using fit_internal::Seconds;
@@ -57,6 +64,7 @@ const char* ToString(FitStatus status) {
     case FitStatus::kNoSteadyState: return "no_steady_state";
     case FitStatus::kNotConverged: return "not_converged";
     case FitStatus::kInvalidInput: return "invalid_input";
+    case FitStatus::kSolverEdge: return "solver_edge";
   }
   return "?";
 }
@@ -183,12 +191,14 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   // start_solve_seconds per forward solve, so that a start whose continuation crawls for the
   // whole max_solve_seconds does not hold up a later one whose shapes come at once; then, when
   // none had a steady shape at every profile, the ones that reached that limit again with the
-  // full one. A solve's result does not depend on its limit unless it reaches it, so the verdict
-  // is that of every start tried with the full limit.
+  // full one, those that had come furthest up the profiles first. A solve's result does not
+  // depend on its limit unless it reaches it, so the verdict is that of every start tried with the
+  // full limit.
   std::vector<double> r(residual.points());
   SolveStatus worst = SolveStatus::kSteady;
   std::vector<ProfileFit> fits;
-  const auto start_from = [&](const std::vector<double>& y, std::ostream& log, bool* timed_out) {
+  const auto start_from = [&](const std::vector<double>& y, std::ostream& log, bool* timed_out,
+                              int* steady) {
     const std::array<int, kEvaluationFailureKinds> before = residual.reasons();
     worst = SolveStatus::kSteady;
     fits.clear();
@@ -196,6 +206,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     // Which profile failed and why (the first solves stop at the first failure), else the
     // evaluation's reason (a profile distance that failed).
     std::ostringstream why;
+    *steady = static_cast<int>(std::count_if(fits.begin(), fits.end(), [](const ProfileFit& f) {
+      return !f.name.empty() && f.model.status == SolveStatus::kSteady;
+    }));
     for (const ProfileFit& f : fits)
       if (!f.name.empty() && f.model.status != SolveStatus::kSteady) {
         why << (why.tellp() > 0 ? ", " : "") << ToString(f.model.failure) << " at eps " << f.eps;
@@ -211,6 +224,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     for (std::vector<double>& y : OtherStarts(law, L, x, options.starts - 1))
       candidates.push_back(std::move(y));
   std::vector<char> timed_out(candidates.size(), false);
+  std::vector<int> steady(candidates.size(), 0);  // profiles steady before the start failed
+  std::vector<size_t> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
   std::vector<SolveStatus> ended(candidates.size(), SolveStatus::kNotConverged);
   std::ostringstream failed_starts;
   bool ok = false;
@@ -222,13 +238,18 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
                   std::none_of(timed_out.begin(), timed_out.end(), [](char t) { return t; })))
       break;
     residual.LimitSolveSeconds(limit);
-    for (size_t k = 0; k < candidates.size() && !ok; ++k) {
+    // The second pass tries first the starts that had come furthest up the profiles.
+    if (again)
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return steady[a] > steady[b]; });
+    for (size_t k : order) {
+      if (ok) break;
       if (again && !timed_out[k]) continue;
       if (tried > 0 && halt() != Halt::kNone) break;  // (the first evaluation says why)
       if (tried++ > 0) residual.Forget();
       bool reached_limit = false;
       std::ostringstream log;
-      ok = start_from(candidates[k], log, &reached_limit);
+      ok = start_from(candidates[k], log, &reached_limit, &steady[k]);
       timed_out[k] = reached_limit;
       if (ok) {
         if (k > 0 || again)
@@ -252,6 +273,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   const int starts = static_cast<int>(candidates.size());
   std::string message;
   std::unique_ptr<ceres::Problem> problem;
+  Eigen::MatrixXd jacobian;  // at x, once the optimiser has ended
+  bool have_jacobian = false, tested = false;
+  MinimumTest minimum;
   if (ok) {
     try {
       if (options.backend == FitBackend::kCeres) {
@@ -275,11 +299,38 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
       message = std::string("fit aborted: ") + e.what();
     }
     // The profiles at the result (none when the fit was halted: they would fail at once).
-    fits.clear();
-    ok = halt() == Halt::kNone &&
-         (residual.Recall(x.data(), r.data(), &fits) ||
-          residual.Evaluate(x.data(), r.data(), &fits, &worst)) &&
-         ok;
+    const auto result_profiles = [&] {
+      fits.clear();
+      return halt() == Halt::kNone && (residual.Recall(x.data(), r.data(), &fits) ||
+                                       residual.Evaluate(x.data(), r.data(), &fits, &worst));
+    };
+    ok = result_profiles() && ok;
+    // Is it a minimum, or the edge of the parameters the forward solves reach (fit_minimum.h)?
+    // Where Ceres stopped short of one, it goes on from the better point, kMinimumRestarts times
+    // at most. NLopt's other metrics are not this cost: their stopping criteria stand.
+    const bool least_squares = options.backend == FitBackend::kCeres ||
+                               options.metric == ProfileMetric::kRmsClosestPoint;
+    for (int restart = 0; ok && least_squares; ++restart) {
+      if (!ParameterJacobian(problem.get(), &jacobian)) break;
+      have_jacobian = tested = true;
+      const Eigen::Map<const Eigen::VectorXd> rv(r.data(), r.size());
+      minimum = TestMinimum(&residual, L, x, r, jacobian,
+                            VarianceScale(capsule, rv, static_cast<int>(L.free.size())));
+      if (minimum.verdict != MinimumVerdict::kDescends ||
+          restart == fit_internal::kMinimumRestarts || options.backend != FitBackend::kCeres)
+        break;
+      have_jacobian = false;
+      std::copy(minimum.trial.begin(), minimum.trial.end(), x.begin());
+      std::string more;
+      ok = RunCeres(problem.get(), options, halt, &more);
+      message += "; " + minimum.message + "; " + more;
+      ok = result_profiles() && ok;
+    }
+    if (tested) {
+      message += "; " + minimum.message;
+      ok = ok && (minimum.verdict == MinimumVerdict::kStationary ||
+                  minimum.verdict == MinimumVerdict::kEdge);
+    }
   } else if (halt() == Halt::kNone) {
     std::ostringstream why;
     for (const auto& [what, count] : residual.failures()) why << what << "; ";
@@ -302,7 +353,8 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   out.free_parameters = static_cast<int>(L.free.size());
   for (int k : L.free) out.parameter_names.push_back(L.names[k]);
   if (ok) {
-    // Parameters only from a converged fit: an unconverged one's last iterate is no result.
+    // Parameters only from a converged fit, or the best point at the solver's edge: an
+    // unconverged fit's last iterate is no result.
     const std::vector<double> all = L.Full(x.data());
     out.alpha = all[0];
     if (L.law_index >= 0) out.law_parameter = all[L.law_index];
@@ -316,13 +368,12 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     out.aic = 2.0 * k + n * std::log(out.rss / n);
     out.bic = k * std::log(double(n)) + n * std::log(out.rss / n);
     // Covariance from the Jacobian at the optimum; with sigma unknown, scaled by the residual
-    // variance 2 cost/(n - k).
-    Eigen::MatrixXd cov;
-    if (k > 0 && ParameterCovariance(problem.get(), &cov) && cov.rows() == k &&
-        cov.allFinite()) {
-      out.covariance = cov;
-      if (!(std::isfinite(capsule.sigma) && capsule.sigma > 0.0) && n > k)
-        out.covariance *= 2.0 * out.cost / (n - k);
+    // variance 2 cost/(n - k). None at the solver's edge: no minimum, no error ellipsoid.
+    const bool edge = tested && minimum.verdict == MinimumVerdict::kEdge;
+    const Eigen::MatrixXd cov =
+        have_jacobian && !edge ? ParameterCovariance(jacobian) : Eigen::MatrixXd();
+    if (k > 0 && cov.rows() == k && cov.allFinite()) {
+      out.covariance = cov * VarianceScale(capsule, rv, k);
       const Eigen::VectorXd sd = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
       // A parameter with zero variance has no correlation (NaN, not 0/0 or x/0).
       out.correlation = out.covariance.cwiseQuotient(sd * sd.transpose()).unaryExpr([](double c) {
@@ -336,7 +387,8 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
         if (L.first_eps >= 0 && idx >= L.first_eps) out.profiles[idx - L.first_eps].eps_error = sd[j];
       }
     }
-    out.status = FitStatus::kConverged;
+    out.status = edge ? FitStatus::kSolverEdge : FitStatus::kConverged;
+    if (edge) out.edge_failure = minimum.failure;
     out.message = message;
   } else {
     out.status = worst == SolveStatus::kNoSteadyState ? FitStatus::kNoSteadyState
@@ -367,10 +419,14 @@ CapsuleFit RankLawFits(const MeasuredCapsule& capsule, std::vector<LawFit> laws,
   out.size = capsule.size;
   out.size_spread = capsule.size_spread;
   out.laws = std::move(laws);
-  std::stable_sort(out.laws.begin(), out.laws.end(), [](const LawFit& a, const LawFit& b) {
-    const bool ca = a.status == FitStatus::kConverged, cb = b.status == FitStatus::kConverged;
-    if (ca != cb) return ca;
-    return ca && a.aic < b.aic;
+  // Converged laws by AIC, then those at the solver's edge by theirs (an upper bound of the
+  // law's), then the rest.
+  const auto rank = [](const LawFit& l) {
+    return l.status == FitStatus::kConverged ? 0 : l.status == FitStatus::kSolverEdge ? 1 : 2;
+  };
+  std::stable_sort(out.laws.begin(), out.laws.end(), [&](const LawFit& a, const LawFit& b) {
+    if (rank(a) != rank(b)) return rank(a) < rank(b);
+    return rank(a) < 2 && a.aic < b.aic;
   });
   if (!out.laws.empty() && out.laws.front().status == FitStatus::kConverged) {
     const LawFit& best = out.laws.front();
@@ -387,7 +443,7 @@ CapsuleFit RankLawFits(const MeasuredCapsule& capsule, std::vector<LawFit> laws,
     }
   } else {
     out.status = out.laws.empty() ? FitStatus::kInvalidInput : out.laws.front().status;
-    out.message = "no law could be fitted";
+    out.message = "no law converged";
   }
   out.wall_seconds = Seconds(t0);
   for (const LawFit& l : out.laws) out.wall_seconds += l.wall_seconds;

@@ -56,8 +56,13 @@ using FitLaw = LawFamily;
 bool ParseFitLawList(const std::string& list, std::vector<FitLaw>* laws, std::string* error);
 enum class FitBackend { kCeres, kNlopt };
 const char* ToString(FitBackend backend);             // "ceres", "nlopt"
-enum class FitStatus { kConverged, kNoSteadyState, kNotConverged, kInvalidInput };
-const char* ToString(FitStatus status);               // "converged", "no_steady_state", ...
+// kSolverEdge: the search ended where its cost still falls, towards parameters at which the
+// forward solves fail (under-resolved, unstable, stalled; inverse/fit_minimum.h): the law's
+// parameters there are the best the solver reached, and its cost an upper bound of the law's
+// minimum, not a fit. Not a statement about the law: finer solves may reach past the edge.
+enum class FitStatus { kConverged, kNoSteadyState, kNotConverged, kInvalidInput, kSolverEdge };
+// "converged", "no_steady_state", "not_converged", "invalid_input", "solver_edge"
+const char* ToString(FitStatus status);
 // Why a residual evaluation failed: the forward solve's typed reason (EvaluationFailureOf), or the
 // fit's own (profile distance, its limits); kTimeLimit covers FitOptions::max_solve_seconds and
 // max_wall_seconds.
@@ -173,6 +178,8 @@ struct LawFit {
   // its first failing profile's reason; they sum to failed_evaluations.
   std::array<int, kEvaluationFailureKinds> failures{};
   std::string failure_summary;  // the failure messages (numbers stripped), with counts
+  // kSolverEdge: why the forward solves fail beyond the edge, at the nearest point tried.
+  EvaluationFailure edge_failure = EvaluationFailure::kNotConverged;
   // With FitOptions::atlases: where the local stage started ("atlas ...: start at ..."), or why
   // the atlas was not used ("... outside the atlas's range ...; exact global stage"); and, when
   // the start had no steady shape, the other start the fit took (FitOptions::starts: "start at

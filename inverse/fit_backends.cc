@@ -123,28 +123,25 @@ std::unique_ptr<ceres::Problem> MakeCeresProblem(FitResidual* residual, const Pa
   return problem;
 }
 
-// The covariance (J^T J)^+ of the fit's parameters at x, from one Jacobian of the problem's
-// residuals: the pseudo-inverse through the thin SVD J = U S V^T, V S^-2 V^T, dropping the
-// singular values below 1e-7 of the largest (a reciprocal condition number of J^T J below
-// 1e-14), as ceres::Covariance does with DENSE_SVD and null_space_rank = -1. False when the
-// Jacobian cannot be evaluated (a forward solve fails at a perturbed point, or the fit was halted
-// meanwhile): Ceres 2.1's covariance goes on with an empty Jacobian then and reads past it.
-bool ParameterCovariance(ceres::Problem* problem, Eigen::MatrixXd* covariance) {
-  ceres::CRSMatrix jacobian;
-  if (!problem->Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &jacobian) ||
-      jacobian.num_rows == 0 || jacobian.num_cols == 0)
+bool ParameterJacobian(ceres::Problem* problem, Eigen::MatrixXd* jacobian) {
+  ceres::CRSMatrix crs;
+  if (!problem->Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &crs) ||
+      crs.num_rows == 0 || crs.num_cols == 0)
     return false;
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(jacobian.num_rows, jacobian.num_cols);
-  for (int row = 0; row < jacobian.num_rows; ++row)
-    for (int i = jacobian.rows[row]; i < jacobian.rows[row + 1]; ++i)
-      J(row, jacobian.cols[i]) = jacobian.values[i];
+  *jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row)
+    for (int i = crs.rows[row]; i < crs.rows[row + 1]; ++i)
+      (*jacobian)(row, crs.cols[i]) = crs.values[i];
+  return true;
+}
+
+Eigen::MatrixXd ParameterCovariance(const Eigen::MatrixXd& J) {
   const Eigen::BDCSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd& s = svd.singularValues();
   Eigen::VectorXd inverse_squares = Eigen::VectorXd::Zero(s.size());
-  for (Eigen::Index i = 0; i < s.size() && s[i] >= 1e-7 * s[0]; ++i)
+  for (Eigen::Index i = 0; i < s.size() && s[i] >= kSingularCutoff * s[0]; ++i)
     inverse_squares[i] = 1.0 / (s[i] * s[i]);
-  *covariance = svd.matrixV() * inverse_squares.asDiagonal() * svd.matrixV().transpose();
-  return true;
+  return svd.matrixV() * inverse_squares.asDiagonal() * svd.matrixV().transpose();
 }
 
 bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& halt,

@@ -23,13 +23,18 @@ namespace fit_internal {
 std::unique_ptr<ceres::Problem> MakeCeresProblem(FitResidual* residual, const ParameterLayout& L,
                                                  std::vector<double>* x);
 
-// The covariance (J^T J)^+ of the fit's parameters at x, from one Jacobian of the problem's
-// residuals: the pseudo-inverse through the thin SVD J = U S V^T, V S^-2 V^T, dropping the
-// singular values below 1e-7 of the largest (a reciprocal condition number of J^T J below
-// 1e-14), as ceres::Covariance does with DENSE_SVD and null_space_rank = -1. False when the
-// Jacobian cannot be evaluated (a forward solve fails at a perturbed point, or the fit was halted
-// meanwhile): Ceres 2.1's covariance goes on with an empty Jacobian then and reads past it.
-bool ParameterCovariance(ceres::Problem* problem, Eigen::MatrixXd* covariance);
+// The Jacobian of the problem's residuals at its parameters (the fit's x), by its forward
+// differences. False when it cannot be evaluated (a forward solve fails at a perturbed point, or
+// the fit was halted meanwhile): Ceres 2.1's covariance goes on with an empty Jacobian then and
+// reads past it, hence this rather than ceres::Covariance.
+bool ParameterJacobian(ceres::Problem* problem, Eigen::MatrixXd* jacobian);
+
+// The covariance (J^T J)^+ of the fit's parameters from the Jacobian J of its residuals: the
+// pseudo-inverse through the thin SVD J = U S V^T, V S^-2 V^T, dropping the singular values below
+// kSingularCutoff of the largest (a reciprocal condition number of J^T J below 1e-14), as
+// ceres::Covariance does with DENSE_SVD and null_space_rank = -1.
+Eigen::MatrixXd ParameterCovariance(const Eigen::MatrixXd& J);
+inline constexpr double kSingularCutoff = 1e-7;
 
 // Ceres from the problem's parameters (the fit's x); true when its solution is usable.
 bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& halt,

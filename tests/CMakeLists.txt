@@ -161,6 +161,7 @@ capfit_label_tests(LABELS io TESTS capfit_bad_input)
 
 capfit_add_test(inverse_tests LABEL unit
   SOURCES inverse/profile_geometry_test.cc inverse/profile_metrics_test.cc
+          inverse/fit_minimum_test.cc
   LIBS capfit::inverse)
 target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # The NLopt backend's handling of NLopt's exceptions, on a quadratic (no forward solve).
@@ -170,8 +171,11 @@ target_include_directories(nlopt_optimize_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # Fits of synthetic capsules (Fit.RanksTheGeneratingLawFirst takes about a minute in Release): a
 # high COST starts them first.
-capfit_add_test(fit_tests LABEL slow SOURCES inverse/fit_test.cc LIBS capfit::inverse COST 900)
+capfit_add_test(fit_tests LABEL slow SOURCES inverse/fit_test.cc LIBS capfit::inverse capfit::data
+                COST 900)
 target_include_directories(fit_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(fit_tests PRIVATE
+                           CAPFIT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/data/examples")
 # How a fit fails: injected failures, limits and stops, each in well under a second; where it
 # starts.
 capfit_add_test(fit_failure_tests LABEL solver

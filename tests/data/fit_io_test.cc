@@ -155,6 +155,26 @@ TEST(FitIo, JsonParsesWithValuesAndNullForNaN) {
   EXPECT_EQ(nh["covariance"], nlohmann::json::array());
 }
 
+// A law at the solver's edge (fit_minimum.h) is written with its status and typed reason, and its
+// dAIC is taken from the best converged law, even where its own AIC, an upper bound, is lower.
+TEST(FitIo, SolverEdgeLawHasItsReasonAndTheConvergedReference) {
+  FittedCapsule c = Sample();
+  LawFit mr;
+  mr.law = FitLaw::kMooneyRivlin;
+  mr.status = FitStatus::kSolverEdge;
+  mr.edge_failure = EvaluationFailure::kUnderResolved;
+  mr.aic = c.fit.laws[0].aic - 5.0;
+  c.fit.laws.insert(c.fit.laws.begin() + 1, mr);
+  FitOptions options;
+  const nlohmann::json j = FitResultsJson({c}, options)["capsules"][0]["laws"];
+  EXPECT_EQ(j[0]["status"], "converged");
+  EXPECT_FALSE(j[0].contains("edge_failure"));
+  EXPECT_EQ(j[1]["status"], "solver_edge");
+  EXPECT_EQ(j[1]["edge_failure"], "under_resolved");
+  EXPECT_DOUBLE_EQ(j[1]["delta_aic"].get<double>(), -5.0);
+  EXPECT_DOUBLE_EQ(j[0]["delta_aic"].get<double>(), 0.0);
+}
+
 // The CSV has its '#' lines with the units, the column header, one row per law in rank order, an
 // id with quotes quoted and its quotes doubled (RFC 4180), and empty fields for NaN.
 TEST(FitIo, CsvHasHeaderOneRowPerLawAndQuoting) {

@@ -149,6 +149,7 @@ FittedCapsule Sample() {
   nh.aic = -kInf;
   nh.evaluations = 5;
   nh.failed_evaluations = 5;
+  nh.edge_failure = EvaluationFailure::kUnstable;  // not the default: the field round-trips
   ProfileFit q;
   q.name = m.profiles[0].name;
   q.offset = kNaN;
@@ -262,6 +263,7 @@ void ExpectSame(const LawFit& a, const LawFit& b, const std::string& w) {
   EXPECT_EQ(a.evaluations, b.evaluations) << w;
   EXPECT_EQ(a.failed_evaluations, b.failed_evaluations) << w;
   EXPECT_EQ(a.failure_summary, b.failure_summary) << w;
+  EXPECT_EQ(a.edge_failure, b.edge_failure) << w;
   EXPECT_EQ(a.failures, b.failures) << w;
   ExpectSame(a.wall_seconds, b.wall_seconds, w + ".wall_seconds");
 }

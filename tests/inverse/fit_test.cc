@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "data/measured_capsule_io.h"
 #include "forward/presets.h"
 #include "inverse/fit_layout.h"
 #include "inverse/fit_residual.h"
@@ -189,6 +190,40 @@ TEST(Fit, StartsStifferWhereTheGivenStartHasNoSteadyShape) {
                                "under_resolved at eps 0.375)"),
             std::string::npos)
       << given.message;
+}
+
+// A minimum where the forward solves cannot go (fit_minimum.h): the MR fit of
+// data/examples/sk_c1_a095 (Skalak profiles at eps 0.06 to 0.375, a/R 0.95) at the fast preset,
+// from its stiffest start (alpha 25%, Psi 0, where N = 48 resolves every profile). The cost falls
+// with Psi, but past Psi of about 0.1 the eps = 0.375 shape outgrows N = 48 (under_resolved):
+// Ceres, its trial steps failing, shrinks its trust region until its parameter tolerance is met
+// (reported as convergence before the test; docs/results.md, "Where a fit ends"). The end point's
+// Gauss-Newton step is hundreds of standard errors long, and every point along it down to one
+// standard error is under-resolved: solver_edge, with its reason, its parameters and AIC, no
+// standard errors. The same law at the standard preset (N up to 96) reaches a cost less than
+// half of it (28240 at alpha 0.208, Psi 0.484 after 10 min, still descending; docs/results.md),
+// which is why the edge is not a statement about the law.
+TEST(Fit, AMinimumBeyondTheSolvesIsTheSolverEdge) {
+  MeasuredCapsule c;
+  std::vector<ReadError> errors;
+  ASSERT_TRUE(LoadMeasuredCapsule(std::string(CAPFIT_EXAMPLES_DIR) + "/sk_c1_a095", &c, &errors));
+  FitOptions o = Options(FitBackend::kCeres);
+  o.critical_route = false;
+  o.alpha.initial = 0.25;
+  o.mooney_psi.initial = 0.0;
+  o.starts = 1;
+  const LawFit f = FitLawToCapsule(c, FitLaw::kMooneyRivlin, o);
+  std::printf("%s, alpha %.4f, psi %.4f, cost %.6g, %d evaluations (%d failed), %.1f s; %s\n",
+              ToString(f.status), f.alpha, f.law_parameter, f.cost, f.evaluations,
+              f.failed_evaluations, f.wall_seconds, f.message.c_str());
+  ASSERT_EQ(f.status, FitStatus::kSolverEdge) << f.message;
+  EXPECT_EQ(f.edge_failure, EvaluationFailure::kUnderResolved);
+  EXPECT_NE(f.message.find("Parameter tolerance reached"), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("where the forward solves fail (under_resolved"), std::string::npos);
+  EXPECT_GT(f.law_parameter, 0.05);
+  EXPECT_TRUE(std::isfinite(f.aic));
+  EXPECT_TRUE(std::isnan(f.alpha_error));
+  EXPECT_EQ(f.covariance.size(), 0);
 }
 
 // The critical-capillary route: Sk (C = 1), alpha = 3%, a/R = 0.8 profiles at eps = 0.02 (a
