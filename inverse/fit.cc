@@ -36,6 +36,7 @@ using fit_internal::ParameterCovariance;
 using fit_internal::ParameterJacobian;
 using fit_internal::ParameterLayout;
 using fit_internal::TestMinimum;
+using fit_internal::TestScale;
 using fit_internal::VarianceScale;
 using fit_internal::RunCeres;
 using fit_internal::RunNlopt;
@@ -315,7 +316,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
       have_jacobian = tested = true;
       const Eigen::Map<const Eigen::VectorXd> rv(r.data(), r.size());
       minimum = TestMinimum(&residual, L, x, r, jacobian,
-                            VarianceScale(capsule, rv, static_cast<int>(L.free.size())));
+                            TestScale(capsule, rv, static_cast<int>(L.free.size())));
       if (minimum.verdict != MinimumVerdict::kDescends ||
           restart == fit_internal::kMinimumRestarts || options.backend != FitBackend::kCeres)
         break;
