@@ -61,28 +61,22 @@ MinimumTest TestMinimum(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
     out.message = "the Gauss-Newton step at the final point is not finite";
     return out;
   }
-  if (out.distance <= kStationaryDistance) {
+  const auto stationary = [&](const char* why) {
     out.verdict = MinimumVerdict::kStationary;
-    std::snprintf(buf, sizeof buf, "a minimum (its Gauss-Newton step %.2g standard errors long)",
-                  out.distance);
+    std::snprintf(buf, sizeof buf, "a minimum (its Gauss-Newton step %.2g standard errors long%s)",
+                  out.distance, why);
     out.message = buf;
     return out;
-  }
+  };
+  if (out.distance <= kStationaryDistance) return stationary("");
   // The largest step along delta within the bounds.
   double t = 1.0;
   for (Eigen::Index j = 0; j < k; ++j) {
     if (x[j] + delta[j] > upper[j]) t = std::min(t, (upper[j] - x[j]) / delta[j]);
     if (x[j] + delta[j] < lower[j]) t = std::min(t, (lower[j] - x[j]) / delta[j]);
   }
-  if (t * out.distance <= kStationaryDistance) {
-    out.verdict = MinimumVerdict::kStationary;
-    std::snprintf(buf, sizeof buf,
-                  "a minimum within the bounds (its Gauss-Newton step, %.2g standard errors "
-                  "long, leaves them within one)",
-                  out.distance);
-    out.message = buf;
-    return out;
-  }
+  if (t * out.distance <= kStationaryDistance)
+    return stationary(", leaving the bounds within one");
   const double cost = 0.5 * r.squaredNorm();
   bool failed = false;
   for (; t > 0.0 && t * out.distance > kStationaryDistance; t *= 0.5) {
@@ -123,13 +117,7 @@ MinimumTest TestMinimum(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
     out.message = buf + Point(out.trial) + ")";
     return out;
   }
-  out.verdict = MinimumVerdict::kStationary;
-  std::snprintf(buf, sizeof buf,
-                "a minimum (the cost rises along its Gauss-Newton step, %.2g standard "
-                "errors long, down to one standard error)",
-                out.distance);
-  out.message = buf;
-  return out;
+  return stationary(", the cost rising along it down to one");
 }
 
 MinimumTest TestMinimum(FitResidual* residual, const ParameterLayout& L,

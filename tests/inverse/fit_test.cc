@@ -198,8 +198,8 @@ TEST(Fit, StartsStifferWhereTheGivenStartHasNoSteadyShape) {
 // with Psi, but past Psi of about 0.1 the eps = 0.375 shape outgrows N = 48 (under_resolved):
 // Ceres, its trial steps failing, shrinks its trust region until its parameter tolerance is met
 // (reported as convergence before the test; docs/results.md, "Where a fit ends"). The end point's
-// Gauss-Newton step is hundreds of standard errors long, and every point along it down to one
-// standard error is under-resolved: solver_edge, with its reason, its parameters and AIC, no
+// Gauss-Newton step is 24 standard errors long, and every point along it down to one standard
+// error is under-resolved: solver_edge, with its reason, its parameters and AIC, no
 // standard errors. The same law at the standard preset (N up to 96) reaches a cost less than
 // half of it (28240 at alpha 0.208, Psi 0.484 after 10 min, still descending; docs/results.md),
 // which is why the edge is not a statement about the law.
