@@ -3,7 +3,6 @@
 #include <ceres/problem.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -35,12 +34,12 @@ using fit_internal::MinimumVerdict;
 using fit_internal::ParameterCovariance;
 using fit_internal::ParameterJacobian;
 using fit_internal::ParameterLayout;
-using fit_internal::TestMinimum;
-using fit_internal::TestScale;
-using fit_internal::VarianceScale;
 using fit_internal::RunCeres;
 using fit_internal::RunNlopt;
 using fit_internal::Seconds;
+using fit_internal::TestMinimum;
+using fit_internal::TestScale;
+using fit_internal::VarianceScale;
 bool ParseFitLawList(const std::string& list, std::vector<FitLaw>* laws, std::string* error) {
   laws->clear();
   std::stringstream entries(list);
@@ -200,7 +199,6 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   std::vector<ProfileFit> fits;
   const auto start_from = [&](const std::vector<double>& y, std::ostream& log, bool* timed_out,
                               int* steady) {
-    const std::array<int, kEvaluationFailureKinds> before = residual.reasons();
     worst = SolveStatus::kSteady;
     fits.clear();
     if (residual.Evaluate(y.data(), r.data(), &fits, &worst)) return true;
@@ -215,8 +213,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
         why << (why.tellp() > 0 ? ", " : "") << ToString(f.model.failure) << " at eps " << f.eps;
         *timed_out = *timed_out || f.model.failure == SolveFailure::kTimeLimit;
       }
-    for (int k = 0; k < kEvaluationFailureKinds && why.tellp() == 0; ++k)
-      if (residual.reasons()[k] > before[k]) why << ToString(EvaluationFailure(k));
+    if (why.tellp() == 0) why << ToString(residual.last_failure());
     log << DescribeStart(L, y) << ": " << why.str();
     return false;
   };

@@ -135,11 +135,17 @@ bool ParameterJacobian(ceres::Problem* problem, Eigen::MatrixXd* jacobian) {
   return true;
 }
 
+Eigen::Index KeptSingularValues(const Eigen::VectorXd& s) {
+  Eigen::Index kept = 0;
+  while (kept < s.size() && s[kept] >= kSingularCutoff * s[0]) ++kept;
+  return kept;
+}
+
 Eigen::MatrixXd ParameterCovariance(const Eigen::MatrixXd& J) {
   const Eigen::BDCSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd& s = svd.singularValues();
   Eigen::VectorXd inverse_squares = Eigen::VectorXd::Zero(s.size());
-  for (Eigen::Index i = 0; i < s.size() && s[i] >= kSingularCutoff * s[0]; ++i)
+  for (Eigen::Index i = 0, kept = KeptSingularValues(s); i < kept; ++i)
     inverse_squares[i] = 1.0 / (s[i] * s[i]);
   return svd.matrixV() * inverse_squares.asDiagonal() * svd.matrixV().transpose();
 }

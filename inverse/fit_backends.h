@@ -35,6 +35,8 @@ bool ParameterJacobian(ceres::Problem* problem, Eigen::MatrixXd* jacobian);
 // ceres::Covariance does with DENSE_SVD and null_space_rank = -1.
 Eigen::MatrixXd ParameterCovariance(const Eigen::MatrixXd& J);
 inline constexpr double kSingularCutoff = 1e-7;
+// How many of the descending singular values s are kept: those at least kSingularCutoff s[0].
+Eigen::Index KeptSingularValues(const Eigen::VectorXd& s);
 
 // Ceres from the problem's parameters (the fit's x); true when its solution is usable.
 bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& halt,

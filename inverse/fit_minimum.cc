@@ -2,7 +2,6 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -49,8 +48,7 @@ MinimumTest TestMinimum(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
     const Eigen::BDCSVD<Eigen::MatrixXd> svd(JF, Eigen::ComputeThinU | Eigen::ComputeThinV);
     const Eigen::VectorXd& s = svd.singularValues();
     Eigen::VectorXd inverse = Eigen::VectorXd::Zero(s.size());
-    for (Eigen::Index i = 0; i < s.size() && s[i] >= kSingularCutoff * s[0]; ++i)
-      inverse[i] = 1.0 / s[i];
+    for (Eigen::Index i = 0, kept = KeptSingularValues(s); i < kept; ++i) inverse[i] = 1.0 / s[i];
     const Eigen::VectorXd dF =
         -svd.matrixV() * inverse.asDiagonal() * (svd.matrixU().transpose() * r);
     for (size_t c = 0; c < free.size(); ++c) delta[free[c]] = dF[c];
@@ -75,8 +73,7 @@ MinimumTest TestMinimum(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
     if (x[j] + delta[j] > upper[j]) t = std::min(t, (upper[j] - x[j]) / delta[j]);
     if (x[j] + delta[j] < lower[j]) t = std::min(t, (lower[j] - x[j]) / delta[j]);
   }
-  if (t * out.distance <= kStationaryDistance)
-    return stationary(", leaving the bounds within one");
+  if (t * out.distance <= kStationaryDistance) return stationary(", leaving the bounds within one");
   const double cost = 0.5 * r.squaredNorm();
   bool failed = false;
   for (; t > 0.0 && t * out.distance > kStationaryDistance; t *= 0.5) {
@@ -131,13 +128,11 @@ MinimumTest TestMinimum(FitResidual* residual, const ParameterLayout& L,
   std::vector<double> ry(r.size());
   const CostAt cost_at = [&](const std::vector<double>& y, double* cost,
                              EvaluationFailure* failure) {
-    const std::array<int, kEvaluationFailureKinds> before = residual->reasons();
     if (residual->Evaluate(y.data(), ry.data())) {
       *cost = 0.5 * Eigen::Map<const Eigen::VectorXd>(ry.data(), ry.size()).squaredNorm();
       return true;
     }
-    for (int k = 0; k < kEvaluationFailureKinds; ++k)
-      if (residual->reasons()[k] > before[k]) *failure = static_cast<EvaluationFailure>(k);
+    *failure = residual->last_failure();
     return false;
   };
   return TestMinimum(J, Eigen::Map<const Eigen::VectorXd>(r.data(), r.size()), x, lower, upper,

@@ -39,6 +39,7 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
     ++failed_;
     ++failures_[message];
     ++reasons_[static_cast<int>(why)];
+    last_failure_ = why;
     if (worst) *worst = SolveStatus::kNotConverged;
     return false;
   };
@@ -153,9 +154,10 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
       if (!counted) {  // the evaluation's reason: its first failing profile's
         counted = true;
         const Halt h = (*halt_)();
-        ++reasons_[static_cast<int>(h == Halt::kStopped     ? EvaluationFailure::kStopped
-                                    : h == Halt::kTimeLimit ? EvaluationFailure::kTimeLimit
-                                                            : reason[i])];
+        last_failure_ = h == Halt::kStopped     ? EvaluationFailure::kStopped
+                        : h == Halt::kTimeLimit ? EvaluationFailure::kTimeLimit
+                                                : reason[i];
+        ++reasons_[static_cast<int>(last_failure_)];
       }
       ok = false;
       ++failures_[failure[i]];

@@ -91,6 +91,8 @@ class FitResidual {
   int failed() const { return failed_; }
   const std::map<std::string, int>& failures() const { return failures_; }
   const std::array<int, kEvaluationFailureKinds>& reasons() const { return reasons_; }
+  // The reason the last failed evaluation was counted under in reasons().
+  EvaluationFailure last_failure() const { return last_failure_; }
 
   double EpsOf(const std::vector<double>& all, size_t i) const {
     return layout_.Eps(capsule_, all, i);
@@ -153,6 +155,7 @@ class FitResidual {
   int evaluations_ = 0, failed_ = 0, repeated_ = 0;
   std::map<std::string, int> failures_;
   std::array<int, kEvaluationFailureKinds> reasons_{};
+  EvaluationFailure last_failure_ = EvaluationFailure::kNotConverged;
 };
 }  // namespace fit_internal
 }  // namespace capfit
