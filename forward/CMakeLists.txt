@@ -8,6 +8,7 @@ add_library(capfit_forward
   capsule_krylov.cc
   capsule_newton.cc
   capsule_residual.cc
+  capsule_sensitivity.cc
   capsule_shape.cc
   capsule_stability.cc
   critical.cc

@@ -335,6 +335,30 @@ struct CapsuleSolution {
   std::shared_ptr<const CapsuleWarmState> warm;  // for Solve(p, *this); set when steady
 };
 
+// The model parameters a steady solution is differentiated in (CapsuleSolver::Sensitivity): the
+// pre-inflation alpha, the law's parameter (C, Psi or A; MembraneLaw) and eps.
+enum class ModelParameter { kAlpha, kLawParameter, kEps };
+
+// The first derivatives of a steady solution in its parameters, by the implicit function theorem
+// (capsule_sensitivity.cc): at the steady state F(Z, p) = 0 (the equations above), so
+//   dZ/dp = -J^-1 dF/dp,
+// with J the full Jacobian of F in the unknowns Z (the frozen operator plus the measured shape
+// sensitivity) and dF/dp = P G d(Delta f/eps)/dp: the parameters enter through the membrane load
+// only (alpha through the reference radius and the pre-stress, the law parameter through the
+// tensions and the bending Poisson ratio, eps through 1/eps). Derivatives of the nodes are taken
+// on the solution's own material nodes (its map held fixed). `ok` false, with the typed reason,
+// when J is singular (a fold: no derivative exists there) or the solution is not one these
+// options solve.
+struct CapsuleSensitivity {
+  bool ok = false;
+  SolveFailure failure = SolveFailure::kNone;
+  std::string message;
+  std::vector<Eigen::Matrix2Xd> nodes;  // d nodes/dp_k (in R per unit of p_k), per parameter asked
+  std::vector<double> U;                // dU/dp_k (in V)
+  int operator_evaluations = 0;         // boundary-integral operator assemblies it took
+  double wall_seconds = 0.0;
+};
+
 class CapsuleSolver {
  public:
   explicit CapsuleSolver(const CapsuleSolverOptions& options = {});
@@ -353,6 +377,15 @@ class CapsuleSolver {
   // starts again from the sphere (routes.cold_fallback). A start of another law kind or N, or not
   // steady, is ignored.
   CapsuleSolution Solve(const CapsuleParameters& p, const CapsuleSolution& start);
+
+  // The derivatives of the steady solution s in `parameters` (CapsuleSensitivity). s must be
+  // steady and of an N and wall these options solve; its warm state (the tube factorisation, the
+  // Broyden-corrected shape sensitivity, the stability check's when measured at s itself) is used
+  // when present. Costs one operator evaluation, plus a few GMRES products per parameter (one
+  // evaluation each), or none when the stability check measured the sensitivity at s, or the
+  // measured shape sensitivity (4N/3) where GMRES does not converge (capsule_sensitivity.cc).
+  CapsuleSensitivity Sensitivity(const CapsuleSolution& s,
+                                 const std::vector<ModelParameter>& parameters);
 
   // The steady profile as a dense polyline: `points` points equally spaced in the spectral angle,
   // on the Chebyshev series through the nodes (spectrally accurate between them), front first.

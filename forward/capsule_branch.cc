@@ -110,7 +110,7 @@ bool CapsuleSolver::Impl::ArclengthCorrect(const Problem& pr, double tolerance,
     if (n() >= options.newton.krylov_from_intervals) {
       const KrylovBorder border{Fe, tz, w2 * te};
       KrylovStep(pr, y->eps, y->Z, y->ev, quasi, std::numeric_limits<double>::infinity(), &border,
-                 rhs, &step);
+                 rhs, &step, NewtonKrylovLimits());
     }
     if (!step.allFinite()) {
       why->Set(SolveFailure::kSingular, "singular bordered Newton system");

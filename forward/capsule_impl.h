@@ -116,11 +116,13 @@ struct CheckedSensitivity {
   Eigen::Matrix2Xd nodes;
   Eigen::VectorXd load_over_eps;
   double lo = 0.0, hi = 0.0;
-  bool Near(const Eigen::Matrix2Xd& X, const Eigen::VectorXd& f, double c_lo, double c_hi) const {
+  // Measured at a shape and load within `tolerance` (relative) of X and f, in the same tube.
+  bool Near(const Eigen::Matrix2Xd& X, const Eigen::VectorXd& f, double c_lo, double c_hi,
+            double tolerance = kReuse) const {
     if (E.size() == 0 || c_lo != lo || c_hi != hi) return false;
     const double scale = nodes.cwiseAbs().maxCoeff(), load = load_over_eps.cwiseAbs().maxCoeff();
-    return (X - nodes).cwiseAbs().maxCoeff() <= kReuse * scale &&
-           (f - load_over_eps).cwiseAbs().maxCoeff() <= kReuse * load;
+    return (X - nodes).cwiseAbs().maxCoeff() <= tolerance * scale &&
+           (f - load_over_eps).cwiseAbs().maxCoeff() <= tolerance * load;
   }
 };
 
@@ -363,9 +365,20 @@ struct CapsuleSolver::Impl {
   // the residual, preconditioned by the quasi-Newton matrix `quasi` (the frozen-operator
   // Jacobian with its Broyden correction, shifted and bordered likewise) and started from its
   // step, *step. False, with *step unchanged, when a product cannot be evaluated.
+  // GMRES's limits: at most `products` (its restart length too) and the relative residual
+  // `tolerance`; `reached` is set to the relative residual it reached.
+  struct KrylovLimits {
+    int products = 12;
+    double tolerance = 0.05;
+    double* reached = nullptr;
+  };
+  KrylovLimits NewtonKrylovLimits() const {
+    return {options.newton.krylov_iterations, options.newton.krylov_tolerance, nullptr};
+  }
   bool KrylovStep(const Problem& pr, double eps, const Eigen::VectorXd& Z, const Evaluation& ev,
                   const Eigen::PartialPivLU<Eigen::MatrixXd>& quasi, double dtau,
-                  const KrylovBorder* border, const Eigen::VectorXd& rhs, Eigen::VectorXd* step);
+                  const KrylovBorder* border, const Eigen::VectorXd& rhs, Eigen::VectorXd* step,
+                  const KrylovLimits& limits);
 
   // A converged point of the steady branch, on the current nodes.
   struct BranchPoint {

@@ -16,7 +16,7 @@ bool CapsuleSolver::Impl::KrylovStep(const Problem& pr, double eps, const Eigen:
                                      const Evaluation& ev,
                                      const Eigen::PartialPivLU<Eigen::MatrixXd>& quasi, double dtau,
                                      const KrylovBorder* border, const Eigen::VectorXd& rhs,
-                                     Eigen::VectorXd* step) {
+                                     Eigen::VectorXd* step, const KrylovLimits& limits) {
   // v -> (J - M/dtau) v, J v by a forward difference of the residual along v (one operator
   // evaluation), bordered by (F_eps; row) when `border` is given; after a failed evaluation (a
   // perturbed shape out of bounds) the products are zero and the step is not used.
@@ -72,10 +72,11 @@ bool CapsuleSolver::Impl::KrylovStep(const Problem& pr, double eps, const Eigen:
   const FactoredPreconditioner P{quasi};
   Eigen::VectorXd x = *step;
   // (gmres takes the iteration count by reference and resets it: the restart length is apart.)
-  const Eigen::Index restart = options.newton.krylov_iterations;
+  const Eigen::Index restart = limits.products;
   Eigen::Index iterations = restart;
-  double tolerance = options.newton.krylov_tolerance;
+  double tolerance = limits.tolerance;
   Eigen::internal::gmres(A, rhs, x, P, iterations, restart, tolerance);
+  if (limits.reached) *limits.reached = tolerance;
   if (A.failed() || !x.allFinite()) return false;
   *step = x;
   return true;

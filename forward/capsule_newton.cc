@@ -71,7 +71,8 @@ bool CapsuleSolver::Impl::Newton(const Problem& pr, double eps, double tolerance
       quasi.compute(A);
       step = quasi.solve(-ev->F);
     }
-    if (krylov) KrylovStep(pr, eps, *Z, *ev, quasi, dtau, nullptr, -ev->F, &step);
+    if (krylov)
+      KrylovStep(pr, eps, *Z, *ev, quasi, dtau, nullptr, -ev->F, &step, NewtonKrylovLimits());
     if (!step.allFinite()) {
       why->Set(SolveFailure::kSingular, "singular Newton system");
       return false;

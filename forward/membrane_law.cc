@@ -64,19 +64,25 @@ double LawParameter(const MembraneLaw& law) {
   return std::get<EvansSkalakLaw>(law).A;
 }
 
+MembraneLaw WithLawParameter(const MembraneLaw& law, double parameter) {
+  return std::visit(
+      [parameter](auto m) -> MembraneLaw {
+        if constexpr (std::is_same_v<decltype(m), SkalakLaw>)
+          m.C = parameter;
+        else if constexpr (std::is_same_v<decltype(m), EvansSkalakLaw>)
+          m.A = parameter;
+        else
+          m.psi = parameter;
+        return m;
+      },
+      law);
+}
+
 MembraneLaw BlendLaws(const MembraneLaw& a, const MembraneLaw& b, double t) {
   if (t >= 1.0) return b;
-  return std::visit(
-      [&](auto from) -> MembraneLaw {
-        const auto& to = std::get<decltype(from)>(b);
-        if constexpr (std::is_same_v<decltype(from), SkalakLaw>)
-          return SkalakLaw{from.C + t * (to.C - from.C)};
-        else if constexpr (std::is_same_v<decltype(from), EvansSkalakLaw>)
-          return EvansSkalakLaw{from.A + t * (to.A - from.A)};
-        else
-          return MooneyRivlinLaw{from.psi + t * (to.psi - from.psi)};
-      },
-      a);
+  if (a.index() != b.index()) throw std::bad_variant_access();  // laws of two kinds
+  const double from = LawParameter(a);
+  return WithLawParameter(a, from + t * (LawParameter(b) - from));
 }
 
 std::string LawName(const MembraneLaw& law) { return ToString(FamilyOf(law)); }

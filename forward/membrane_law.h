@@ -82,6 +82,9 @@ const char* LawParameterName(LawFamily family);  // "C", "psi", "" (nh), "A"
 LawFamily FamilyOf(const MembraneLaw& law);
 MembraneLaw MakeLaw(LawFamily family, double parameter);  // nh ignores the parameter
 double LawParameter(const MembraneLaw& law);  // C, Psi or A
+// The law of the same kind with its parameter set to `parameter` (an MR law stays MR at Psi = 1,
+// unlike MakeLaw(FamilyOf(law), ...)).
+MembraneLaw WithLawParameter(const MembraneLaw& law, double parameter);
 // The law a fraction t of the way from a to b in its parameter, a and b of the same kind (a
 // continuation's path through the law parameter); b itself at t >= 1.
 MembraneLaw BlendLaws(const MembraneLaw& a, const MembraneLaw& b, double t);

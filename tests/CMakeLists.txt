@@ -17,7 +17,8 @@ target_compile_definitions(forward_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 capfit_add_test(capsule_tests LABEL solver
-                SOURCES forward/capsule_test.cc forward/critical_test.cc
+                SOURCES forward/capsule_test.cc forward/capsule_sensitivity_test.cc
+                        forward/critical_test.cc
                         forward/solver_failure_test.cc
                 LIBS capfit::forward)
 target_include_directories(capsule_tests PRIVATE ${PROJECT_SOURCE_DIR})
