@@ -66,6 +66,10 @@ bool ParseOptions(const FitArgs& a, capfit::FitOptions* o, std::string* error) {
     return false;
   }
   o->backend = a.backend == "nlopt" ? capfit::FitBackend::kNlopt : capfit::FitBackend::kCeres;
+  if (!capfit::ParseFitJacobian(a.jacobian, &o->jacobian)) {
+    *error = "--jacobian: sensitivity or differences";
+    return false;
+  }
   for (capfit::ProfileMetric m : kMetrics)
     if (a.metric == capfit::ToString(m)) o->metric = m;
   o->preset = a.preset;
@@ -173,6 +177,11 @@ void AddFitOptions(CLI::App* cmd, FitArgs& a) {
   cmd->add_option("--laws", a.laws, "Candidate laws, comma separated (sk, mr, es, nh)");
   cmd->add_option("--backend", a.backend, "Optimiser: ceres (trust region) or nlopt (DIRECT-L, BOBYQA)")
       ->check(CLI::IsMember({"ceres", "nlopt"}));
+  cmd->add_option("--jacobian", a.jacobian,
+                  "The Ceres search's Jacobian: differences (forward differences, the faster) or "
+                  "sensitivity (the forward solutions' sensitivities); the standard errors always "
+                  "come from the sensitivities")
+      ->check(CLI::IsMember({"sensitivity", "differences"}));
   std::vector<std::string> metrics;
   for (capfit::ProfileMetric m : kMetrics) metrics.push_back(capfit::ToString(m));
   cmd->add_option("--metric", a.metric, "Profile distance minimised by nlopt")

@@ -15,6 +15,7 @@ struct FitArgs {
   std::string path;
   std::string laws = "sk,mr,es,nh";
   std::string backend = "ceres";
+  std::string jacobian = "differences";
   std::string metric = "rms_closest_point";
   std::string preset = "standard";
   std::string out = "capfit-fit";

@@ -5,7 +5,8 @@
 // markdown table (docs/results.md, "Speed and accuracy").
 //
 // Sample runs: build/bench/fit_table [--preset standard] [--laws sk] [--backend ceres]
-//              [--profiles 3] [--threads 1] [EXAMPLES_DIR]
+//              [--profiles 3] [--threads 1] [--jacobian sensitivity|differences]
+//              [EXAMPLES_DIR]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,7 +23,8 @@
 namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
-  std::string dir = CAPFIT_EXAMPLES_DIR, preset = "standard", laws = "sk", backend = "ceres";
+  std::string dir = CAPFIT_EXAMPLES_DIR, preset = "standard", laws = "sk", backend = "ceres",
+              jacobian = "sensitivity";
   int profiles = 0, threads = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -30,6 +32,7 @@ int main(int argc, char** argv) {
     if (a == "--preset") preset = next();
     else if (a == "--laws") laws = next();
     else if (a == "--backend") backend = next();
+    else if (a == "--jacobian") jacobian = next();
     else if (a == "--profiles") profiles = std::stoi(next());
     else if (a == "--threads") threads = std::stoi(next());
     else dir = a;
@@ -38,6 +41,10 @@ int main(int argc, char** argv) {
   o.preset = preset;
   o.backend = backend == "nlopt" ? capfit::FitBackend::kNlopt : capfit::FitBackend::kCeres;
   o.threads = threads;
+  if (!capfit::ParseFitJacobian(jacobian, &o.jacobian)) {
+    std::fprintf(stderr, "--jacobian: sensitivity or differences\n");
+    return 2;
+  }
   o.critical_route = false;
   std::vector<capfit::FitLaw> fit_laws;
   std::string error;
@@ -49,7 +56,8 @@ int main(int argc, char** argv) {
   for (const fs::directory_entry& e : fs::directory_iterator(dir))
     if (fs::exists(e.path() / capfit::kManifestName)) folders.push_back(e.path());
   std::sort(folders.begin(), folders.end());
-  std::printf("preset %s, backend %s, %d thread(s)%s\n\n", preset.c_str(), backend.c_str(), threads,
+  std::printf("preset %s, backend %s, jacobian %s, %d thread(s)%s\n\n", preset.c_str(),
+              backend.c_str(), jacobian.c_str(), threads,
               profiles ? (", first " + std::to_string(profiles) + " profiles").c_str() : "");
   std::printf("| capsule | truth | law | status | alpha (%%) | law parameter | G_s (N/m) or eps | rms (R) "
               "| evaluations | seconds |\n|---|---|---|---|---|---|---|---|---|---|\n");

@@ -3,6 +3,7 @@ add_library(capfit_inverse
   atlas.cc
   contour_order.cc
   critical_route.cc
+  distance_derivative.cc
   fit.cc
   fit_backends.cc
   fit_minimum.cc

@@ -58,6 +58,19 @@ const char* ToString(FitBackend backend) {
   return backend == FitBackend::kCeres ? "ceres" : "nlopt";
 }
 
+const char* ToString(FitJacobian jacobian) {
+  return jacobian == FitJacobian::kSensitivity ? "sensitivity" : "differences";
+}
+
+bool ParseFitJacobian(const std::string& name, FitJacobian* jacobian) {
+  for (FitJacobian j : {FitJacobian::kSensitivity, FitJacobian::kDifferences})
+    if (name == ToString(j)) {
+      *jacobian = j;
+      return true;
+    }
+  return false;
+}
+
 const char* ToString(FitStatus status) {
   switch (status) {
     case FitStatus::kConverged: return "converged";
@@ -277,7 +290,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   if (ok) {
     try {
       if (options.backend == FitBackend::kCeres) {
-        problem = MakeCeresProblem(&residual, L, &x);
+        problem = MakeCeresProblem(&residual, L, options.jacobian, &x);
         ok = RunCeres(problem.get(), options, halt, &message);
       } else {
         CapsuleSolverOptions fast;
@@ -290,7 +303,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
         out.evaluations += coarse.evaluations();
         out.failed_evaluations += coarse.failed();
         for (int k = 0; k < kEvaluationFailureKinds; ++k) out.failures[k] += coarse.reasons()[k];
-        problem = MakeCeresProblem(&residual, L, &x);  // for the covariance
+        problem = MakeCeresProblem(&residual, L, options.jacobian, &x);  // for the covariance
       }
     } catch (const std::exception& e) {
       ok = false;
@@ -308,8 +321,15 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     // at most. NLopt's other metrics are not this cost: their stopping criteria stand.
     const bool least_squares = options.backend == FitBackend::kCeres ||
                                options.metric == ProfileMetric::kRmsClosestPoint;
+    // The Jacobian at the end point from the sensitivities (FitJacobian), else the search's.
+    const auto end_point_jacobian = [&] {
+      const std::unique_ptr<ceres::Problem> exact =
+          MakeCeresProblem(&residual, L, FitJacobian::kSensitivity, &x);
+      return ParameterJacobian(exact.get(), &jacobian) ||
+             ParameterJacobian(problem.get(), &jacobian);
+    };
     for (int restart = 0; ok && least_squares; ++restart) {
-      if (!ParameterJacobian(problem.get(), &jacobian)) break;
+      if (!end_point_jacobian()) break;
       have_jacobian = tested = true;
       const Eigen::Map<const Eigen::VectorXd> rv(r.data(), r.size());
       minimum = TestMinimum(&residual, L, x, r, jacobian,

@@ -56,6 +56,25 @@ using FitLaw = LawFamily;
 bool ParseFitLawList(const std::string& list, std::vector<FitLaw>* laws, std::string* error);
 enum class FitBackend { kCeres, kNlopt };
 const char* ToString(FitBackend backend);             // "ceres", "nlopt"
+// Where the Ceres search takes the Jacobian of the residuals from. The covariance and the
+// end-point test (fit_minimum.h) take the sensitivities' in either case, and the search's only
+// where a sensitivity cannot be formed: forward differences of the point distances cross the
+// kinks of |d| where the model curve passes a point, and were off by up to 15% of a column at a
+// step of 1e-4 (FitJacobian tests).
+enum class FitJacobian {
+  // The forward solutions' sensitivities by the implicit function theorem
+  // (CapsuleSolver::Sensitivity), composed with the distances' derivatives: per profile one
+  // GMRES solve per parameter, no further steady solves. Exact to 1e-4 (FitJacobian tests), and
+  // fewer Ceres evaluations, but each Jacobian costs 6 to 10 operator evaluations per parameter,
+  // more than the warm solves of the differences: 1.1 to 1.7 times slower per fit
+  // (docs/results.md, "The Jacobian").
+  kSensitivity,
+  // Forward differences of the residual, relative step 1e-4: one more warm solve of every
+  // profile per free parameter.
+  kDifferences,
+};
+const char* ToString(FitJacobian jacobian);  // "sensitivity", "differences"
+bool ParseFitJacobian(const std::string& name, FitJacobian* jacobian);
 // kSolverEdge: the search ended where its cost still falls, towards parameters at which the
 // forward solves fail (under-resolved, unstable, stalled; inverse/fit_minimum.h): the law's
 // parameters there are the best the solver reached, and its cost an upper bound of the law's
@@ -98,6 +117,7 @@ struct FitOptions {
   std::vector<FitLaw> laws = {FitLaw::kSkalak, FitLaw::kMooneyRivlin, FitLaw::kEvansSkalak,
                               FitLaw::kNeoHookean};
   FitBackend backend = FitBackend::kCeres;
+  FitJacobian jacobian = FitJacobian::kDifferences;  // the search's (FitJacobian)
   ProfileMetric metric = ProfileMetric::kRmsClosestPoint;  // NLopt objective only
   std::string preset = "standard";                         // forward resolution
   FitParameter alpha{0.03, 0.0, 0.25};

@@ -28,6 +28,28 @@ struct CeresResidual {
   }
 };
 
+// The residual with its Jacobian from the forward solutions' sensitivities
+// (FitResidual::Jacobian); exceptions become a failed evaluation.
+class SensitivityCost : public ceres::CostFunction {
+ public:
+  SensitivityCost(FitResidual* residual, int parameters) : residual_(residual) {
+    set_num_residuals(residual->points());
+    mutable_parameter_block_sizes()->push_back(parameters);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    try {
+      if (!residual_->Evaluate(parameters[0], residuals)) return false;
+      return !jacobians || !jacobians[0] || residual_->Jacobian(parameters[0], jacobians[0]);
+    } catch (...) {
+      return false;
+    }
+  }
+
+ private:
+  FitResidual* residual_;
+};
+
 // Ends the Ceres iterations once the fit must halt (the residual then fails at once, so the
 // remaining iterations would only shrink the trust region).
 class HaltCallback : public ceres::IterationCallback {
@@ -104,15 +126,22 @@ struct NloptObjective {
 }  // namespace
 
 std::unique_ptr<ceres::Problem> MakeCeresProblem(FitResidual* residual, const ParameterLayout& L,
-                                                 std::vector<double>* x) {
-  ceres::NumericDiffOptions diff;
-  // Forward differences (k + 1 solves per Jacobian rather than 2k + 1): a step of 1e-4 relative
-  // keeps their O(h) error well below the data's noise and well above the solver's 1e-8.
-  diff.relative_step_size = 1e-4;
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<CeresResidual, ceres::FORWARD>(
-      new CeresResidual{residual}, ceres::TAKE_OWNERSHIP, diff);
-  cost->AddParameterBlock(static_cast<int>(x->size()));
-  cost->SetNumResiduals(residual->points());
+                                                 FitJacobian jacobian, std::vector<double>* x) {
+  ceres::CostFunction* cost = nullptr;
+  if (jacobian == FitJacobian::kSensitivity) {
+    cost = new SensitivityCost(residual, static_cast<int>(x->size()));
+  } else {
+    ceres::NumericDiffOptions diff;
+    // Forward differences (k + 1 solves per Jacobian rather than 2k + 1): a step of 1e-4
+    // relative keeps their O(h) error well below the data's noise and well above the solver's
+    // 1e-8.
+    diff.relative_step_size = 1e-4;
+    auto* numeric = new ceres::DynamicNumericDiffCostFunction<CeresResidual, ceres::FORWARD>(
+        new CeresResidual{residual}, ceres::TAKE_OWNERSHIP, diff);
+    numeric->AddParameterBlock(static_cast<int>(x->size()));
+    numeric->SetNumResiduals(residual->points());
+    cost = numeric;
+  }
   ceres::Problem::Options po;
   auto problem = std::make_unique<ceres::Problem>(po);
   problem->AddResidualBlock(cost, nullptr, x->data());

@@ -2,8 +2,8 @@
 #define CAPFIT_INVERSE_FIT_BACKENDS_H_
 
 // The optimisers of a law fit on one FitResidual: Ceres's Levenberg-Marquardt with forward
-// differences, NLopt's DIRECT-L then BOBYQA, and the covariance of the parameters from the
-// Jacobian at the optimum. Internal to capfit_inverse.
+// differences or the sensitivities' Jacobian, NLopt's DIRECT-L then BOBYQA, and the covariance of
+// the parameters from the Jacobian at the optimum. Internal to capfit_inverse.
 
 #include <ceres/problem.h>
 
@@ -19,14 +19,16 @@
 namespace capfit {
 namespace fit_internal {
 
-// The least-squares problem of `residual` in the free parameters *x, within their bounds.
+// The least-squares problem of `residual` in the free parameters *x, within their bounds, with
+// the Jacobian `jacobian` says.
 std::unique_ptr<ceres::Problem> MakeCeresProblem(FitResidual* residual, const ParameterLayout& L,
-                                                 std::vector<double>* x);
+                                                 FitJacobian jacobian, std::vector<double>* x);
 
-// The Jacobian of the problem's residuals at its parameters (the fit's x), by its forward
-// differences. False when it cannot be evaluated (a forward solve fails at a perturbed point, or
-// the fit was halted meanwhile): Ceres 2.1's covariance goes on with an empty Jacobian then and
-// reads past it, hence this rather than ceres::Covariance.
+// The Jacobian of the problem's residuals at its parameters (the fit's x), as the problem makes
+// it (sensitivities or forward differences). False when it cannot be evaluated (a forward solve
+// fails at a perturbed point, a sensitivity cannot be formed, or the fit was halted meanwhile):
+// Ceres 2.1's covariance goes on with an empty Jacobian then and reads past it, hence this rather
+// than ceres::Covariance.
 bool ParameterJacobian(ceres::Problem* problem, Eigen::MatrixXd* jacobian);
 
 // The covariance (J^T J)^+ of the fit's parameters from the Jacobian J of its residuals: the

@@ -97,8 +97,9 @@ std::string FitFingerprint(const std::string& folder, const FitOptions& o) {
   std::ostringstream key;
   key << std::hex << std::hash<std::string>{}(all.str()) << "-";
   for (FitLaw law : o.laws) key << ToString(law) << ",";
-  key << "-" << ToString(o.backend) << "-" << ToString(o.metric) << "-" << o.preset << "-"
-      << o.free_eps << "-" << o.starts << "-" << std::hexfloat << o.max_wall_seconds;
+  key << "-" << ToString(o.backend) << "-" << ToString(o.jacobian) << "-" << ToString(o.metric)
+      << "-" << o.preset << "-" << o.free_eps << "-" << o.starts << "-" << std::hexfloat
+      << o.max_wall_seconds;
   for (const auto& atlas : o.atlases) key << "-atlas:" << atlas->source;
   return key.str();
 }

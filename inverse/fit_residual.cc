@@ -1,12 +1,12 @@
 #include "inverse/fit_residual.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <numeric>
-#include <thread>
 
 #include "forward/presets.h"
+#include "inverse/distance_derivative.h"
+#include "inverse/parallel.h"
 #include "inverse/profile_metrics.h"
 
 namespace capfit {
@@ -21,6 +21,17 @@ bool FitSolverOptions(const FitOptions& options, CapsuleSolverOptions* so, std::
   so->routes.cold_fallback = false;
   return true;
 }
+
+namespace {
+
+// s is the solution at p (the same parameters, exactly).
+bool SolvedAt(const CapsuleSolution& s, const CapsuleParameters& p) {
+  return s.status == SolveStatus::kSteady && s.parameters.alpha == p.alpha &&
+         s.parameters.eps == p.eps && s.parameters.law.index() == p.law.index() &&
+         LawParameter(s.parameters.law) == LawParameter(p.law);
+}
+
+}  // namespace
 
 bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<ProfileFit>* fits,
                            SolveStatus* worst) {
@@ -65,7 +76,9 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
       return;
     }
     const Eigen::Matrix2Xd curve = CapsuleSolver::ProfileCurve(s, kCurvePoints);
-    const ProfileDistance d = ComputeProfileDistance(m.points, curve);
+    ProfileDistance d = ComputeProfileDistance(m.points, curve);
+    // Brent's offset is known to 1e-6 R, the Jacobian's to round-off (distance_derivative.h).
+    if (d.status == ProfileStatus::kOk) d.offset = OptimalOffset(m.points, curve, d.offset);
     if (d.status != ProfileStatus::kOk) {
       failure[i] = "profile distance: " + d.message;
       reason[i] = EvaluationFailure::kProfileDistance;
@@ -112,35 +125,28 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
     for (size_t i = 0; i < n; ++i)
       if (failure[i].empty() && out[i].distances.size() == 0) skipped[i] = true;
   } else {
-    std::vector<std::thread> pool;
-    std::atomic<size_t> next{0};
     // Each profile from its shape predicted at these parameters (shape_predictor.h). Where
     // Newton does not converge from there, the profile is continued to them from the nearest
     // steady shape (Approach); only where that fails too is the point infeasible.
-    const auto work = [&]() {
-      for (size_t i = next++; i < n; i = next++) {
-        const CapsuleParameters p = ParametersOf(all, i);
-        const ShapeStart start = near_[i].StartFor(p);
-        solve(i, start.moved                                   ? start.predicted
-                 : start.nearest.status == SolveStatus::kSteady ? start.nearest
-                                                                : last_[i]);
-        const SolveFailure why = out[i].model.failure;
-        if (failure[i].empty() || start.nearest.status != SolveStatus::kSteady ||
-            why == SolveFailure::kTimeLimit || why == SolveFailure::kStopped)
-          continue;
-        std::string on_the_way;
-        const CapsuleSolution s = Approach(i, start.nearest, p, &on_the_way);
-        if (on_the_way.empty()) {
-          failure[i].clear();
-          solve(i, s);
-        } else {
-          failure[i] += "; " + on_the_way;
-        }
+    ParallelFor(n, threads_, [&](size_t i) {
+      const CapsuleParameters p = ParametersOf(all, i);
+      const ShapeStart start = near_[i].StartFor(p);
+      solve(i, start.moved                                   ? start.predicted
+               : start.nearest.status == SolveStatus::kSteady ? start.nearest
+                                                              : last_[i]);
+      const SolveFailure why = out[i].model.failure;
+      if (failure[i].empty() || start.nearest.status != SolveStatus::kSteady ||
+          why == SolveFailure::kTimeLimit || why == SolveFailure::kStopped)
+        return;
+      std::string on_the_way;
+      const CapsuleSolution s = Approach(i, start.nearest, p, &on_the_way);
+      if (on_the_way.empty()) {
+        failure[i].clear();
+        solve(i, s);
+      } else {
+        failure[i] += "; " + on_the_way;
       }
-    };
-    for (int t = 1; t < std::min<int>(threads_, static_cast<int>(n)); ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    });
   }
 
   bool ok = true, counted = false;
@@ -184,6 +190,76 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
   }
   if (fits) *fits = std::move(out);
   return ok;
+}
+
+bool FitResidual::Jacobian(const double* x, double* jacobian) {
+  const size_t free = layout_.free.size();
+  // Ceres's line search asks for the Jacobian at its accepted point, and its next iteration
+  // again: the same point, the same answer.
+  if (std::equal(x, x + free, last_jacobian_x_.begin(), last_jacobian_x_.end())) {
+    std::copy(last_jacobian_.begin(), last_jacobian_.end(), jacobian);
+    return true;
+  }
+  const Evaluated* e = Find(x);
+  if (!e) {
+    ++failed_jacobians_;
+    return false;
+  }
+  const std::vector<double> all = layout_.Full(x);
+  const size_t n = capsule_.profiles.size();
+  // The full parameter vector's index of each derivative the forward solver gives.
+  std::vector<ModelParameter> which = {ModelParameter::kAlpha};
+  if (layout_.law_index >= 0) which.push_back(ModelParameter::kLawParameter);
+  which.push_back(ModelParameter::kEps);
+  std::vector<int> rows(n + 1, 0);
+  for (size_t i = 0; i < n; ++i)
+    rows[i + 1] = rows[i] + static_cast<int>(capsule_.profiles[i].Samples().cols());
+  Eigen::MatrixXd full = Eigen::MatrixXd::Zero(points_, all.size());
+  std::vector<char> ok(n, 0);  // written by the threads, one element each
+  ParallelFor(n, threads_, [&](size_t i) {
+    const ProfileFit& f = e->fits[i];
+    const CapsuleParameters p = ParametersOf(all, i);
+    // The solution with its warm state (the tube's factorisation) when it is the last solved.
+    const CapsuleSolution& s = SolvedAt(last_[i], p) ? last_[i] : f.model;
+    const CapsuleSensitivity d = solvers_[i]->Sensitivity(s, which);
+    if (!d.ok) return;
+    const MeasuredProfile& m = capsule_.profiles[i];
+    // The polyline is linear in the nodes: its motion is the polyline of the nodes' motion.
+    std::vector<Eigen::Matrix2Xd> motions;
+    CapsuleSolution moved = s;
+    moved.warm.reset();
+    for (const Eigen::Matrix2Xd& dn : d.nodes) {
+      moved.nodes = dn;
+      motions.push_back(CapsuleSolver::ProfileCurve(moved, kCurvePoints));
+    }
+    const Eigen::MatrixXd dr = DistanceDerivatives(m.points, m.Samples(),
+                                                   CapsuleSolver::ProfileCurve(s, kCurvePoints),
+                                                   motions, f.offset) /
+                               sigma_;
+    for (size_t k = 0; k < which.size(); ++k) {
+      // Into the full parameters: eps_i = mu V_i / G_s with a shared modulus, else eps_i itself
+      // (a fixed parameter when given, dropped below with the other fixed ones).
+      int column = which[k] == ModelParameter::kAlpha ? 0 : layout_.law_index;
+      double chain = 1.0;
+      if (which[k] == ModelParameter::kEps) {
+        column = layout_.modulus_index >= 0 ? layout_.modulus_index
+                                            : layout_.first_eps + static_cast<int>(i);
+        if (layout_.modulus_index >= 0) chain = -p.eps / all[layout_.modulus_index];
+      }
+      full.block(rows[i], column, dr.rows(), 1) = chain * dr.col(k);
+    }
+    ok[i] = 1;
+  });
+  if (std::find(ok.begin(), ok.end(), 0) != ok.end() || !full.allFinite()) {
+    ++failed_jacobians_;
+    return false;
+  }
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out(
+      jacobian, points_, free);
+  for (size_t k = 0; k < free; ++k) out.col(k) = full.col(layout_.free[k]);
+  last_jacobian_x_.assign(x, x + free);
+  last_jacobian_.assign(jacobian, jacobian + points_ * free);
+  return true;
 }
 
 CapsuleSolution FitResidual::Approach(size_t i, CapsuleSolution s, const CapsuleParameters& p,

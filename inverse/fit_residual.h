@@ -75,6 +75,7 @@ class FitResidual {
     for (ShapePredictor& p : near_) p.Clear();
     recent_.clear();
     best_ = Evaluated{};
+    last_jacobian_x_.clear();
   }
 
   // Each forward solve from now on stops at `seconds` (at most the solver options' own limit),
@@ -112,6 +113,15 @@ class FitResidual {
   // fits.
   bool Evaluate(const double* x, double* residuals, std::vector<ProfileFit>* fits = nullptr,
                 SolveStatus* worst = nullptr);
+
+  // The Jacobian of the residuals at x (row-major, points() x free parameters), from the forward
+  // solutions' sensitivities (CapsuleSolver::Sensitivity) and the distances' derivatives
+  // (distance_derivative.h), without solving again: x must be a point evaluated successfully
+  // (Evaluate, as Ceres does before it asks for a Jacobian). False, counted in
+  // failed_jacobians(), when it was not or a sensitivity cannot be formed (a singular Jacobian at
+  // a fold).
+  bool Jacobian(const double* x, double* jacobian);
+  int failed_jacobians() const { return failed_jacobians_; }
 
   // A successful evaluation at exactly x, from the last kRecalled ones (and the one of smallest
   // |r|): its residuals and fits, and its steady shapes as the next starts (without their warm
@@ -152,7 +162,8 @@ class FitResidual {
   static constexpr int kApproachSteps = 4;
   // The successful evaluation at exactly x (recent_ or best_), or nullptr.
   const Evaluated* Find(const double* x) const;
-  int evaluations_ = 0, failed_ = 0, repeated_ = 0;
+  int evaluations_ = 0, failed_ = 0, repeated_ = 0, failed_jacobians_ = 0;
+  std::vector<double> last_jacobian_x_, last_jacobian_;  // the last Jacobian and its point
   std::map<std::string, int> failures_;
   std::array<int, kEvaluationFailureKinds> reasons_{};
   EvaluationFailure last_failure_ = EvaluationFailure::kNotConverged;

@@ -178,9 +178,10 @@ target_include_directories(fit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fit_tests PRIVATE
                            CAPFIT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/data/examples")
 # How a fit fails: injected failures, limits and stops, each in well under a second; where it
-# starts.
+# starts; its Jacobian from the sensitivities against differences (about 15 s).
 capfit_add_test(fit_failure_tests LABEL solver
                 SOURCES inverse/fit_failure_test.cc inverse/fit_start_test.cc
+                        inverse/fit_jacobian_test.cc
                         inverse/shape_predictor_test.cc
                 LIBS capfit::inverse)
 target_include_directories(fit_failure_tests PRIVATE ${PROJECT_SOURCE_DIR})
