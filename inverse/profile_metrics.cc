@@ -22,18 +22,62 @@ void SetMessage(std::string* message, const std::string& text) {
   if (message) *message = text;
 }
 
-double DistanceToPolyline(const Eigen::Vector2d& p, const Eigen::Matrix2Xd& c) {
-  double d = (p - c.col(0)).norm();
-  for (Eigen::Index j = 0; j + 1 < c.cols(); ++j)
-    d = std::min(d, segments::PointSegmentDistance(p, c.col(j), c.col(j + 1)));
-  return d;
-}
+// The distance of points to a polyline: the least over its segments, found among runs of kRun
+// segments by their bounding boxes. A run is passed over only when its box lies farther than the
+// nearest segment found by more than any round-off of that distance (1e-12 R), so the result is
+// the brute-force minimum to the last bit. Along a meridian, a point's nearest segment is in its
+// nearest box or one beside it: a query visits a few runs rather than every segment.
+class PolylineDistance {
+ public:
+  explicit PolylineDistance(const Eigen::Matrix2Xd& c) : c_(c) {
+    const Eigen::Index segments = std::max<Eigen::Index>(c.cols() - 1, 0);
+    for (Eigen::Index j = 0; j < segments; j += kRun) {
+      const Eigen::Index end = std::min(j + kRun, segments);  // last point of the run
+      const auto points = c.middleCols(j, end - j + 1);
+      runs_.push_back({j, end, points.rowwise().minCoeff(), points.rowwise().maxCoeff()});
+    }
+    bound_.resize(runs_.size());
+  }
+  double operator()(const Eigen::Vector2d& p) const {
+    // Squared distances, one square root at the end: sqrt is monotone and correctly rounded, so
+    // the square root of the least is the least of the square roots.
+    double best = (p - c_.col(0)).squaredNorm();
+    const auto visit = [&](const Run& r) {
+      for (Eigen::Index j = r.first; j < r.end; ++j)
+        best = std::min(best, segments::PointSegmentSquaredDistance(p, c_.col(j), c_.col(j + 1)));
+    };
+    std::vector<double>& bound = bound_;
+    size_t nearest = 0;
+    for (size_t k = 0; k < runs_.size(); ++k) {
+      const Eigen::Vector2d out =
+          (runs_[k].lo - p).cwiseMax(p - runs_[k].hi).cwiseMax(Eigen::Vector2d::Zero());
+      bound[k] = out.norm();
+      if (bound[k] < bound[nearest]) nearest = k;
+    }
+    if (runs_.empty()) return std::sqrt(best);
+    visit(runs_[nearest]);
+    for (size_t k = 0; k < runs_.size(); ++k)
+      if (k != nearest && bound[k] <= std::sqrt(best) + 1e-12) visit(runs_[k]);
+    return std::sqrt(best);
+  }
+
+ private:
+  static constexpr Eigen::Index kRun = 16;
+  struct Run {
+    Eigen::Index first, end;  // segments first..end-1
+    Eigen::Vector2d lo, hi;   // the box of their points
+  };
+  const Eigen::Matrix2Xd& c_;
+  std::vector<Run> runs_;
+  mutable std::vector<double> bound_;  // per query: each run's box distance
+};
 
 // (1/L) integral over `from` of d_to^2 ds by the trapezoid rule on from's points.
 double MeanSquareDistance(const Eigen::Matrix2Xd& from, const Eigen::Matrix2Xd& to) {
   const Eigen::Index n = from.cols();
+  const PolylineDistance distance(to);
   Eigen::VectorXd d2(n);
-  for (Eigen::Index i = 0; i < n; ++i) d2[i] = std::pow(DistanceToPolyline(from.col(i), to), 2);
+  for (Eigen::Index i = 0; i < n; ++i) d2[i] = std::pow(distance(from.col(i)), 2);
   double integral = 0.0, length = 0.0;
   for (Eigen::Index i = 0; i + 1 < n; ++i) {
     const double ds = (from.col(i + 1) - from.col(i)).norm();
@@ -44,8 +88,9 @@ double MeanSquareDistance(const Eigen::Matrix2Xd& from, const Eigen::Matrix2Xd& 
 }
 
 double LargestDistance(const Eigen::Matrix2Xd& from, const Eigen::Matrix2Xd& to) {
+  const PolylineDistance distance(to);
   double d = 0.0;
-  for (Eigen::Index i = 0; i < from.cols(); ++i) d = std::max(d, DistanceToPolyline(from.col(i), to));
+  for (Eigen::Index i = 0; i < from.cols(); ++i) d = std::max(d, distance(from.col(i)));
   return d;
 }
 
@@ -388,7 +433,8 @@ Eigen::VectorXd PointDistances(const Eigen::Matrix2Xd& measured, const Eigen::Ma
                                double dx) {
   const Eigen::Matrix2Xd shifted = Shifted(model, dx);
   Eigen::VectorXd d(measured.cols());
-  for (Eigen::Index i = 0; i < measured.cols(); ++i) d[i] = DistanceToPolyline(measured.col(i), shifted);
+  const PolylineDistance distance(shifted);
+  for (Eigen::Index i = 0; i < measured.cols(); ++i) d[i] = distance(measured.col(i));
   return d;
 }
 

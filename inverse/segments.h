@@ -1,8 +1,8 @@
 // Plane segment predicates shared by the profile kernels: orientation, closed-segment
 // intersection (touching and collinear overlap count), the crossing point of two segments that
-// cross properly, and the distance from a point to a segment. Exact-zero tests on the orientation
-// determinants, so touching is detected where it is exact in floating point (points on the axis);
-// its includers are compiled without floating-point contraction (inverse/CMakeLists.txt).
+// cross properly, and the squared distance from a point to a segment. Exact-zero tests on the
+// orientation determinants, so touching is detected where it is exact in floating point (points on
+// the axis); its includers are compiled without floating-point contraction (inverse/CMakeLists.txt).
 #ifndef CAPFIT_INVERSE_SEGMENTS_H_
 #define CAPFIT_INVERSE_SEGMENTS_H_
 
@@ -46,12 +46,14 @@ inline bool Crossing(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
   return true;
 }
 
-inline double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                                   const Eigen::Vector2d& b) {
+// The squared distance: its square root is the distance to the last bit (Eigen's norm() is the
+// square root of squaredNorm()).
+inline double PointSegmentSquaredDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                                          const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double l2 = ab.squaredNorm();
   const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
+  return (a + t * ab - p).squaredNorm();
 }
 
 }  // namespace segments

@@ -165,6 +165,10 @@ capfit_add_test(inverse_tests LABEL unit
           inverse/fit_minimum_test.cc
   LIBS capfit::inverse)
 target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
+# Its brute-force point distances are compared with the library's to the last bit: rounded as
+# the library's (inverse/CMakeLists.txt), each product once.
+set_source_files_properties(inverse/profile_metrics_test.cc PROPERTIES
+                            COMPILE_OPTIONS -ffp-contract=off)
 # The NLopt backend's handling of NLopt's exceptions, on a quadratic (no forward solve).
 capfit_add_test(nlopt_optimize_tests LABEL unit SOURCES inverse/nlopt_optimize_test.cc
                 LIBS capfit::inverse Ceres::ceres NLopt::nlopt)

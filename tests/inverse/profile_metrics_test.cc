@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "forward/capsule.h"
@@ -316,6 +317,40 @@ TEST(ProfileMetrics, AreaCountsLoopsWithinTheCrossingScaleExactly) {
   const ProfileDistance d = ComputeProfileDistance(twisted, circle, o);
   ASSERT_EQ(d.status, ProfileStatus::kOk) << d.message;
   EXPECT_NEAR(d.value, expected, 1e-12);
+}
+
+// PointDistances passes over runs of segments by their bounding boxes (profile_metrics.cc): its
+// distances must equal the brute-force least distance over every segment to the last bit, on a
+// parachute meridian and on a random walk whose far-apart segments lie close (no ordering to exploit), for
+// points on, near and far from the curve.
+TEST(ProfileMetrics, PointDistancesAreTheLeastOverEverySegment) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> step(0.0, 0.05);
+  Eigen::Matrix2Xd walk(2, 400);
+  walk.col(0).setZero();
+  for (Eigen::Index j = 1; j < walk.cols(); ++j)
+    walk.col(j) = walk.col(j - 1) + Eigen::Vector2d(step(rng), step(rng));
+  const auto brute = [](const Eigen::Vector2d& p, const Eigen::Matrix2Xd& c) {
+    double d = (p - c.col(0)).norm();
+    for (Eigen::Index j = 0; j + 1 < c.cols(); ++j) {
+      const Eigen::Vector2d a = c.col(j), ab = c.col(j + 1) - a;
+      const double l2 = ab.squaredNorm();
+      const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+      d = std::min(d, (a + t * ab - p).norm());
+    }
+    return d;
+  };
+  for (const Eigen::Matrix2Xd& curve : {test::Parachute().Profile(399), walk}) {
+    std::uniform_int_distribution<Eigen::Index> vertex(0, curve.cols() - 1);
+    Eigen::Matrix2Xd points(2, 600);
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      const double scale = i < 200 ? 0.0 : i < 400 ? 1e-3 : 0.5;  // on, near, far
+      points.col(i) = curve.col(vertex(rng)) + scale * Eigen::Vector2d(step(rng), step(rng)) / 0.05;
+    }
+    const Eigen::VectorXd d = PointDistances(points, curve, 0.0);
+    for (Eigen::Index i = 0; i < points.cols(); ++i)
+      ASSERT_EQ(d[i], brute(points.col(i), curve)) << "point " << i;
+  }
 }
 
 }  // namespace
