@@ -2,10 +2,14 @@
 // `capfit synth`, truth in each folder's truth.json, which the fit never reads): for each capsule
 // and law, the recovered alpha, law parameter and flow strength against the truth, the RMS
 // distance, and the time and number of residual evaluations of one fit on one thread, as a
-// markdown table (docs/results.md, "Speed and accuracy").
+// markdown table (docs/results.md, "Speed and accuracy"); then, per fit, where its time went
+// (LawFit::work: the starts, the search, its Jacobians and the end-point test; the forward solves
+// and sensitivities with their mean cost) and its floor: the starts plus one warm evaluation per
+// iteration, what the fit would cost if its Jacobians were free (docs/results.md, "Where a fit's
+// time goes").
 //
 // Sample runs: build/bench/fit_table [--preset standard] [--laws sk] [--backend ceres]
-//              [--profiles 3] [--threads 1] [--jacobian sensitivity|differences]
+//              [--profiles 3] [--threads 1] [--jacobian differences|sensitivity]
 //              [EXAMPLES_DIR]
 #include <chrono>
 #include <cmath>
@@ -23,8 +27,9 @@
 namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
+  capfit::FitOptions o;
   std::string dir = CAPFIT_EXAMPLES_DIR, preset = "standard", laws = "sk", backend = "ceres",
-              jacobian = "sensitivity";
+              jacobian = capfit::ToString(o.jacobian);
   int profiles = 0, threads = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -37,7 +42,6 @@ int main(int argc, char** argv) {
     else if (a == "--threads") threads = std::stoi(next());
     else dir = a;
   }
-  capfit::FitOptions o;
   o.preset = preset;
   o.backend = backend == "nlopt" ? capfit::FitBackend::kNlopt : capfit::FitBackend::kCeres;
   o.threads = threads;
@@ -59,6 +63,10 @@ int main(int argc, char** argv) {
   std::printf("preset %s, backend %s, jacobian %s, %d thread(s)%s\n\n", preset.c_str(),
               backend.c_str(), jacobian.c_str(), threads,
               profiles ? (", first " + std::to_string(profiles) + " profiles").c_str() : "");
+  std::string breakdown =
+      "| capsule | law | seconds | starts | search (its Jacobians) | end point | iterations | "
+      "warm solves | s per warm solve | operators per solve | of which for E | sensitivities | s per sensitivity | operators per sensitivity | floor "
+      "| the solves' time |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::printf("| capsule | truth | law | status | alpha (%%) | law parameter | G_s (N/m) or eps | rms (R) "
               "| evaluations | seconds |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (const fs::path& folder : folders) {
@@ -93,7 +101,29 @@ int main(int argc, char** argv) {
                   f.law_parameter, f.law_parameter_error, flow.c_str(), f.rms, f.evaluations,
                   f.wall_seconds);
       std::fflush(stdout);
+      const capfit::FitWork& w = f.work;
+      const auto per = [](double total, int count) { return count > 0 ? total / count : 0.0; };
+      // Warm solves: those after the starts.
+      const double warm =
+          per(w.solve_seconds - w.start_solve_seconds, w.solves - w.start_solves);
+      const double floor = w.start_seconds +
+                           (w.iterations + 1) * static_cast<double>(c.profiles.size()) * warm;
+      char row[700];
+      std::snprintf(row, sizeof row,
+                    "| %s | %s | %.1f | %.1f | %.1f (%.1f) | %.1f | %d | %d | %.3f | %.1f | %d | "
+                    "%d | %.3f | %.1f | %.1f | %s |\n",
+                    folder.filename().c_str(), capfit::ToString(law), f.wall_seconds,
+                    w.start_seconds, w.search_seconds, w.jacobian_seconds, w.end_seconds,
+                    w.iterations, w.solves - w.start_solves, warm,
+                    per(w.solve_operator_evaluations, w.solves),
+                    w.solve_cost.sensitivity_evaluations, w.sensitivities,
+                    per(w.sensitivity_seconds, w.sensitivities),
+                    per(w.sensitivity_operator_evaluations, w.sensitivities), floor,
+                    w.solve_cost.BriefReport().c_str());
+      breakdown += row;
     }
   }
+  std::printf("\nWhere the time went (seconds; solves and sensitivities summed over threads)\n\n%s",
+              breakdown.c_str());
   return 0;
 }

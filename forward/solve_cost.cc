@@ -26,6 +26,12 @@ const char* ToString(SolveComponent c) {
   return "unknown";
 }
 
+SolveCost& SolveCost::operator+=(const SolveCost& other) {
+  for (int c = 0; c < kSolveComponents; ++c) seconds[c] += other.seconds[c];
+  sensitivity_evaluations += other.sensitivity_evaluations;
+  return *this;
+}
+
 double SolveCost::Total() const { return std::accumulate(seconds.begin(), seconds.end(), 0.0); }
 
 std::string SolveCost::BriefReport() const {

@@ -37,6 +37,7 @@ struct SolveCost {
   double& operator[](SolveComponent c) { return seconds[static_cast<int>(c)]; }
   double operator[](SolveComponent c) const { return seconds[static_cast<int>(c)]; }
   double Total() const;
+  SolveCost& operator+=(const SolveCost& other);  // of several solves
   // The components' shares of Total(), largest first ("boundary_integrals 58%, ...").
   std::string BriefReport() const;
 };

@@ -71,6 +71,16 @@ bool ParseFitJacobian(const std::string& name, FitJacobian* jacobian) {
   return false;
 }
 
+void FitWork::AddForwardWork(const FitWork& other) {
+  solves += other.solves;
+  solve_seconds += other.solve_seconds;
+  solve_operator_evaluations += other.solve_operator_evaluations;
+  solve_cost += other.solve_cost;
+  sensitivities += other.sensitivities;
+  sensitivity_seconds += other.sensitivity_seconds;
+  sensitivity_operator_evaluations += other.sensitivity_operator_evaluations;
+}
+
 const char* ToString(FitStatus status) {
   switch (status) {
     case FitStatus::kConverged: return "converged";
@@ -278,6 +288,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     if (ok) break;
   }
   residual.LimitSolveSeconds(so.max_wall_seconds);
+  out.work.start_seconds = Seconds(t0);
+  out.work.start_solves = residual.work().solves;
+  out.work.start_solve_seconds = residual.work().solve_seconds;
   const bool every_start_folds =
       !ok && std::all_of(ended.begin(), ended.end(),
                          [](SolveStatus e) { return e == SolveStatus::kNoSteadyState; });
@@ -287,11 +300,13 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   Eigen::MatrixXd jacobian;  // at x, once the optimiser has ended
   bool have_jacobian = false, tested = false;
   MinimumTest minimum;
+  FitWork coarse_work;  // NLopt's global stage's solves
   if (ok) {
+    const Clock::time_point search = Clock::now();
     try {
       if (options.backend == FitBackend::kCeres) {
         problem = MakeCeresProblem(&residual, L, options.jacobian, &x);
-        ok = RunCeres(problem.get(), options, halt, &message);
+        ok = RunCeres(problem.get(), options, halt, &message, &out.work);
       } else {
         CapsuleSolverOptions fast;
         ApplyPreset("fast", &fast, nullptr);
@@ -303,12 +318,15 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
         out.evaluations += coarse.evaluations();
         out.failed_evaluations += coarse.failed();
         for (int k = 0; k < kEvaluationFailureKinds; ++k) out.failures[k] += coarse.reasons()[k];
+        coarse_work = coarse.work();
         problem = MakeCeresProblem(&residual, L, options.jacobian, &x);  // for the covariance
       }
     } catch (const std::exception& e) {
       ok = false;
       message = std::string("fit aborted: ") + e.what();
     }
+    out.work.search_seconds = Seconds(search);
+    const Clock::time_point end = Clock::now();
     // The profiles at the result (none when the fit was halted: they would fail at once).
     const auto result_profiles = [&] {
       fits.clear();
@@ -340,7 +358,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
       have_jacobian = false;
       std::copy(minimum.trial.begin(), minimum.trial.end(), x.begin());
       std::string more;
-      ok = RunCeres(problem.get(), options, halt, &more);
+      ok = RunCeres(problem.get(), options, halt, &more, &out.work);
       message += "; " + minimum.message + "; " + more;
       ok = result_profiles() && ok;
     }
@@ -349,6 +367,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
       ok = ok && (minimum.verdict == MinimumVerdict::kStationary ||
                   minimum.verdict == MinimumVerdict::kEdge);
     }
+    out.work.end_seconds = Seconds(end);
   } else if (halt() == Halt::kNone) {
     std::ostringstream why;
     for (const auto& [what, count] : residual.failures()) why << what << "; ";
@@ -420,6 +439,8 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   out.evaluations += residual.evaluations();
   out.failed_evaluations += residual.failed();
   for (int k = 0; k < kEvaluationFailureKinds; ++k) out.failures[k] += residual.reasons()[k];
+  out.work.AddForwardWork(residual.work());
+  out.work.AddForwardWork(coarse_work);
   out.wall_seconds = Seconds(t0);
   return out;
 }

@@ -169,6 +169,28 @@ struct ProfileFit {
   CapsuleSolution model;          // the steady forward solution (status says if not)
 };
 
+// Where a law fit's time went (bench/fit_table --breakdown; docs/results.md, "Where a fit's time
+// goes"): its three phases, which sum to LawFit::wall_seconds up to bookkeeping, and the forward
+// work within them. Solve and sensitivity seconds are summed over the profiles' threads.
+struct FitWork {
+  double start_seconds = 0.0;   // the starts: solves until one had a steady shape at every profile
+  double search_seconds = 0.0;  // the optimiser (Ceres or NLopt), its Jacobians included
+  double end_seconds = 0.0;     // the end-point test, its restarts, the covariance's Jacobian
+  int iterations = 0;           // Ceres iterations, restarts included (0 with NLopt)
+  double jacobian_seconds = 0.0;  // of search_seconds, in Ceres's Jacobians (either FitJacobian)
+  int solves = 0;               // forward solves of one profile (CapsuleSolver::Solve calls)
+  double solve_seconds = 0.0;
+  int start_solves = 0;         // of which in the starts (cold: from the sphere or the atlas)
+  double start_solve_seconds = 0.0;
+  int solve_operator_evaluations = 0;  // boundary-integral operator assemblies in them
+  SolveCost solve_cost;  // their wall time by component (its sensitivity_evaluations: of E)
+  int sensitivities = 0;        // CapsuleSolver::Sensitivity calls, one per profile per Jacobian
+  double sensitivity_seconds = 0.0;
+  int sensitivity_operator_evaluations = 0;
+  // Adds the forward work of `other` (its solves and sensitivities, not its phases).
+  void AddForwardWork(const FitWork& other);
+};
+
 struct LawFit {
   FitLaw law = FitLaw::kSkalak;
   FitStatus status = FitStatus::kNotConverged;
@@ -206,6 +228,7 @@ struct LawFit {
   // psi 0, alpha 0.03 (start 2; no steady shape at: ...)"). Also the first part of `message`.
   std::string global_stage;
   double wall_seconds = 0.0;
+  FitWork work;
 };
 
 struct CapsuleFit {

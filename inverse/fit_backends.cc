@@ -180,12 +180,17 @@ Eigen::MatrixXd ParameterCovariance(const Eigen::MatrixXd& J) {
 }
 
 bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& halt,
-              std::string* message) {
+              std::string* message, FitWork* work) {
   ceres::Solver::Options so;
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = o.max_iterations;
-  so.initial_trust_region_radius = 0.1;  // the default 1e4 jumps to the bounds at once
+  // The default 1e4 jumps to the bounds at once. From 0.1 the first three iterations of an Sk fit
+  // of the examples were cut short by the radius (step ratios near 1, the radius tripled each
+  // time); from 1 they take 2 to 3 iterations fewer to the same optimum, 10-25% faster; from 10
+  // the Sk fit of es_a3_a083 stepped to where a solve costs seconds and took 141 s instead of 7
+  // (bench/fit_table --laws sk --profiles 3; docs/results.md).
+  so.initial_trust_region_radius = 1.0;
   // Ceres's line search along the step projected on the bounds stays on, although it evaluates
   // a whole forward-difference Jacobian at every trial: without it the right law's fit takes 40%
   // fewer evaluations, but a wrong law's fit along its feasibility boundary rejects most trial
@@ -199,6 +204,8 @@ bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& hal
   so.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(so, problem, &summary);
+  work->iterations += static_cast<int>(summary.iterations.size());
+  work->jacobian_seconds += summary.jacobian_evaluation_time_in_seconds;
   *message = "ceres: " + summary.message + " (" + std::to_string(summary.iterations.size()) +
              " iterations)";
   return summary.IsSolutionUsable() && summary.termination_type != ceres::NO_CONVERGENCE;

@@ -40,9 +40,10 @@ inline constexpr double kSingularCutoff = 1e-7;
 // How many of the descending singular values s are kept: those at least kSingularCutoff s[0].
 Eigen::Index KeptSingularValues(const Eigen::VectorXd& s);
 
-// Ceres from the problem's parameters (the fit's x); true when its solution is usable.
+// Ceres from the problem's parameters (the fit's x); true when its solution is usable. Adds its
+// iterations and its time in Jacobians to *work.
 bool RunCeres(ceres::Problem* problem, const FitOptions& o, const HaltCheck& halt,
-              std::string* message);
+              std::string* message, FitWork* work);
 
 // opt.optimize from *x, with NLopt 2.7.1's exceptions turned back into its result codes: its C++
 // API throws after it has updated *x and *value in place, on roundoff_limited (whose point is

@@ -68,7 +68,7 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
   const auto solve = [&](size_t i, const CapsuleSolution& start) {
     const MeasuredProfile& m = capsule_.profiles[i];
     const CapsuleParameters p = ParametersOf(all, i);
-    out[i] = {m.name, p.eps, kNaN, 0.0, kNaN, {}, solvers_[i]->Solve(p, start)};
+    out[i] = {m.name, p.eps, kNaN, 0.0, kNaN, {}, Solve(i, p, start)};
     const CapsuleSolution& s = out[i].model;
     if (s.status != SolveStatus::kSteady) {
       failure[i] = std::string(ToString(s.failure)) + ": " + FailureGroup(s.message);
@@ -222,6 +222,12 @@ bool FitResidual::Jacobian(const double* x, double* jacobian) {
     // The solution with its warm state (the tube's factorisation) when it is the last solved.
     const CapsuleSolution& s = SolvedAt(last_[i], p) ? last_[i] : f.model;
     const CapsuleSensitivity d = solvers_[i]->Sensitivity(s, which);
+    {
+      const std::lock_guard<std::mutex> lock(work_mutex_);
+      ++work_.sensitivities;
+      work_.sensitivity_seconds += d.wall_seconds;
+      work_.sensitivity_operator_evaluations += d.operator_evaluations;
+    }
     if (!d.ok) return;
     const MeasuredProfile& m = capsule_.profiles[i];
     // The polyline is linear in the nodes: its motion is the polyline of the nodes' motion.
@@ -271,13 +277,24 @@ CapsuleSolution FitResidual::Approach(size_t i, CapsuleSolution s, const Capsule
     q.alpha = a.alpha + t * (p.alpha - a.alpha);
     q.eps = a.eps + t * (p.eps - a.eps);
     q.law = BlendLaws(a.law, p.law, t);
-    CapsuleSolution next = solvers_[i]->Solve(q, s);
+    CapsuleSolution next = Solve(i, q, s);
     if (next.status != SolveStatus::kSteady) {
       *failure = "continued from the nearest steady shape: " + std::string(ToString(next.failure));
       return next;
     }
     s = std::move(next);
   }
+  return s;
+}
+
+CapsuleSolution FitResidual::Solve(size_t i, const CapsuleParameters& p,
+                                   const CapsuleSolution& start) {
+  CapsuleSolution s = solvers_[i]->Solve(p, start);
+  const std::lock_guard<std::mutex> lock(work_mutex_);
+  ++work_.solves;
+  work_.solve_seconds += s.wall_seconds;
+  work_.solve_operator_evaluations += s.operator_evaluations;
+  work_.solve_cost += s.cost;
   return s;
 }
 

@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,11 @@ class FitResidual {
   const std::array<int, kEvaluationFailureKinds>& reasons() const { return reasons_; }
   // The reason the last failed evaluation was counted under in reasons().
   EvaluationFailure last_failure() const { return last_failure_; }
+  // The forward solves and sensitivities so far (FitWork's solve and sensitivity fields).
+  FitWork work() const {
+    const std::lock_guard<std::mutex> lock(work_mutex_);
+    return work_;
+  }
 
   double EpsOf(const std::vector<double>& all, size_t i) const {
     return layout_.Eps(capsule_, all, i);
@@ -164,6 +170,10 @@ class FitResidual {
   const Evaluated* Find(const double* x) const;
   int evaluations_ = 0, failed_ = 0, repeated_ = 0, failed_jacobians_ = 0;
   std::vector<double> last_jacobian_x_, last_jacobian_;  // the last Jacobian and its point
+  // solvers_[i]->Solve(p, start), counted in work_ (from the profiles' threads).
+  CapsuleSolution Solve(size_t i, const CapsuleParameters& p, const CapsuleSolution& start);
+  mutable std::mutex work_mutex_;
+  FitWork work_;
   std::map<std::string, int> failures_;
   std::array<int, kEvaluationFailureKinds> reasons_{};
   EvaluationFailure last_failure_ = EvaluationFailure::kNotConverged;

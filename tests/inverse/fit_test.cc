@@ -110,7 +110,9 @@ TEST(Fit, RecoversTheShearModulusFromFlowRates) {
 }
 
 // FitOptions::threads solves a residual's profiles in parallel, each on its own solver, so the fit
-// is the same fit: the same parameters, bit for bit, in the same evaluations.
+// is the same fit: the same parameters, bit for bit, in the same evaluations, forward solves and
+// sensitivities (LawFit::work). Its phases (starts, search, end point) make up its wall time but
+// for the bookkeeping between them (under 10%), and every evaluation solves at least a profile.
 TEST(Fit, ThreadsDoNotChangeTheResult) {
   const MeasuredCapsule c = Synthetic(SkalakLaw{1.0}, 0.03, 0.8, {0.02, 0.1}, 0.003, 0.0);
   FitOptions o = Options(FitBackend::kCeres);
@@ -124,6 +126,22 @@ TEST(Fit, ThreadsDoNotChangeTheResult) {
   EXPECT_EQ(one.law_parameter, two.law_parameter);
   EXPECT_EQ(one.cost, two.cost);
   EXPECT_EQ(one.evaluations, two.evaluations);
+  EXPECT_EQ(one.work.solves, two.work.solves);
+  EXPECT_EQ(one.work.solve_operator_evaluations, two.work.solve_operator_evaluations);
+  EXPECT_EQ(one.work.sensitivities, two.work.sensitivities);
+  EXPECT_EQ(one.work.iterations, two.work.iterations);
+  for (const LawFit* f : {&one, &two}) {
+    const FitWork& w = f->work;
+    const double phases = w.start_seconds + w.search_seconds + w.end_seconds;
+    EXPECT_LE(phases, f->wall_seconds);
+    EXPECT_GE(phases, 0.9 * f->wall_seconds);
+    EXPECT_LE(w.jacobian_seconds, w.search_seconds);
+    EXPECT_GE(w.solves, f->evaluations);
+    EXPECT_GT(w.start_solves, 0);
+    EXPECT_LT(w.start_solves, w.solves);
+    EXPECT_GT(w.iterations, 0);
+    EXPECT_GT(w.sensitivities, 0);  // the end point's Jacobian
+  }
 }
 
 // Law comparison (the paper's section 5 argument, automated): profiles made with Sk (C = 1,
@@ -198,11 +216,14 @@ TEST(Fit, StartsStifferWhereTheGivenStartHasNoSteadyShape) {
 // with Psi, but past Psi of about 0.1 the eps = 0.375 shape outgrows N = 48 (under_resolved):
 // Ceres, its trial steps failing, shrinks its trust region until its parameter tolerance is met
 // (reported as convergence before the test; docs/results.md, "Where a fit ends"). The end point's
-// Gauss-Newton step is 24 standard errors long, and every point along it down to one standard
-// error is under-resolved: solver_edge, with its reason, its parameters and AIC, no
-// standard errors. The same law at the standard preset (N up to 96) reaches a cost less than
-// half of it (28240 at alpha 0.208, Psi 0.484 after 10 min, still descending; docs/results.md),
-// which is why the edge is not a statement about the law.
+// Gauss-Newton step is about 24 standard errors long, and the points along it fail: solver_edge,
+// with its parameters and AIC, no standard errors, and the reason of the nearest failed point
+// named, a limit of the solver and never no_steady_state. Which limit that point meets depends on
+// the search's path (under_resolved from a trust region of 0.1, not_converged beside the
+// under-resolved shapes from 1, fit_backends.cc); most failures on the way are under_resolved.
+// The same law at the standard preset (N up to 96) reaches a cost less than half of it (28240 at
+// alpha 0.208, Psi 0.484 after 10 min, still descending; docs/results.md), which is why the edge
+// is not a statement about the law.
 TEST(Fit, AMinimumBeyondTheSolvesIsTheSolverEdge) {
   MeasuredCapsule c;
   std::vector<ReadError> errors;
@@ -217,9 +238,13 @@ TEST(Fit, AMinimumBeyondTheSolvesIsTheSolverEdge) {
               ToString(f.status), f.alpha, f.law_parameter, f.cost, f.evaluations,
               f.failed_evaluations, f.wall_seconds, f.message.c_str());
   ASSERT_EQ(f.status, FitStatus::kSolverEdge) << f.message;
-  EXPECT_EQ(f.edge_failure, EvaluationFailure::kUnderResolved);
+  EXPECT_NE(f.edge_failure, EvaluationFailure::kNoSteadyState);
+  EXPECT_GT(2 * f.failures[static_cast<int>(EvaluationFailure::kUnderResolved)],
+            f.failed_evaluations);
   EXPECT_NE(f.message.find("Parameter tolerance reached"), std::string::npos) << f.message;
-  EXPECT_NE(f.message.find("where the forward solves fail (under_resolved"), std::string::npos);
+  EXPECT_NE(f.message.find(std::string("where the forward solves fail (") +
+                           ToString(f.edge_failure)),
+            std::string::npos);
   EXPECT_GT(f.law_parameter, 0.05);
   EXPECT_TRUE(std::isfinite(f.aic));
   EXPECT_TRUE(std::isnan(f.alpha_error));
