@@ -327,6 +327,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     }
     out.work.search_seconds = Seconds(search);
     const Clock::time_point end = Clock::now();
+    double restarts_seconds = 0.0;  // the search's restarts from the end-point test
     // The profiles at the result (none when the fit was halted: they would fail at once).
     const auto result_profiles = [&] {
       fits.clear();
@@ -358,7 +359,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
       have_jacobian = false;
       std::copy(minimum.trial.begin(), minimum.trial.end(), x.begin());
       std::string more;
+      const Clock::time_point again = Clock::now();
       ok = RunCeres(problem.get(), options, halt, &more, &out.work);
+      restarts_seconds += Seconds(again);
       message += "; " + minimum.message + "; " + more;
       ok = result_profiles() && ok;
     }
@@ -367,7 +370,8 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
       ok = ok && (minimum.verdict == MinimumVerdict::kStationary ||
                   minimum.verdict == MinimumVerdict::kEdge);
     }
-    out.work.end_seconds = Seconds(end);
+    out.work.end_seconds = Seconds(end) - restarts_seconds;
+    out.work.search_seconds += restarts_seconds;
   } else if (halt() == Halt::kNone) {
     std::ostringstream why;
     for (const auto& [what, count] : residual.failures()) why << what << "; ";

@@ -174,8 +174,8 @@ struct ProfileFit {
 // work within them. Solve and sensitivity seconds are summed over the profiles' threads.
 struct FitWork {
   double start_seconds = 0.0;   // the starts: solves until one had a steady shape at every profile
-  double search_seconds = 0.0;  // the optimiser (Ceres or NLopt), its Jacobians included
-  double end_seconds = 0.0;     // the end-point test, its restarts, the covariance's Jacobian
+  double search_seconds = 0.0;  // the optimiser (Ceres or NLopt), its Jacobians and restarts
+  double end_seconds = 0.0;     // the end-point test and the covariance's Jacobian
   int iterations = 0;           // Ceres iterations, restarts included (0 with NLopt)
   double jacobian_seconds = 0.0;  // of search_seconds, in Ceres's Jacobians (either FitJacobian)
   int solves = 0;               // forward solves of one profile (CapsuleSolver::Solve calls)
