@@ -65,8 +65,9 @@ int main(int argc, char** argv) {
               profiles ? (", first " + std::to_string(profiles) + " profiles").c_str() : "");
   std::string breakdown =
       "| capsule | law | seconds | starts | search (its Jacobians) | end point | iterations | "
-      "warm solves | s per warm solve | operators per solve | of which for E | sensitivities | s per sensitivity | operators per sensitivity | floor "
-      "| the solves' time |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "warm solves | s per warm solve | operators per solve | of which for E | sensitivities | "
+      "s per sensitivity | operators per sensitivity | floor | the solves' time |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::printf("| capsule | truth | law | status | alpha (%%) | law parameter | G_s (N/m) or eps | rms (R) "
               "| evaluations | seconds |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (const fs::path& folder : folders) {

@@ -169,9 +169,9 @@ struct ProfileFit {
   CapsuleSolution model;          // the steady forward solution (status says if not)
 };
 
-// Where a law fit's time went (bench/fit_table --breakdown; docs/results.md, "Where a fit's time
-// goes"): its three phases, which sum to LawFit::wall_seconds up to bookkeeping, and the forward
-// work within them. Solve and sensitivity seconds are summed over the profiles' threads.
+// Where a law fit's time went (bench/fit_table's second table; docs/results.md, "Where a fit's
+// time goes"): its three phases, which sum to LawFit::wall_seconds up to bookkeeping, and the
+// forward work within them. Solve and sensitivity seconds are summed over the profiles' threads.
 struct FitWork {
   double start_seconds = 0.0;   // the starts: solves until one had a steady shape at every profile
   double search_seconds = 0.0;  // the optimiser (Ceres or NLopt), its Jacobians and restarts

@@ -1,8 +1,9 @@
 // Plane segment predicates shared by the profile kernels: orientation, closed-segment
 // intersection (touching and collinear overlap count), the crossing point of two segments that
 // cross properly, and the squared distance from a point to a segment. Exact-zero tests on the
-// orientation determinants, so touching is detected where it is exact in floating point (points on
-// the axis); its includers are compiled without floating-point contraction (inverse/CMakeLists.txt).
+// orientation determinants, so touching is detected where it is exact in floating point (points
+// on the axis); its includers are compiled without floating-point contraction
+// (inverse/CMakeLists.txt).
 #ifndef CAPFIT_INVERSE_SEGMENTS_H_
 #define CAPFIT_INVERSE_SEGMENTS_H_
 

@@ -321,8 +321,8 @@ TEST(ProfileMetrics, AreaCountsLoopsWithinTheCrossingScaleExactly) {
 
 // PointDistances passes over runs of segments by their bounding boxes (profile_metrics.cc): its
 // distances must equal the brute-force least distance over every segment to the last bit, on a
-// parachute meridian and on a random walk whose far-apart segments lie close (no ordering to exploit), for
-// points on, near and far from the curve.
+// parachute meridian and on a random walk whose far-apart segments lie close (no ordering to
+// exploit), for points on, near and far from the curve.
 TEST(ProfileMetrics, PointDistancesAreTheLeastOverEverySegment) {
   std::mt19937 rng(7);
   std::normal_distribution<double> step(0.0, 0.05);
