@@ -289,8 +289,9 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   }
   residual.LimitSolveSeconds(so.max_wall_seconds);
   out.work.start_seconds = Seconds(t0);
-  out.work.start_solves = residual.work().solves;
-  out.work.start_solve_seconds = residual.work().solve_seconds;
+  const FitWork at_start = residual.work();
+  out.work.start_solves = at_start.solves;
+  out.work.start_solve_seconds = at_start.solve_seconds;
   const bool every_start_folds =
       !ok && std::all_of(ended.begin(), ended.end(),
                          [](SolveStatus e) { return e == SolveStatus::kNoSteadyState; });
@@ -340,12 +341,14 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     // at most. NLopt's other metrics are not this cost: their stopping criteria stand.
     const bool least_squares = options.backend == FitBackend::kCeres ||
                                options.metric == ProfileMetric::kRmsClosestPoint;
-    // The Jacobian at the end point from the sensitivities (FitJacobian), else the search's.
+    // The Jacobian at the end point from the sensitivities (FitJacobian), else the search's
+    // differences (a search on the sensitivities would only form the failed ones again).
     const auto end_point_jacobian = [&] {
       const std::unique_ptr<ceres::Problem> exact =
           MakeCeresProblem(&residual, L, FitJacobian::kSensitivity, &x);
       return ParameterJacobian(exact.get(), &jacobian) ||
-             ParameterJacobian(problem.get(), &jacobian);
+             (options.jacobian == FitJacobian::kDifferences &&
+              ParameterJacobian(problem.get(), &jacobian));
     };
     for (int restart = 0; ok && least_squares; ++restart) {
       if (!end_point_jacobian()) break;
