@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "data/atomic_file.h"
-#include "data/fit_report.h"
+#include "data/fit_outputs.h"
 #include "data/fit_state.h"
 #include "data/manifest.h"
 #include "data/measured_capsule_io.h"
@@ -143,10 +143,7 @@ FitBatchResult RunFitBatch(const std::vector<std::string>& folders,
     for (size_t i = 0; i < n; ++i)
       if (finished[i]) done.push_back(capsules[i]);
     std::string e;
-    if (!WriteFitResultsJson(out, done, fit_options, &e) || !WriteFitResultsCsv(out, done, &e) ||
-        !WriteFitResultsHdf5(out, done, fit_options, &e) ||
-        !WriteFitReport(out, done, fit_options, &e))
-      if (io_error.empty()) io_error = e;
+    if (!WriteFitOutputs(out, done, fit_options, &e) && io_error.empty()) io_error = e;
   };
   const auto best_of = [](const CapsuleFit& fit) {
     const LawFit* best = BestLaw(fit);
