@@ -11,12 +11,15 @@
 //   capfit atlas build --law sk --C 0.5,1,2 --alpha 0.01:0.05:0.01 --size 0.8,0.85 --eps 0.02:0.08:0.02 --out a1
 //   capfit fit caps1 --laws sk --atlas a1 --out fit2
 //   capfit fit data/examples --jobs 2 --out fit1
+//   capfit fit data/examples --shard 0/4 --out fit4 (and 1/4, 2/4, 3/4), then capfit merge fit4
 //   capfit import tests/data/capsules/good
 //   capfit synth --law sk --alpha 0.03 --size 0.83 --eps 0.06,0.24 --sigma 0.005 --out caps1
 //
 // Description:
 //   fit       fits every capsule folder under PATH with each candidate law (inverse/fit.h) and
-//             writes results.json, results.csv, results.h5 and report.html into --out.
+//             writes results.json, results.csv, results.h5 and report.html into --out;
+//             --shard K/N (default from a Slurm job array): only shard K's capsule folders,
+//             into OUT/shard-K-of-N/ (combine with capfit merge OUT; docs/scaling.md).
 //   solve     one forward solve; prints the result (one JSON object with --json).
 //   critical  the critical capillary number eps_c where the rear curvature changes sign.
 //   sweep     a grid over law parameter, alpha, a/R and eps, solved with continuation in eps;
@@ -26,9 +29,10 @@
 //   atlas build  a sweep of one law written as a shape atlas (sweep.h5 with curves resampled by
 //             arc length, chunked and compressed, and its metadata; docs/atlas.md), for
 //             capfit fit --atlas; takes the sweep's flags, --shard and --jobs included.
-//   merge     combines the shards' sweep.h5 files (of a sweep or an atlas) into OUT/sweep.h5 and
-//             OUT/sweep.csv, equal to the sweep run whole; refuses (exit 6) a missing,
-//             duplicated or foreign shard.
+//   merge     combines a sharded fit's shards into OUT/results.json, .csv, .h5 and report.html,
+//             or the shards' sweep.h5 files (of a sweep or an atlas) into OUT/sweep.h5 and
+//             OUT/sweep.csv, equal to the run whole; refuses (exit 6) a missing, duplicated,
+//             incomplete or foreign shard.
 //   import    checks a capsule folder (capsule.toml and its profiles, docs/formats.md) and prints
 //             what it understood, in file units, and the capsule's a/R from its profiles.
 //   synth     solves a capsule at several eps and writes its profiles as a digitised capsule
@@ -37,7 +41,7 @@
 // Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
 // converge, 4 an output file could not be written (or an input file read), 5 no steady state
 // exists (the capsule keeps elongating), 6 invalid input data (a manifest or profile file, or
-// shard files that do not make one whole sweep), 130 fit or sweep stopped by SIGINT or SIGTERM
+// shards that do not make one whole fit or sweep), 130 fit or sweep stopped by SIGINT or SIGTERM
 // (what was finished is written; apps/interrupt.h).
 
 #include <CLI/CLI.hpp>
@@ -52,6 +56,7 @@
 #include "apps/fit_command.h"
 #include "apps/folder_commands.h"
 #include "apps/interrupt.h"
+#include "apps/merge_command.h"
 #include "apps/sweep_command.h"
 #include "data/result_io.h"
 #include "data/units.h"
@@ -163,7 +168,7 @@ int main(int argc, char** argv) {
   FitArgs fit;
   CLI::App* fit_cmd =
       app.add_subcommand("fit", "Fit alpha, eps or G_s, K_s/G_s and the law to capsule folders");
-  AddFitOptions(fit_cmd, fit);
+  CLI::Option* fit_shard_opt = AddFitOptions(fit_cmd, fit);
   CLI::App* cmd = app.add_subcommand("solve", "One forward solve: a capsule (or rigid sphere) in the tube");
   AddCapsuleOptions(cmd, solve, {"sk", "mr", "nh", "es", "rigid"});
   cmd->add_option("--eps", solve.eps, "Capillary number eps = mu Q/(pi R^2 G_s)");
@@ -205,12 +210,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> merge_inputs;
   CLI::App* merge_cmd = app.add_subcommand(
       "merge",
-      "Combine a sharded sweep's files (capfit sweep --shard) into OUT/sweep.h5 and sweep.csv; "
-      "exit 6 (nothing written) if a shard is missing, duplicated, incomplete or of another sweep");
+      "Combine a sharded fit's shards (capfit fit --shard) into OUT/results.* and report.html, "
+      "or a sharded sweep's (capfit sweep --shard) into OUT/sweep.h5 and sweep.csv; exit 6 "
+      "(nothing written) if a shard is missing, duplicated, incomplete or of another run");
   merge_cmd->add_option("out", merge_out, "Output folder")->required();
   merge_cmd->add_option("inputs", merge_inputs,
-                        "Shard files (a shard's sweep.h5), or folders standing for their "
-                        "shard-K-of-N/sweep.h5; default: OUT");
+                        "Shard folders (a fit shard's), shard files (a sweep shard's sweep.h5), or "
+                        "folders standing for their shard-K-of-N/ folders; default: OUT");
 
   std::string import_folder;
   CLI::App* import_cmd =
@@ -228,6 +234,7 @@ int main(int argc, char** argv) {
   }
   for (CLI::App* sub : app.get_subcommands()) g_command = "capfit " + sub->get_name();
   sweep.shard_given = shard_opt->count() > 0;
+  fit.shard_given = fit_shard_opt->count() > 0;
   atlas.shard_given = atlas_shard_opt->count() > 0;
   if (atlas_build->parsed()) {
     g_command = "capfit atlas build";

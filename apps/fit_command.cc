@@ -12,6 +12,7 @@
 
 #include "apps/exit_codes.h"
 #include "apps/interrupt.h"
+#include "apps/shard_option.h"
 #include "data/atlas_io.h"
 #include "data/fit_io.h"
 #include "forward/presets.h"
@@ -65,13 +66,12 @@ bool ParseOptions(const FitArgs& a, capfit::FitOptions* o, std::string* error) {
     *error = "--laws: " + *error;
     return false;
   }
-  o->backend = a.backend == "nlopt" ? capfit::FitBackend::kNlopt : capfit::FitBackend::kCeres;
+  capfit::ParseFitBackend(a.backend, &o->backend);  // both checked by CLI11
+  capfit::ParseProfileMetric(a.metric, &o->metric);
   if (!capfit::ParseFitJacobian(a.jacobian, &o->jacobian)) {
     *error = "--jacobian: sensitivity or differences";
     return false;
   }
-  for (capfit::ProfileMetric m : kMetrics)
-    if (a.metric == capfit::ToString(m)) o->metric = m;
   o->preset = a.preset;
   o->free_eps = a.free_eps;
   o->max_wall_seconds = a.max_seconds;
@@ -172,7 +172,7 @@ void PrintTable(const std::vector<capfit::FittedCapsule>& done) {
 
 }  // namespace
 
-void AddFitOptions(CLI::App* cmd, FitArgs& a) {
+CLI::Option* AddFitOptions(CLI::App* cmd, FitArgs& a) {
   cmd->add_option("path", a.path, "A capsule folder, or a folder of capsule folders")->required();
   cmd->add_option("--laws", a.laws, "Candidate laws, comma separated (sk, mr, es, nh)");
   cmd->add_option("--backend", a.backend, "Optimiser: ceres (trust region) or nlopt (DIRECT-L, BOBYQA)")
@@ -208,6 +208,7 @@ void AddFitOptions(CLI::App* cmd, FitArgs& a) {
                   "law) searched by the global stage instead of the forward solver; outside its "
                   "range the fit says so and solves exactly");
   cmd->add_flag("--quiet", a.quiet, "No progress display");
+  return AddShardOption(cmd, &a.shard, "capsule folders (sorted)");
 }
 
 int RunFit(const FitArgs& a) {
@@ -226,6 +227,10 @@ int RunFit(const FitArgs& a) {
     std::fprintf(stderr, "capfit fit: %s\n", error.c_str());
     return kIoError;
   }
+  if (!ResolveShard(a.shard_given, a.shard, &batch.shard, &error)) {
+    std::fprintf(stderr, "capfit fit: %s\n", error.c_str());
+    return kUsage;
+  }
   batch.out = a.out;
   batch.jobs = a.jobs;
   Progress progress(a.quiet);
@@ -237,7 +242,7 @@ int RunFit(const FitArgs& a) {
     return kUsage;
   }
   PrintTable(r.capsules);
-  std::printf("(alpha in %%, +- one standard error; results in %s)\n", a.out.c_str());
+  std::printf("(alpha in %%, +- one standard error; results in %s)\n", r.out.c_str());
   for (const std::string& b : r.skipped) std::fprintf(stderr, "capfit fit: skipped %s\n", b.c_str());
   if (!r.message.empty()) std::fprintf(stderr, "capfit fit: %s\n", r.message.c_str());
   switch (r.status) {
@@ -247,7 +252,7 @@ int RunFit(const FitArgs& a) {
     case capfit::FitBatchStatus::kInterrupted:
       std::fprintf(stderr,
                    "capfit fit: interrupted; %zu of %zu capsules finished and written to %s\n",
-                   r.capsules.size(), folders.size(), a.out.c_str());
+                   r.capsules.size(), static_cast<size_t>(r.folders), r.out.c_str());
       return kInterrupted;
     case capfit::FitBatchStatus::kIoError:
     case capfit::FitBatchStatus::kInvalidOptions: break;

@@ -25,10 +25,12 @@ struct FitArgs {
   bool free_eps = false;
   bool quiet = false;
   std::vector<std::string> atlases;  // --atlas files (capfit atlas build), one per law
+  std::string shard;                 // --shard K/N
+  bool shard_given = false;          // --shard on the command line (else the SLURM variables)
 };
 
-// Registers the subcommand's flags on cmd.
-void AddFitOptions(CLI::App* cmd, FitArgs& args);
+// Registers the subcommand's flags on cmd; returns --shard.
+CLI::Option* AddFitOptions(CLI::App* cmd, FitArgs& args);
 // Runs it; returns the exit code (apps/exit_codes.h).
 int RunFit(const FitArgs& args);
 

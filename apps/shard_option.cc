@@ -17,7 +17,7 @@ bool ParseCount(const std::string& text, int* value) {
 CLI::Option* AddShardOption(CLI::App* cmd, std::string* flag, const std::string& tasks) {
   return cmd->add_option(
       "--shard", *flag,
-      "K/N: solve only shard K of N (K 0-based, 0 <= K < N), the " + tasks +
+      "K/N: run only shard K of N (K 0-based, 0 <= K < N), the " + tasks +
           " k with k mod N = K, into OUT/shard-K-of-N/ (combine with capfit merge). Default: "
           "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT when set (sbatch --array=0-<N-1>)");
 }

@@ -51,22 +51,6 @@ int Sweep(const SweepArgs& a) {
   return kOk;
 }
 
-int Merge(const std::string& out, std::vector<std::string> inputs) {
-  if (inputs.empty()) inputs.push_back(out);
-  const capfit::SweepMergeResult r = capfit::MergeSweepFolders(out, inputs);
-  switch (r.status) {
-    case capfit::SweepMergeResult::Status::kIoError:
-      return Fail(r.message, kIoError);
-    case capfit::SweepMergeResult::Status::kInvalidData:
-      return Fail(r.message, kInvalidData);
-    case capfit::SweepMergeResult::Status::kMerged:
-      break;
-  }
-  std::printf("merged %d shard%s: %d branches, %zu points; wrote %s/sweep.csv and %s/sweep.h5\n",
-              r.shards, r.shards == 1 ? "" : "s", r.branches, r.rows, out.c_str(), out.c_str());
-  return kOk;
-}
-
 CLI::Option* AddSweepOptions(CLI::App* cmd, SweepArgs& sweep, const std::string& law_param) {
   cmd->add_option("--law", sweep.base.law, "Membrane law: sk, mr, nh, es")
       ->check(CLI::IsMember({"sk", "mr", "nh", "es"}));

@@ -1,5 +1,4 @@
-// `capfit sweep`, `capfit atlas build` and `capfit merge`: flags onto SweepBatchOptions and
-// MergeSweepFolders (inverse/sweep_batch.h).
+// `capfit sweep` and `capfit atlas build`: flags onto SweepBatchOptions (inverse/sweep_batch.h).
 #ifndef CAPFIT_APPS_SWEEP_COMMAND_H_
 #define CAPFIT_APPS_SWEEP_COMMAND_H_
 
@@ -23,9 +22,5 @@ struct SweepArgs {
 // The grid and run flags of capfit sweep and capfit atlas build; returns --shard.
 CLI::Option* AddSweepOptions(CLI::App* cmd, SweepArgs& sweep, const std::string& law_param);
 int Sweep(const SweepArgs& a);
-// capfit merge OUT [INPUT...]: a sharded sweep's files (each INPUT a shard's sweep.h5, or a folder
-// standing for its shard-K-of-N/sweep.h5; default OUT) checked and combined into OUT/sweep.h5 and
-// OUT/sweep.csv, equal to the files of the sweep run whole.
-int Merge(const std::string& out, std::vector<std::string> inputs);
 
 #endif  // CAPFIT_APPS_SWEEP_COMMAND_H_

@@ -58,6 +58,15 @@ const char* ToString(FitBackend backend) {
   return backend == FitBackend::kCeres ? "ceres" : "nlopt";
 }
 
+bool ParseFitBackend(const std::string& name, FitBackend* backend) {
+  for (FitBackend b : {FitBackend::kCeres, FitBackend::kNlopt})
+    if (name == ToString(b)) {
+      *backend = b;
+      return true;
+    }
+  return false;
+}
+
 const char* ToString(FitJacobian jacobian) {
   return jacobian == FitJacobian::kSensitivity ? "sensitivity" : "differences";
 }

@@ -56,6 +56,7 @@ using FitLaw = LawFamily;
 bool ParseFitLawList(const std::string& list, std::vector<FitLaw>* laws, std::string* error);
 enum class FitBackend { kCeres, kNlopt };
 const char* ToString(FitBackend backend);             // "ceres", "nlopt"
+bool ParseFitBackend(const std::string& name, FitBackend* backend);
 // Where the Ceres search takes the Jacobian of the residuals from. The covariance and the
 // end-point test (fit_minimum.h) take the sensitivities' in either case, and the search's only
 // where a sensitivity cannot be formed: forward differences of the point distances cross the

@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <numeric>
 #include <sstream>
 
 #include "data/atomic_file.h"
 #include "data/fit_outputs.h"
+#include "data/fit_shard.h"
 #include "data/fit_state.h"
 #include "data/manifest.h"
 #include "data/measured_capsule_io.h"
@@ -57,6 +59,7 @@ bool FitBatchOptions::IsValid(std::string* error) const {
     if (error) *error = "jobs: expected at least 1 thread";
     return false;
   }
+  if (shard && !shard->IsValid(error)) return false;
   return fit.IsValid(error);
 }
 
@@ -95,7 +98,12 @@ std::string FitFingerprint(const std::string& folder, const FitOptions& o) {
     all << f.filename().string() << '\0' << in.rdbuf() << '\0';
   }
   std::ostringstream key;
-  key << std::hex << std::hash<std::string>{}(all.str()) << "-";
+  key << std::hex << std::hash<std::string>{}(all.str()) << "-" << FitOptionsFingerprint(o);
+  return key.str();
+}
+
+std::string FitOptionsFingerprint(const FitOptions& o) {
+  std::ostringstream key;
   for (FitLaw law : o.laws) key << ToString(law) << ",";
   key << "-" << ToString(o.backend) << "-" << ToString(o.jacobian) << "-" << ToString(o.metric)
       << "-" << o.preset << "-" << o.free_eps << "-" << o.starts << "-" << std::hexfloat
@@ -107,14 +115,20 @@ std::string FitFingerprint(const std::string& folder, const FitOptions& o) {
 FitBatchResult RunFitBatch(const std::vector<std::string>& folders,
                            const FitBatchOptions& options) {
   FitBatchResult result;
-  result.folders = static_cast<int>(folders.size());
   if (!options.IsValid(&result.message)) return result;
   if (folders.empty()) {
     result.status = FitBatchStatus::kIoError;
     result.message = "no capsule folder";
     return result;
   }
-  const std::string& out = options.out;
+  const size_t n = folders.size();
+  std::vector<size_t> mine(n);  // the folders this run fits: all, or its shard's
+  std::iota(mine.begin(), mine.end(), 0);
+  if (options.shard) mine = ShardTasks(*options.shard, n);
+  result.folders = static_cast<int>(mine.size());
+  const std::string out =
+      options.shard ? (fs::path(options.out) / ShardName(*options.shard)).string() : options.out;
+  result.out = out;
   std::error_code ec;
   fs::create_directories(fs::path(out) / "capsules", ec);
   if (ec) {
@@ -127,13 +141,24 @@ FitBatchResult RunFitBatch(const std::vector<std::string>& folders,
   RemoveStaleTemporaries((fs::path(out) / "capsules").string());
 
   FitOptions fit_options = options.fit;
-  const size_t n = folders.size(), laws = fit_options.laws.size();
+  FitShardRecord record;  // for a shard: incomplete until its end (header comment)
+  if (options.shard) {
+    record.shard = *options.shard;
+    record.folders = folders;
+    record.options_fingerprint = FitOptionsFingerprint(fit_options);
+    record.options = fit_options;
+    if (!WriteFitShard(out, record, &result.message)) {
+      result.status = FitBatchStatus::kIoError;
+      return result;
+    }
+  }
+  const size_t laws = fit_options.laws.size();
   std::vector<FittedCapsule> capsules(n);
   std::vector<bool> finished(n, false);
   std::string io_error;
   std::mutex mutex;  // guards finished, law_fits, laws_left, io_error, progress and the files
   int progress_done = 0;
-  const int progress_total = static_cast<int>(n * laws);
+  const int progress_total = static_cast<int>(mine.size() * laws);
   const auto progress = [&](int units, const std::string& what) {  // with the mutex held
     progress_done += units;
     if (options.progress) options.progress({progress_done, progress_total, what});
@@ -151,13 +176,13 @@ FitBatchResult RunFitBatch(const std::vector<std::string>& folders,
   };
 
   // Reading the folders and the stored results is cheap: done first, in order.
-  std::vector<std::string> states(n), fingerprints(n);
+  std::vector<std::string> states(n), fingerprints(n), skipped(n);
   std::vector<size_t> to_fit;
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i : mine) {
     FittedCapsule& c = capsules[i];
     std::vector<ReadError> errors;
     if (!LoadMeasuredCapsule(folders[i], &c.measured, &errors)) {
-      std::string why;
+      std::string& why = skipped[i];
       for (const ReadError& r : errors) why += "\n  " + r.ToString();
       result.skipped.push_back(folders[i] + ":" + why);
       progress(static_cast<int>(laws), folders[i] + " skipped (invalid input)");
@@ -177,7 +202,7 @@ FitBatchResult RunFitBatch(const std::vector<std::string>& folders,
       to_fit.push_back(i);
     }
   }
-  if (to_fit.size() < n) write_outputs();
+  if (to_fit.size() < mine.size()) write_outputs();
 
   // The tasks, longest capsule first (header comment).
   struct Task {
@@ -237,6 +262,19 @@ FitBatchResult RunFitBatch(const std::vector<std::string>& folders,
       all_converged = all_converged && capsules[i].fit.status == FitStatus::kConverged;
     }
   if (result.capsules.empty()) write_outputs();
+  if (options.shard) {
+    record.complete = io_error.empty() && !Stopped(fit_options);
+    for (size_t i : mine) {
+      FitShardEntry e{static_cast<int>(i), "", skipped[i]};
+      if (finished[i])
+        e.state = "capsules/" + fs::path(states[i]).filename().string();
+      else if (skipped[i].empty())
+        record.complete = false;  // neither fitted nor skipped: cut short
+      record.entries.push_back(std::move(e));
+    }
+    std::string e;
+    if (!WriteFitShard(out, record, &e) && io_error.empty()) io_error = e;
+  }
   result.message = io_error;
   if (!io_error.empty())
     result.status = FitBatchStatus::kIoError;

@@ -16,6 +16,12 @@
 // every capsule finished so far and are rewritten atomically after each, so an interrupted run
 // loses nothing it finished.
 //
+// Shards (capfit fit --shard K/N, data/shard.h): shard K of N fits the folders k with k mod N = K
+// of the whole sorted list into OUT/shard-K-of-N/, with its own resume state there, and at its end
+// writes OUT/shard-K-of-N/shard.json (data/fit_shard.h) for capfit merge (inverse/fit_merge.h).
+// It marks that record incomplete when it starts, so that an interrupted or failed shard is never
+// merged: resubmitting it resumes from its stored capsules.
+//
 // Failures: a folder that cannot be read is skipped with its errors, and the batch goes on.
 // When options.fit.stop returns true (an interrupt), the tasks left return at once; a fit cut
 // short is neither kept nor written, nor is a capsule with a law missing.
@@ -23,10 +29,12 @@
 #define CAPFIT_INVERSE_FIT_BATCH_H_
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "data/fit_io.h"
+#include "data/shard.h"
 #include "inverse/fit.h"
 
 namespace capfit {
@@ -44,6 +52,7 @@ struct FitBatchProgress {
 struct FitBatchOptions {
   FitOptions fit;                  // each law fit's; fit.stop also ends the batch (an interrupt)
   std::string out = "capfit-fit";  // output folder: the aggregate files and capsules/
+  std::optional<Shard> shard;      // only this shard's folders, into out/shard-K-of-N/
   int jobs = 1;                    // threads; with fewer law fits than threads, each fit's profiles
                                    // are solved on jobs / fits of them (FitOptions::threads)
   // Called after each law fit, each finished capsule and each skipped folder, one call at a
@@ -69,13 +78,16 @@ struct FitBatchResult {
   std::vector<FittedCapsule> capsules;  // the finished ones, in folder order
   std::vector<std::string> skipped;     // folders that could not be read, each with its errors
   int resumed = 0;                      // capsules read back from OUT/capsules, not refitted
-  int folders = 0;                      // capsule folders in the batch
+  int folders = 0;                      // capsule folders in the batch (in this shard)
+  std::string out;                      // the folder written: out, or out/shard-K-of-N
   std::string BriefReport() const;
 };
 
 // The fingerprint of a capsule folder's files (truth.json excepted: the fit never reads it) and
-// of the options that decide its fit: a stored result with another one is stale and refitted.
+// of the options that decide its fit (FitOptionsFingerprint, after the files' hash and a '-'): a
+// stored result with another one is stale and refitted.
 std::string FitFingerprint(const std::string& folder, const FitOptions& options);
+std::string FitOptionsFingerprint(const FitOptions& options);
 
 FitBatchResult RunFitBatch(const std::vector<std::string>& folders, const FitBatchOptions& options);
 

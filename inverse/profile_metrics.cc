@@ -262,6 +262,17 @@ const char* ToString(ProfileMetric m) {
   return "rms_closest_point";
 }
 
+bool ParseProfileMetric(const std::string& name, ProfileMetric* metric) {
+  for (ProfileMetric m : {ProfileMetric::kRmsClosestPoint, ProfileMetric::kSymmetricRms,
+                          ProfileMetric::kHausdorff, ProfileMetric::kSymmetricDifferenceArea,
+                          ProfileMetric::kDescriptors})
+    if (name == ToString(m)) {
+      *metric = m;
+      return true;
+    }
+  return false;
+}
+
 bool DescriptorOptions::IsValid(std::string* error) const {
   if (!(pole_fit_fraction > 0 && pole_fit_fraction <= 1)) {
     SetMessage(error, "DescriptorOptions: pole_fit_fraction must be in (0, 1]");

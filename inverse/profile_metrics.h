@@ -51,6 +51,8 @@ enum class ProfileMetric {
 };
 
 const char* ToString(ProfileMetric m);
+// The inverse of ToString; false for another name.
+bool ParseProfileMetric(const std::string& name, ProfileMetric* metric);
 
 struct DescriptorOptions {
   double pole_fit_fraction = 0.35;  // rear-pole fit window, r <= fraction * max r (>= 3 points)

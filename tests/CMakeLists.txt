@@ -42,7 +42,7 @@ target_include_directories(capsule_fold_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # Writers, the atlas file and its interpolation, and the fit's state files.
 capfit_add_test(data_tests LABEL unit
   SOURCES data/atlas_test.cc data/result_io_test.cc data/sweep_io_test.cc data/fit_io_test.cc
-          data/fit_state_test.cc data/atomic_file_test.cc
+          data/fit_state_test.cc data/fit_shard_test.cc data/atomic_file_test.cc
   LIBS capfit::data)
 target_include_directories(data_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(data_tests PRIVATE ${HDF5_LIBRARIES})
@@ -274,6 +274,12 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/shard_test.py
                    $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/sweep_shards)
   capfit_label_tests(LABELS io TESTS capfit_sweep_shards)
+  # Sharded fits (docs/scaling.md): 4 shards merged equal the whole fit; bad shard sets are
+  # refused.
+  add_test(NAME capfit_fit_shards
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/fit_shard_test.py
+                   $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/fit_shards)
+  capfit_label_tests(LABELS solver TESTS capfit_fit_shards)
 endif()
 
 capfit_check_test_labels()
