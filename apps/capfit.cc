@@ -17,7 +17,8 @@
 //
 // Description:
 //   fit       fits every capsule folder under PATH with each candidate law (inverse/fit.h) and
-//             writes results.json, results.csv, results.h5 and report.html into --out;
+//             writes results.json, results.csv, results-best.csv, results.h5 and report.html
+//             into --out;
 //             --shard K/N (default from a Slurm job array): only shard K's capsule folders,
 //             into OUT/shard-K-of-N/ (combine with capfit merge OUT; docs/scaling.md).
 //   solve     one forward solve; prints the result (one JSON object with --json).
@@ -29,7 +30,7 @@
 //   atlas build  a sweep of one law written as a shape atlas (sweep.h5 with curves resampled by
 //             arc length, chunked and compressed, and its metadata; docs/atlas.md), for
 //             capfit fit --atlas; takes the sweep's flags, --shard and --jobs included.
-//   merge     combines a sharded fit's shards into OUT/results.json, .csv, .h5 and report.html,
+//   merge     combines a sharded fit's shards into OUT/results.* and report.html,
 //             or the shards' sweep.h5 files (of a sweep or an atlas) into OUT/sweep.h5 and
 //             OUT/sweep.csv, equal to the run whole; refuses (exit 6) a missing, duplicated,
 //             incomplete or foreign shard.

@@ -133,12 +133,8 @@ void PrintTable(const std::vector<capfit::FittedCapsule>& done) {
             ? std::string(capfit::LawParameterName(best->law)) + " " +
                   Value(best->law_parameter, best->law_parameter_error, 1.0, "%.3g")
             : "-";
-    double second = NAN;
-    for (const capfit::LawFit& l : c.fit.laws)
-      if (&l != best && l.status == capfit::FitStatus::kConverged) {
-        second = capfit::DeltaAic(c.fit, l);
-        break;
-      }
+    const capfit::LawFit* next = capfit::SecondLaw(c.fit);
+    const double second = next ? capfit::DeltaAic(c.fit, *next) : NAN;
     std::string others;
     for (const capfit::LawFit& l : c.fit.laws)
       if (l.status != capfit::FitStatus::kConverged) {

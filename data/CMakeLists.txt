@@ -21,9 +21,9 @@ else()
   target_link_libraries(capfit_readers PRIVATE PkgConfig::TOMLPLUSPLUS)
 endif()
 
-add_library(capfit_data atlas_io.cc atomic_file.cc fit_io.cc fit_outputs.cc
-            fit_report.cc fit_shard.cc fit_state.cc hdf5_writer.cc measured_capsule_io.cc
-            result_io.cc shard.cc sweep_io.cc version.cc)
+add_library(capfit_data atlas_io.cc atomic_file.cc fit_io.cc fit_options_json.cc fit_outputs.cc
+            fit_overview.cc fit_report.cc fit_shard.cc fit_state.cc hdf5_writer.cc
+            measured_capsule_io.cc result_io.cc shard.cc sweep_io.cc version.cc)
 add_library(capfit::data ALIAS capfit_data)
 target_include_directories(capfit_data PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(capfit_data PUBLIC capfit::readers capfit::forward capfit::inverse

@@ -5,8 +5,12 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <type_traits>
+#include <utility>
+#include <variant>
 
 #include "data/atomic_file.h"
+#include "data/fit_options_json.h"
 #include "data/hdf5_writer.h"
 #include "data/json_number.h"
 #include "data/units.h"
@@ -201,6 +205,115 @@ void CapsuleGroup(H5::Group& capsules, const FittedCapsule& c) {
   for (std::size_t k = 0; k < fit.laws.size(); ++k) LawGroup(laws, fit, k);
 }
 
+// The population table, one row per capsule (results-best.csv, results.h5 /population): the
+// best law's values (empty names and NaN when no law converged), the delta AIC to the second
+// converged law and its name, and the capsule's a/R, profile count, status and message.
+struct PopulationRow {
+  std::string id, best_law, law_param_name, second_law, status, message;
+  double alpha, alpha_err, law_param, law_param_err, Gs, Gs_err, Ks_over_Gs, rms, aic,
+      delta_aic_second, size, size_spread;
+  int profiles;
+};
+
+PopulationRow PopulationRowOf(const FittedCapsule& c) {
+  const CapsuleFit& fit = c.fit;
+  const LawFit* best = BestLaw(fit);
+  const LawFit* second = SecondLaw(fit);
+  const LawFit none;  // its numbers are NaN
+  const LawFit& b = best ? *best : none;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  PopulationRow r;
+  r.id = fit.id;
+  r.best_law = best ? ToString(best->law) : "";
+  r.law_param_name = best ? LawParameterName(best->law) : "";
+  r.second_law = second ? ToString(second->law) : "";
+  r.status = ToString(fit.status);
+  r.message = fit.message;
+  r.alpha = b.alpha;
+  r.alpha_err = b.alpha_error;
+  r.law_param = b.law_parameter;
+  r.law_param_err = b.law_parameter_error;
+  r.Gs = b.shear_modulus;
+  r.Gs_err = b.shear_modulus_error;
+  r.Ks_over_Gs = b.Ks_over_Gs;
+  r.rms = b.rms;
+  r.aic = b.aic;
+  r.delta_aic_second = second ? DeltaAic(fit, *second) : nan;
+  r.size = fit.size;
+  r.size_spread = fit.size_spread;
+  r.profiles = static_cast<int>(c.measured.profiles.size());
+  return r;
+}
+
+// The columns in file order; one list, so that results-best.csv and /population cannot differ.
+struct PopulationColumn {
+  const char* name;
+  const char* units;  // a number's (results.h5 `units`; "1": dimensionless); "" for text
+  std::variant<std::string PopulationRow::*, double PopulationRow::*, int PopulationRow::*> field;
+};
+
+constexpr PopulationColumn kPopulationColumns[] = {
+    {"id", "", &PopulationRow::id},
+    {"best_law", "", &PopulationRow::best_law},
+    {"alpha", "1", &PopulationRow::alpha},
+    {"alpha_err", "1", &PopulationRow::alpha_err},
+    {"law_param_name", "", &PopulationRow::law_param_name},
+    {"law_param", "1", &PopulationRow::law_param},
+    {"law_param_err", "1", &PopulationRow::law_param_err},
+    {"Gs", "N/m", &PopulationRow::Gs},
+    {"Gs_err", "N/m", &PopulationRow::Gs_err},
+    {"Ks_over_Gs", "1", &PopulationRow::Ks_over_Gs},
+    {"rms", "R", &PopulationRow::rms},
+    {"aic", "1", &PopulationRow::aic},
+    {"delta_aic_second", "1", &PopulationRow::delta_aic_second},
+    {"second_law", "", &PopulationRow::second_law},
+    {"size", "R", &PopulationRow::size},
+    {"size_spread", "R", &PopulationRow::size_spread},
+    {"profiles", "1", &PopulationRow::profiles},
+    {"status", "", &PopulationRow::status},
+    {"message", "", &PopulationRow::message},
+};
+
+// The CSV header and the group's `columns` attribute.
+std::string PopulationColumnNames() {
+  std::vector<std::string> names;
+  for (const PopulationColumn& col : kPopulationColumns) names.push_back(col.name);
+  return Join(names);
+}
+
+std::string CsvCell(const std::string& s) { return CsvField(s); }
+std::string CsvCell(double v) { return CsvNumber(v); }
+std::string CsvCell(int n) { return std::to_string(n); }
+
+H5::DataSet ColumnDataset(H5::Group& g, const char* name, const std::vector<std::string>& v) {
+  return StringDataset(g, name, v);
+}
+H5::DataSet ColumnDataset(H5::Group& g, const char* name, const std::vector<int>& v) {
+  return IntDataset(g, name, v);
+}
+H5::DataSet ColumnDataset(H5::Group& g, const char* name, const std::vector<double>& v) {
+  return MatrixDataset(g, name, v.data(), {v.size()}, "");
+}
+
+// One 1-d dataset per column, row k the k-th capsule, so that h5py or pandas read the table at
+// once; the group's `columns` keeps the table's order (h5py lists the datasets by name).
+void PopulationGroup(H5::H5File& f, const std::vector<FittedCapsule>& capsules) {
+  std::vector<PopulationRow> rows;
+  for (const FittedCapsule& c : capsules) rows.push_back(PopulationRowOf(c));
+  H5::Group g = f.createGroup("population");
+  for (const PopulationColumn& col : kPopulationColumns) {
+    std::visit(
+        [&](auto field) {
+          std::vector<std::decay_t<decltype(std::declval<PopulationRow&>().*field)>> v;
+          for (const PopulationRow& r : rows) v.push_back(r.*field);
+          H5::DataSet d = ColumnDataset(g, col.name, v);
+          if (*col.units) StringAttribute(d, "units", col.units);
+        },
+        col.field);
+  }
+  StringAttribute(g, "columns", PopulationColumnNames());
+}
+
 }  // namespace
 
 nlohmann::json FailureCountsJson(const std::array<int, kEvaluationFailureKinds>& counts) {
@@ -229,6 +342,13 @@ const LawFit* BestLaw(const CapsuleFit& fit) {
   return nullptr;
 }
 
+const LawFit* SecondLaw(const CapsuleFit& fit) {
+  const LawFit* best = BestLaw(fit);
+  for (const LawFit& l : fit.laws)
+    if (&l != best && l.status == FitStatus::kConverged) return &l;
+  return nullptr;
+}
+
 double DeltaAic(const CapsuleFit& fit, const LawFit& law) {
   const LawFit* best = BestLaw(fit);
   return best ? law.aic - best->aic : std::numeric_limits<double>::quiet_NaN();  // NaN stays NaN
@@ -241,15 +361,7 @@ nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,
   j["version"] = ToolVersion();
   j["units"] = kUnitsNote;
   j["fit_units"] = kFitUnitsNote;
-  nlohmann::json& o = j["options"];
-  o["laws"] = nlohmann::json::array();
-  for (FitLaw l : options.laws) o["laws"].push_back(ToString(l));
-  o["backend"] = ToString(options.backend);
-  o["metric"] = ToString(options.metric);
-  o["preset"] = options.preset;
-  o["free_eps"] = options.free_eps;
-  o["max_wall_seconds"] = options.max_wall_seconds;
-  o["atlases"] = AtlasSources(options);
+  j["options"] = FitOptionsJson(options);
   j["capsules"] = nlohmann::json::array();
   for (const FittedCapsule& c : capsules) {
     const CapsuleFit& fit = c.fit;
@@ -274,6 +386,15 @@ nlohmann::json FitResultsJson(const std::vector<FittedCapsule>& capsules,
                             {"table_alpha", JsonMatrix(cr.alphas.transpose())[0]},
                             {"table_eps_c", JsonMatrix(cr.eps_c.transpose())[0]},
                             {"preset", cr.preset}};
+    const ModelCurve& mc = fit.curve;
+    cj["model_curve"] = {{"eps", JsonMatrix(mc.eps.transpose())[0]},
+                         {"Lx", JsonMatrix(mc.Lx.transpose())[0]},
+                         {"Ly", JsonMatrix(mc.Ly.transpose())[0]},
+                         {"Lfr", JsonMatrix(mc.Lfr.transpose())[0]},
+                         {"Cr", JsonMatrix(mc.Cr.transpose())[0]},
+                         {"failure", ToString(mc.failure)},
+                         {"failed_eps", JsonNumber(mc.failed_eps)},
+                         {"message", mc.message}};
     j["capsules"].push_back(cj);
   }
   return j;
@@ -305,6 +426,24 @@ std::string FitResultsCsv(const std::vector<FittedCapsule>& capsules) {
   return out.str();
 }
 
+std::string FitResultsBestCsv(const std::vector<FittedCapsule>& capsules) {
+  std::ostringstream out;
+  out << "# " << kToolName << " " << ToolVersion()
+      << " fit results: one row per capsule, its best law (lowest AIC); delta_aic_second: the"
+         " second converged law's AIC minus the best's (empty: not available)\n"
+      << "# units: " << kFitUnitsNote << "; " << kUnitsNote << "\n";
+  out << PopulationColumnNames() << "\n";
+  for (const FittedCapsule& c : capsules) {
+    const PopulationRow r = PopulationRowOf(c);
+    for (const PopulationColumn& col : kPopulationColumns) {
+      out << (&col == kPopulationColumns ? "" : ",");
+      std::visit([&](auto field) { out << CsvCell(r.*field); }, col.field);
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
 bool WriteFitResultsJson(const std::string& directory, const std::vector<FittedCapsule>& capsules,
                          const FitOptions& options, std::string* error) {
   return WriteFileAtomically(FitOutputPath(directory, kResultsJsonName),
@@ -315,6 +454,12 @@ bool WriteFitResultsCsv(const std::string& directory, const std::vector<FittedCa
                         std::string* error) {
   return WriteFileAtomically(FitOutputPath(directory, kResultsCsvName), FitResultsCsv(capsules),
                              error);
+}
+
+bool WriteFitResultsBestCsv(const std::string& directory,
+                            const std::vector<FittedCapsule>& capsules, std::string* error) {
+  return WriteFileAtomically(FitOutputPath(directory, kResultsBestCsvName),
+                             FitResultsBestCsv(capsules), error);
 }
 
 bool WriteFitResultsHdf5(const std::string& directory, const std::vector<FittedCapsule>& capsules,
@@ -335,6 +480,7 @@ bool WriteFitResultsHdf5(const std::string& directory, const std::vector<FittedC
         StringAttribute(f, "atlases", Join(AtlasSources(options)));
         H5::Group g = f.createGroup("capsules");
         for (const FittedCapsule& c : capsules) CapsuleGroup(g, c);
+        PopulationGroup(f, capsules);
       },
       error);
 }

@@ -8,6 +8,7 @@ bool WriteFitOutputs(const std::string& directory, const std::vector<FittedCapsu
                      const FitOptions& options, std::string* error) {
   return WriteFitResultsJson(directory, capsules, options, error) &&
          WriteFitResultsCsv(directory, capsules, error) &&
+         WriteFitResultsBestCsv(directory, capsules, error) &&
          WriteFitResultsHdf5(directory, capsules, options, error) &&
          WriteFitReport(directory, capsules, options, error);
 }

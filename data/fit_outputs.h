@@ -1,6 +1,7 @@
-// The aggregate files of a fit batch, written together: results.json, results.csv, results.h5
-// (data/fit_io.h) and report.html (data/fit_report.h), each atomically. Called by the batch after
-// each finished capsule and by the merge of a sharded fit, so that both write the same files.
+// The aggregate files of a fit batch, written together: results.json, results.csv,
+// results-best.csv, results.h5 (data/fit_io.h) and report.html (data/fit_report.h), each
+// atomically. Called by the batch after each finished capsule and by the merge of a sharded fit,
+// so that both write the same files.
 #ifndef CAPFIT_DATA_FIT_OUTPUTS_H_
 #define CAPFIT_DATA_FIT_OUTPUTS_H_
 

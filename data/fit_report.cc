@@ -2,45 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <sstream>
 
 #include "data/atomic_file.h"
+#include "data/fit_overview.h"
+#include "data/html_util.h"
 #include "data/units.h"
 #include "data/version.h"
 
 namespace capfit {
 namespace {
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-// 4 significant digits: enough for a figure, and a compact file. +0.0 turns -0 into 0.
-std::string Sig(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v + 0.0);
-  return buf;
-}
-
-// A table entry: a dash for a missing number.
-std::string Cell(double v) { return std::isfinite(v) ? Sig(v) : "&ndash;"; }
-std::string Cell(double v, double error) {
-  return std::isfinite(error) ? Cell(v) + " &plusmn; " + Sig(error) : Cell(v);
-}
+using html::CapsuleAnchor;
+using html::Cell;
+using html::Escape;
+using html::Sig;
 
 bool Steady(const ProfileFit& p) {
   return p.model.status == SolveStatus::kSteady && p.model.nodes.cols() > 0;
@@ -225,15 +202,20 @@ void CriticalRouteLine(std::ostringstream& s, const CriticalRouteResult& c) {
     s << Escape(ToString(c.status)) << ": " << Escape(c.message) << ".</p>\n";
 }
 
-void CapsuleSection(std::ostringstream& s, const FittedCapsule& c) {
+// A collapsible section: its summary line names the capsule, its best law and status; the overview
+// links to its id.
+void CapsuleSection(std::ostringstream& s, const FittedCapsule& c, bool open) {
   const CapsuleFit& fit = c.fit;
-  s << "<section>\n<h2>Capsule " << Escape(fit.id) << "</h2>\n<p>";
+  const LawFit* best = BestLaw(fit);
+  s << "<details class=\"capsule\" id=\"" << CapsuleAnchor(fit.id) << "\"" << (open ? " open" : "")
+    << ">\n<summary><h2>Capsule " << Escape(fit.id) << "</h2> best law "
+    << (best ? ToString(best->law) : "none") << ", " << Escape(ToString(fit.status))
+    << "</summary>\n<p>";
   if (!c.measured.source.empty()) s << Escape(c.measured.source) << "<br>";
   s << "a/R = " << Cell(fit.size, fit.size_spread) << ", digitisation error "
     << Cell(c.measured.sigma) << " R; status " << Escape(ToString(fit.status))
     << (fit.message.empty() ? "" : ": " + Escape(fit.message)) << "</p>\n";
   ComparisonTable(s, fit);
-  const LawFit* best = BestLaw(fit);
   if (!best) {
     s << "<p>No law converged.</p>\n";
   } else {
@@ -263,7 +245,7 @@ void CapsuleSection(std::ostringstream& s, const FittedCapsule& c) {
         << ": distance of each measured point to the " << ToString(best->law)
         << " model</figcaption>\n</figure>\n";
   }
-  s << "</section>\n";
+  s << "</details>\n";
 }
 
 }  // namespace
@@ -285,6 +267,16 @@ std::string FitReportHtml(const std::vector<FittedCapsule>& capsules, const FitO
     << ".other{fill:none;stroke-width:0.008;stroke-dasharray:0.05 0.03;opacity:0.8}\n"
     << ".measured{fill:none;stroke:#c00;stroke-width:0.006}\n"
     << ".frame{fill:none;stroke:#333}.residual{fill:none;stroke:#c00}\n"
+    // The overview's plots (fit_overview.h), in pixels.
+    << ".grid{stroke:#e4e4e4}.mean{stroke-width:1.2;stroke-dasharray:6 4;opacity:0.8}"
+    << ".bar{fill:none;stroke-width:1.2}\n"
+    << "table.overview td,table.population td{white-space:nowrap}\n"
+    // A plot's caption wraps at its plot's width.
+    << "figure.plot{display:inline-table;vertical-align:top}"
+    << "figure.plot>figcaption{display:table-caption;caption-side:bottom}\n"
+    << "details.capsule{border-top:1px solid #bbb;padding:0.3em 0}"
+    << "details.capsule>summary{cursor:pointer}\n"
+    << "details.capsule>summary h2{display:inline;font-size:1.15em;margin-right:0.5em}\n"
     << "</style>\n</head>\n<body>\n<h1>" << kToolName << " fit report</h1>\n<p>" << kToolName << " "
     << ToolVersion() << ". Units: " << Escape(kFitUnitsNote) << "; " << Escape(kUnitsNote)
     << ".</p>\n<p>Options: laws";
@@ -297,8 +289,10 @@ std::string FitReportHtml(const std::vector<FittedCapsule>& capsules, const FitO
     s << options.max_wall_seconds << " s";
   else
     s << "none";
-  s << ".</p>\n";
-  for (const FittedCapsule& c : capsules) CapsuleSection(s, c);
+  s << ".</p>\n" << FitOverviewHtml(capsules, options) << "<h2>Capsules</h2>\n";
+  // Closed: the overview is the index, and a batch of 200 stays a list of 200 summary lines (the
+  // browser lays out no figure until its section is opened). A lone capsule is the whole report.
+  for (const FittedCapsule& c : capsules) CapsuleSection(s, c, capsules.size() == 1);
   s << "</body>\n</html>\n";
   return s.str();
 }

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "data/fit_options_json.h"
 #include "data/shard.h"
 #include "inverse/fit.h"
 
@@ -32,16 +33,10 @@ struct FitShardRecord {
   Shard shard;
   std::vector<std::string> folders;  // every capsule folder of the whole batch, in batch order
   std::string options_fingerprint;   // FitOptionsFingerprint (inverse/fit_batch.h)
-  FitOptions options;                // what the result files record (FitOptionsJson)
+  FitOptions options;                // what the result files record (fit_options_json.h)
   std::vector<FitShardEntry> entries;  // the folders the shard owns, in batch order
   bool complete = false;
 };
-
-// The options as results.json records them ("options": laws, backend, metric, preset, free_eps,
-// max_wall_seconds, atlases), and back: the parsed options hold those fields (an atlas by its
-// source alone) and defaults for the rest. False with *error naming the field.
-nlohmann::json FitOptionsJson(const FitOptions& options);
-bool ParseFitOptionsJson(const nlohmann::json& j, FitOptions* options, std::string* error);
 
 nlohmann::json FitShardJson(const FitShardRecord& record);
 bool ParseFitShard(const nlohmann::json& j, FitShardRecord* record, std::string* error);

@@ -143,6 +143,18 @@ FieldsOf<S, CriticalRouteResult> Fields(IO& io, S& c) {
 }
 
 template <class IO, class S>
+FieldsOf<S, ModelCurve> Fields(IO& io, S& c) {
+  io("eps", c.eps);
+  io("Lx", c.Lx);
+  io("Ly", c.Ly);
+  io("Lfr", c.Lfr);
+  io("Cr", c.Cr);
+  io("failure", c.failure);
+  io("failed_eps", c.failed_eps);
+  io("message", c.message);
+}
+
+template <class IO, class S>
 FieldsOf<S, CapsuleFit> Fields(IO& io, S& f) {
   io("id", f.id);
   io("status", f.status);
@@ -151,6 +163,7 @@ FieldsOf<S, CapsuleFit> Fields(IO& io, S& f) {
   io("size_spread", f.size_spread);
   io.Array("laws", f.laws);
   io.Object("critical_route", f.critical);
+  io.Object("model_curve", f.curve);
   io("wall_seconds", f.wall_seconds);
 }
 

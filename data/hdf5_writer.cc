@@ -50,20 +50,23 @@ H5::DSetCreatPropList Untimed() {
 
 }  // namespace
 
-void StringDataset(H5::Group& g, const std::string& name, const std::vector<std::string>& v) {
+H5::DataSet StringDataset(H5::Group& g, const std::string& name,
+                          const std::vector<std::string>& v) {
   const hsize_t dims[1] = {v.size()};
   const H5::StrType t = Utf8String();
   H5::DataSet d = g.createDataSet(name, t, H5::DataSpace(1, dims), Untimed());
   std::vector<const char*> ptrs;
   for (const std::string& s : v) ptrs.push_back(s.c_str());
   if (!v.empty()) d.write(ptrs.data(), t);
+  return d;
 }
 
-void IntDataset(H5::Group& g, const std::string& name, const std::vector<int>& v) {
+H5::DataSet IntDataset(H5::Group& g, const std::string& name, const std::vector<int>& v) {
   const hsize_t dims[1] = {v.size()};
   H5::DataSet d =
       g.createDataSet(name, H5::PredType::NATIVE_INT, H5::DataSpace(1, dims), Untimed());
   if (!v.empty()) d.write(v.data(), H5::PredType::NATIVE_INT);
+  return d;
 }
 
 H5::DataSet MatrixDataset(H5::Group& g, const std::string& name, const double* data,

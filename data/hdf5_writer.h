@@ -22,9 +22,10 @@ void IntAttribute(H5::H5Object& obj, const std::string& name, int value);
 void DoubleArrayAttribute(H5::H5Object& obj, const std::string& name,
                           const std::vector<double>& values);
 // A 1-d dataset of UTF-8 strings.
-void StringDataset(H5::Group& g, const std::string& name, const std::vector<std::string>& v);
+H5::DataSet StringDataset(H5::Group& g, const std::string& name,
+                          const std::vector<std::string>& v);
 // A 1-d dataset of ints.
-void IntDataset(H5::Group& g, const std::string& name, const std::vector<int>& v);
+H5::DataSet IntDataset(H5::Group& g, const std::string& name, const std::vector<int>& v);
 // prod(dims) doubles in row-major order; `columns` (comma-separated), when not empty, becomes the
 // dataset's attribute of that name. `compress`: chunked by whole rows of the first dimension,
 // about 64 KiB (8192 doubles) a chunk, and deflated (level 6, after byte shuffling); an empty

@@ -10,6 +10,8 @@ add_library(capfit_inverse
   fit_layout.cc
   fit_residual.cc
   fit_start.cc
+  model_curve.cc
+  population.cc
   profile_geometry.cc
   profile_metrics.cc
   shape_predictor.cc)

@@ -496,6 +496,13 @@ CapsuleFit RankLawFits(const MeasuredCapsule& capsule, std::vector<LawFit> laws,
       const double parameter = std::isfinite(best.law_parameter) ? best.law_parameter : 1.0;
       out.critical = EstimateAlphaFromTransition(capsule, eps, MakeLaw(best.law, parameter), route);
     }
+    if (options.model_curve) {
+      ModelCurveOptions curve;
+      curve.preset = options.preset;
+      curve.max_solve_seconds = options.max_solve_seconds;
+      curve.stop = options.stop;
+      out.curve = BestLawCurve(best, curve);
+    }
   } else {
     out.status = out.laws.empty() ? FitStatus::kInvalidInput : out.laws.front().status;
     out.message = "no law converged";

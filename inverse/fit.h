@@ -46,6 +46,7 @@
 #include "inverse/atlas.h"
 #include "inverse/critical_route.h"
 #include "inverse/measured_capsule.h"
+#include "inverse/model_curve.h"
 #include "inverse/profile_metrics.h"
 
 namespace capfit {
@@ -150,6 +151,7 @@ struct FitOptions {
   double start_solve_seconds = 5.0;
   int threads = 1;               // profiles solved in parallel within one residual evaluation
   bool critical_route = true;    // also bound alpha from the slug-to-parachute transition
+  bool model_curve = true;       // also the best law's descriptors along eps (model_curve.h)
   // Shape atlases (one per law at most is used: the first of the fitted law) for the global
   // stage; empty: none.
   std::vector<std::shared_ptr<const Atlas>> atlases;
@@ -240,6 +242,7 @@ struct CapsuleFit {
   double size_spread = std::numeric_limits<double>::quiet_NaN();
   std::vector<LawFit> laws;  // ranked: best (lowest AIC) first; unconverged laws last
   CriticalRouteResult critical;  // alpha from the transition, with the best law's eps and law
+  ModelCurve curve;              // the best law's descriptors along eps (model_curve.h)
   double wall_seconds = 0.0;  // its law fits' and the critical route's, summed
 };
 
@@ -249,7 +252,7 @@ CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options)
 // One law.
 LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOptions& options);
 // Ranks the capsule's law fits (converged first, by AIC) and, with options.critical_route, runs
-// the critical route with the best law. The laws may have been fitted on different threads.
+// the critical route with the best law, and with options.model_curve its curve along eps. The laws may have been fitted on different threads.
 CapsuleFit RankLawFits(const MeasuredCapsule& capsule, std::vector<LawFit> laws,
                        const FitOptions& options);
 // What one law's fit costs, relative to others, to order a batch longest first: the forward solves

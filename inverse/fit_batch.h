@@ -12,7 +12,7 @@
 // Resume: each finished capsule is stored in OUT/capsules/<id>.json (data/fit_state.h) with a
 // fingerprint of its folder's files and of the options that decide its fit (FitFingerprint); a
 // rerun reads it back instead of fitting while both are unchanged. The aggregate files
-// (results.json, results.csv, results.h5, report.html: data/fit_io.h, data/fit_report.h) hold
+// (results.json, results.csv, results-best.csv, results.h5, report.html: data/fit_outputs.h) hold
 // every capsule finished so far and are rewritten atomically after each, so an interrupted run
 // loses nothing it finished.
 //

@@ -4,6 +4,8 @@
 # `install-deps.sh fuzz` adds what scripts/fuzz.sh needs: clang, libFuzzer with the clang
 # sanitizer runtimes (libclang-rt-14-dev, only recommended by clang-14) and llvm-symbolizer
 # (llvm-14) for readable reports. The gcc sanitizer runtimes come with build-essential.
+# `install-deps.sh browser` adds headless Chromium (chromium, chromium-driver) for the report's
+# browser check, capfit_report_browser (docs/testing.md), which is skipped without it.
 set -euo pipefail
 
 packages=(
@@ -14,7 +16,8 @@ packages=(
 for extra in "$@"; do
   case $extra in
     fuzz) packages+=(clang-14 libclang-rt-14-dev llvm-14) ;;
-    *) echo "install-deps.sh: unknown package set '$extra' (expected: fuzz)" >&2; exit 2 ;;
+    browser) packages+=(chromium chromium-driver) ;;
+    *) echo "install-deps.sh: unknown package set '$extra' (expected: fuzz, browser)" >&2; exit 2 ;;
   esac
 done
 

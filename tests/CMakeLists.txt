@@ -42,7 +42,8 @@ target_include_directories(capsule_fold_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # Writers, the atlas file and its interpolation, and the fit's state files.
 capfit_add_test(data_tests LABEL unit
   SOURCES data/atlas_test.cc data/result_io_test.cc data/sweep_io_test.cc data/fit_io_test.cc
-          data/fit_state_test.cc data/fit_shard_test.cc data/atomic_file_test.cc
+          data/fit_report_test.cc data/fit_state_test.cc data/fit_shard_test.cc
+          data/atomic_file_test.cc
   LIBS capfit::data)
 target_include_directories(data_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(data_tests PRIVATE ${HDF5_LIBRARIES})
@@ -54,6 +55,10 @@ target_compile_definitions(reader_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # Synthetic capsule folders, solved at the fast preset.
 capfit_add_test(synth_tests LABEL solver SOURCES inverse/synth_test.cc LIBS capfit::workflows)
+# The best law's descriptors along eps (inverse/model_curve.h), at the fast preset.
+capfit_add_test(model_curve_tests LABEL solver SOURCES inverse/model_curve_test.cc
+                LIBS capfit::inverse)
+target_include_directories(model_curve_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # Dense, noisy full and half outlines (capfit synth --noise isotropic) fitted with their
 # generating law at the standard preset: Sk, NH, ES, about 80 s in all.
 # The batch fit of capsule folders (capfit fit) and the sweep of a grid (capfit sweep): folders,
@@ -162,7 +167,7 @@ capfit_label_tests(LABELS io TESTS capfit_bad_input)
 
 capfit_add_test(inverse_tests LABEL unit
   SOURCES inverse/profile_geometry_test.cc inverse/profile_metrics_test.cc
-          inverse/fit_minimum_test.cc
+          inverse/fit_minimum_test.cc inverse/population_test.cc
   LIBS capfit::inverse)
 target_include_directories(inverse_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # Its brute-force point distances are compared with the library's to the last bit: rounded as
@@ -268,6 +273,14 @@ if(Python3_Interpreter_FOUND)
   # Release; a high COST starts it first, so that it does not run alone at the end.
   set_tests_properties(capfit_atlas PROPERTIES TIMEOUT 1500 COST 1000)
   capfit_label_tests(LABELS slow TESTS capfit_atlas)
+  # report.html in headless Chromium (docs/testing.md, "The report in a browser"): a fitted
+  # synthetic capsule's report parses into the overview and the capsule sections; about 7 s.
+  # Skipped (exit 77) where Chromium is not installed (scripts/install-deps.sh browser).
+  add_test(NAME capfit_report_browser
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_browser_test.py
+                   $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
+  set_tests_properties(capfit_report_browser PROPERTIES SKIP_RETURN_CODE 77)
+  capfit_label_tests(LABELS solver TESTS capfit_report_browser)
   # Sharded sweeps (docs/scaling.md): 4 shards merged, and --jobs 2, equal the whole sweep; bad
   # shard sets are refused.
   add_test(NAME capfit_sweep_shards

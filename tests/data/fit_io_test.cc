@@ -11,6 +11,7 @@
 #include <regex>
 #include <sstream>
 
+#include "data/fit_outputs.h"
 #include "data/fit_report.h"
 #include "data/units.h"
 #include "data/version.h"
@@ -295,8 +296,157 @@ TEST(FitIo, WriteErrorsNameThePath) {
   EXPECT_NE(error.find("/nonexistent-capfit-dir/results.h5"), std::string::npos) << error;
   EXPECT_FALSE(WriteFitResultsJson("/nonexistent-capfit-dir", {Sample()}, FitOptions{}, &error));
   EXPECT_NE(error.find("/nonexistent-capfit-dir/results.json"), std::string::npos) << error;
+  EXPECT_FALSE(WriteFitResultsBestCsv("/nonexistent-capfit-dir", {Sample()}, &error));
+  EXPECT_NE(error.find("/nonexistent-capfit-dir/results-best.csv"), std::string::npos) << error;
   EXPECT_FALSE(WriteFitReport("/nonexistent-capfit-dir", {Sample()}, FitOptions{}, &error));
   EXPECT_NE(error.find("/nonexistent-capfit-dir/report.html"), std::string::npos) << error;
+}
+
+// The population: (0) Sample() with G_s fitted, id "x, y", and a converged ES law second (AIC
+// 7.5 above Skalak's); (1) Sample() as it is (eps given: no G_s; no second converged law);
+// (2) a capsule of two profiles where no law converged.
+std::vector<FittedCapsule> Population() {
+  FittedCapsule a = Sample();
+  a.measured.id = a.fit.id = "x, y";
+  a.fit.laws[0].shear_modulus = 0.012;
+  a.fit.laws[0].shear_modulus_error = 0.0011;
+  LawFit es;
+  es.law = FitLaw::kEvansSkalak;
+  es.status = FitStatus::kConverged;
+  es.alpha = 0.03;
+  es.law_parameter = 3.0;
+  es.aic = -52.5;
+  a.fit.laws.insert(a.fit.laws.begin() + 1, es);
+  FittedCapsule none = Sample();
+  none.measured.id = none.fit.id = "none";
+  none.measured.profiles.push_back(none.measured.profiles[0]);
+  none.measured.profiles[1].name = "p2.csv";
+  none.fit.status = FitStatus::kNoSteadyState;
+  none.fit.message = "no law converged, none steady";
+  none.fit.size = 0.79;
+  none.fit.size_spread = 0.003;
+  none.fit.laws.erase(none.fit.laws.begin());  // only NH, without a steady state
+  return {a, Sample(), none};
+}
+
+const char kPopulationHeader[] =
+    "id,best_law,alpha,alpha_err,law_param_name,law_param,law_param_err,Gs,Gs_err,Ks_over_Gs,rms,"
+    "aic,delta_aic_second,second_law,size,size_spread,profiles,status,message";
+
+// The second converged law is the first converged one after the best, never a failed law.
+TEST(FitIo, SecondLawIsTheNextConvergedOne) {
+  const std::vector<FittedCapsule> p = Population();
+  ASSERT_NE(SecondLaw(p[0].fit), nullptr);
+  EXPECT_EQ(SecondLaw(p[0].fit)->law, FitLaw::kEvansSkalak);
+  EXPECT_EQ(SecondLaw(p[1].fit), nullptr);  // the NH after Skalak did not converge
+  EXPECT_EQ(SecondLaw(p[2].fit), nullptr);
+}
+
+// results-best.csv: the '#' lines with the units, the header, one row per capsule with its best
+// law, the delta AIC to the second converged law and that law's name; empty G_s with eps given;
+// an empty law and the capsule's status and message when none converged; RFC 4180 quoting.
+TEST(FitIo, BestCsvHasOneRowPerCapsule) {
+  const std::vector<std::string> lines = Lines(FitResultsBestCsv(Population()));
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_EQ(lines[0].rfind(std::string("# capfit ") + ToolVersion() + " ", 0), 0u);
+  EXPECT_EQ(lines[1], std::string("# units: ") + kFitUnitsNote + "; " + kUnitsNote);
+  EXPECT_EQ(lines[2], kPopulationHeader);
+  EXPECT_EQ(lines[3],
+            "\"x, y\",sk,0.025,0.004,C,1.5,0.3,0.012,0.0011,4,0.02,-60,7.5,es,0.8,0.002,1,"
+            "converged,");
+  EXPECT_EQ(lines[4],
+            "\"a<b&\"\"c\"\"\",sk,0.025,0.004,C,1.5,0.3,,,4,0.02,-60,,,0.8,0.002,1,converged,");
+  EXPECT_EQ(lines[5],
+            "none,,,,,,,,,,,,,,0.79,0.003,2,no_steady_state,\"no law converged, none steady\"");
+}
+
+// The file written is the text, and WriteFitOutputs writes it with the others.
+TEST(FitIo, FitOutputsIncludeResultsBestCsv) {
+  const ScopedTempDir temp("capfit_fit_best");
+  std::string error;
+  ASSERT_TRUE(WriteFitOutputs(temp.path(), Population(), FitOptions{}, &error)) << error;
+  std::ifstream in(temp.path() + "/results-best.csv", std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), FitResultsBestCsv(Population()));
+}
+
+// A 1-d dataset's values (its length checked against n).
+template <typename T>
+std::vector<T> ReadColumn(const H5::Group& g, const std::string& name, const H5::PredType& type,
+                          hsize_t n) {
+  const H5::DataSet d = g.openDataSet(name);
+  EXPECT_EQ(d.getSpace().getSimpleExtentNdims(), 1) << name;
+  EXPECT_EQ(static_cast<hsize_t>(d.getSpace().getSimpleExtentNpoints()), n) << name;
+  std::vector<T> v(n);
+  if (n > 0) d.read(v.data(), type);
+  return v;
+}
+
+std::vector<std::string> ReadStrings(const H5::Group& g, const std::string& name, hsize_t n) {
+  const H5::DataSet d = g.openDataSet(name);
+  EXPECT_EQ(d.getStrType().getCset(), H5T_CSET_UTF8) << name;
+  EXPECT_TRUE(d.getStrType().isVariableStr()) << name;
+  EXPECT_EQ(static_cast<hsize_t>(d.getSpace().getSimpleExtentNpoints()), n) << name;
+  if (n == 0) return {};
+  std::vector<char*> raw(n);
+  d.read(raw.data(), d.getStrType());
+  const std::vector<std::string> v(raw.begin(), raw.end());
+  H5::DataSet::vlenReclaim(raw.data(), d.getStrType(), d.getSpace());
+  return v;
+}
+
+// results.h5 /population: the table of results-best.csv, one 1-d dataset per column of one row
+// per capsule, in the `columns` order, NaN kept, numbers with their units; /capsules unchanged.
+TEST(FitIo, Hdf5PopulationTableReadsBack) {
+  const ScopedTempDir temp("capfit_fit_population");
+  std::string error;
+  ASSERT_TRUE(WriteFitResultsHdf5(temp.path(), Population(), FitOptions{}, &error)) << error;
+  H5::H5File f(temp.path() + "/results.h5", H5F_ACC_RDONLY);
+  EXPECT_EQ(f.openGroup("capsules").getNumObjs(), 3u);
+  EXPECT_DOUBLE_EQ(ReadDouble(f.openGroup("capsules/x, y/laws/es"), "delta_aic"), 7.5);
+  const H5::Group g = f.openGroup("population");
+  EXPECT_EQ(ReadString(g, "columns"), kPopulationHeader);
+  EXPECT_EQ(g.getNumObjs(), 19u);  // one dataset per column
+  EXPECT_EQ(ReadStrings(g, "id", 3), (std::vector<std::string>{"x, y", "a<b&\"c\"", "none"}));
+  EXPECT_EQ(ReadStrings(g, "best_law", 3), (std::vector<std::string>{"sk", "sk", ""}));
+  EXPECT_EQ(ReadStrings(g, "law_param_name", 3), (std::vector<std::string>{"C", "C", ""}));
+  EXPECT_EQ(ReadStrings(g, "second_law", 3), (std::vector<std::string>{"es", "", ""}));
+  EXPECT_EQ(ReadStrings(g, "status", 3),
+            (std::vector<std::string>{"converged", "converged", "no_steady_state"}));
+  EXPECT_EQ(ReadStrings(g, "message", 3)[2], "no law converged, none steady");
+  const H5::PredType& dbl = H5::PredType::NATIVE_DOUBLE;
+  const std::vector<double> alpha = ReadColumn<double>(g, "alpha", dbl, 3);
+  EXPECT_DOUBLE_EQ(alpha[0], 0.025);
+  EXPECT_DOUBLE_EQ(alpha[1], 0.025);
+  EXPECT_TRUE(std::isnan(alpha[2]));
+  const std::vector<double> gs = ReadColumn<double>(g, "Gs", dbl, 3);
+  EXPECT_DOUBLE_EQ(gs[0], 0.012);
+  EXPECT_TRUE(std::isnan(gs[1]));  // eps given per profile
+  EXPECT_TRUE(std::isnan(gs[2]));
+  const std::vector<double> second = ReadColumn<double>(g, "delta_aic_second", dbl, 3);
+  EXPECT_DOUBLE_EQ(second[0], 7.5);
+  EXPECT_TRUE(std::isnan(second[1]));
+  EXPECT_DOUBLE_EQ(ReadColumn<double>(g, "law_param_err", dbl, 3)[0], 0.3);
+  EXPECT_DOUBLE_EQ(ReadColumn<double>(g, "size", dbl, 3)[2], 0.79);
+  EXPECT_EQ(ReadColumn<int>(g, "profiles", H5::PredType::NATIVE_INT, 3),
+            (std::vector<int>{1, 1, 2}));
+  EXPECT_EQ(ReadString(g.openDataSet("Gs"), "units"), "N/m");
+  EXPECT_EQ(ReadString(g.openDataSet("rms"), "units"), "R");
+  EXPECT_EQ(ReadString(g.openDataSet("alpha"), "units"), "1");
+  EXPECT_FALSE(g.openDataSet("id").attrExists("units"));
+}
+
+// No capsule yet (a batch before its first one): the table is there, every column empty.
+TEST(FitIo, Hdf5PopulationTableOfNoCapsules) {
+  const ScopedTempDir temp("capfit_fit_population");
+  std::string error;
+  ASSERT_TRUE(WriteFitResultsHdf5(temp.path(), {}, FitOptions{}, &error)) << error;
+  H5::H5File f(temp.path() + "/results.h5", H5F_ACC_RDONLY);
+  const H5::Group g = f.openGroup("population");
+  EXPECT_EQ(ReadString(g, "columns"), kPopulationHeader);
+  EXPECT_EQ(ReadStrings(g, "id", 0), std::vector<std::string>{});
+  EXPECT_EQ(ReadColumn<double>(g, "alpha", H5::PredType::NATIVE_DOUBLE, 0), std::vector<double>{});
 }
 
 int Count(const std::string& text, const std::string& what) {
@@ -311,10 +461,12 @@ int Count(const std::string& text, const std::string& what) {
 TEST(FitReport, SelfContainedEscapedWithOneSvgPerFigure) {
   const std::string html = FitReportHtml({Sample()}, FitOptions{});
   EXPECT_EQ(Count(html, "<script"), 0);
-  EXPECT_EQ(Count(html, "href="), 0);
+  EXPECT_EQ(Count(html, "href=\""), Count(html, "href=\"#"));  // links within the page only
   EXPECT_EQ(Count(html, "src="), 0);
-  EXPECT_EQ(Count(html, "<svg"), 2);
-  EXPECT_EQ(Count(html, "<figure>"), 2);
+  // The capsule's section; the overview before it has its own plots (fit_report_test.cc).
+  const std::string section = html.substr(html.find("<details"));
+  EXPECT_EQ(Count(section, "<svg"), 2);
+  EXPECT_EQ(Count(section, "<figure>"), 2);
   EXPECT_EQ(Count(html, "a<b"), 0);
   EXPECT_NE(html.find("Capsule a&lt;b&amp;&quot;c&quot;"), std::string::npos);
   EXPECT_NE(html.find("<tr class=\"nss\">"), std::string::npos);

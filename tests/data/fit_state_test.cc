@@ -99,6 +99,14 @@ FittedCapsule Sample() {
   f.critical.eps_c = Eigen::VectorXd{{0.02 / 3.0, 0.031, 0.07}};
   f.critical.wall_seconds = 4.0 / 3.0;
   f.critical.preset = "fine";
+  f.curve.eps = Eigen::VectorXd{{0.02 / 3.0, 0.04 / 3.0}};
+  f.curve.Lx = Eigen::VectorXd{{1.7 / 3.0, 1.9 / 7.0}};
+  f.curve.Ly = Eigen::VectorXd{{1.6 / 3.0, 1.5 / 7.0}};
+  f.curve.Lfr = Eigen::VectorXd{{1.65 / 3.0, 1.8 / 7.0}};
+  f.curve.Cr = Eigen::VectorXd{{0.4 / 3.0, -0.2 / 7.0}};
+  f.curve.failure = SolveFailure::kFold;
+  f.curve.failed_eps = 0.06 / 7.0;
+  f.curve.message = "no steady state: fold at eps 0.0086";
 
   LawFit sk;
   sk.law = FitLaw::kSkalak;
@@ -306,6 +314,15 @@ void ExpectSame(const FittedCapsule& a, const FittedCapsule& b) {
   EXPECT_EQ(ca.eps_c, cb.eps_c);
   ExpectSame(ca.wall_seconds, cb.wall_seconds, "critical.wall_seconds");
   EXPECT_EQ(ca.preset, cb.preset);
+  const ModelCurve &va = fa.curve, &vb = fb.curve;
+  EXPECT_EQ(va.eps, vb.eps);
+  EXPECT_EQ(va.Lx, vb.Lx);
+  EXPECT_EQ(va.Ly, vb.Ly);
+  EXPECT_EQ(va.Lfr, vb.Lfr);
+  EXPECT_EQ(va.Cr, vb.Cr);
+  EXPECT_EQ(va.failure, vb.failure);
+  ExpectSame(va.failed_eps, vb.failed_eps, "curve.failed_eps");
+  EXPECT_EQ(va.message, vb.message);
   ASSERT_EQ(fa.laws.size(), fb.laws.size());
   for (std::size_t k = 0; k < fa.laws.size(); ++k)
     ExpectSame(fa.laws[k], fb.laws[k], "fit.laws[" + std::to_string(k) + "]");

@@ -80,8 +80,8 @@ TEST_F(FitBatch, ResumesAndRefitsWhenTheOptionsChange) {
   ASSERT_EQ(r.capsules.size(), 2u);
   EXPECT_EQ(r.capsules[0].fit.id, "a_capsule");  // folder order, whichever finished first
   EXPECT_EQ(r.resumed, 0);
-  for (const char* file : {"results.json", "results.csv", "results.h5", "report.html",
-                           "capsules/a_capsule.json", "capsules/b_capsule.json"})
+  for (const char* file : {"results.json", "results.csv", "results-best.csv", "results.h5",
+                           "report.html", "capsules/a_capsule.json", "capsules/b_capsule.json"})
     EXPECT_TRUE(fs::exists(dir_ / ("out/" + std::string(file)))) << file;
   ASSERT_FALSE(progress.empty());
   EXPECT_EQ(progress.back(), 2);  // two law fits in all
