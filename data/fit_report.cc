@@ -8,8 +8,10 @@
 #include "data/atomic_file.h"
 #include "data/fit_overview.h"
 #include "data/html_util.h"
+#include "data/svg_plot.h"
 #include "data/units.h"
 #include "data/version.h"
+#include "inverse/profile_metrics.h"
 
 namespace capfit {
 namespace {
@@ -204,6 +206,79 @@ void CriticalRouteLine(std::ostringstream& s, const CriticalRouteResult& c) {
 
 // A collapsible section: its summary line names the capsule, its best law and status; the overview
 // links to its id.
+// The measured profiles' Lx, Lfr and Cr against their eps (red circles; the descriptors of each
+// profile's averaged half-profile, ComputeDescriptors) and the best law's along eps at its fitted
+// parameters (its model curve, a line in the law's colour): the reference paper's figures 11
+// and 12, one plot each.
+void DescriptorFigures(std::ostringstream& s, const FittedCapsule& c, const LawFit& best) {
+  const ModelCurve& curve = c.fit.curve;
+  std::vector<double> eps;
+  std::vector<ProfileDescriptors> measured;
+  for (std::size_t i = 0; i < c.measured.profiles.size() && i < best.profiles.size(); ++i) {
+    const ProfileDescriptors d = ComputeDescriptors(c.measured.profiles[i].points);
+    if (d.status != ProfileStatus::kOk || !std::isfinite(best.profiles[i].eps)) continue;
+    eps.push_back(best.profiles[i].eps);
+    measured.push_back(d);
+  }
+  if (eps.empty() && curve.eps.size() == 0) return;
+  struct Panel {
+    const Eigen::VectorXd* model;
+    double ProfileDescriptors::*value;
+    const char* label;
+  };
+  const Panel panels[] = {
+      {&curve.Lx, &ProfileDescriptors::Lx,
+       "L<tspan baseline-shift=\"sub\" font-size=\"8\">x</tspan> (R)"},
+      {&curve.Lfr, &ProfileDescriptors::Lfr,
+       "L<tspan baseline-shift=\"sub\" font-size=\"8\">fr</tspan> (R)"},
+      {&curve.Cr, &ProfileDescriptors::Cr,
+       "C<tspan baseline-shift=\"sub\" font-size=\"8\">r</tspan> (1/R)"}};
+  double eps_min = std::numeric_limits<double>::infinity(), eps_max = -eps_min;
+  for (double e : eps) {
+    eps_min = std::min(eps_min, e);
+    eps_max = std::max(eps_max, e);
+  }
+  if (curve.eps.size() > 0) {
+    eps_min = std::min(eps_min, curve.eps.minCoeff());
+    eps_max = std::max(eps_max, curve.eps.maxCoeff());
+  }
+  const svg::Axis x = svg::NiceAxis(eps_min, eps_max, svg::kLeft, svg::kRight);
+  const char* colour = svg::StyleOf(best.law).colour;
+  for (const Panel& panel : panels) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const ProfileDescriptors& d : measured) {
+      lo = std::min(lo, d.*panel.value);
+      hi = std::max(hi, d.*panel.value);
+    }
+    if (panel.model->size() > 0) {
+      lo = std::min(lo, panel.model->minCoeff());
+      hi = std::max(hi, panel.model->maxCoeff());
+    }
+    const svg::Axis y = svg::NiceAxis(lo, hi, svg::kBottom, svg::kTop);
+    s << "<figure class=\"plot\">\n" << svg::SvgOpen(svg::kRight + 20);
+    svg::Frame(s, &x, y, svg::kRight, "&#949;", panel.label);
+    if (panel.model->size() > 0) {
+      s << "<path d=\"";
+      for (Eigen::Index k = 0; k < panel.model->size(); ++k)
+        s << (k == 0 ? "M" : "L") << Sig(x(curve.eps[k])) << "," << Sig(y((*panel.model)[k]));
+      s << "\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1.5\"/>\n";
+    }
+    for (std::size_t k = 0; k < eps.size(); ++k)
+      s << "<circle cx=\"" << Sig(x(eps[k])) << "\" cy=\"" << Sig(y(measured[k].*panel.value))
+        << "\" r=\"3.5\" fill=\"none\" stroke=\"#c00\" stroke-width=\"1.5\"/>\n";
+    s << "</svg>\n</figure>\n";
+  }
+  s << "<p>Descriptors against &epsilon;: the measured profiles (red circles) and the "
+    << ToString(best.law) << " model at its fitted parameters (line, " << curve.eps.size()
+    << " steady shapes)";
+  if (curve.failure != SolveFailure::kNone)
+    s << "; its continuation ended before &epsilon; = " << Cell(curve.failed_eps) << " ("
+      << ToString(curve.failure) << ")";
+  else if (curve.eps.size() == 0 && !curve.message.empty())
+    s << "; no model curve: " << Escape(curve.message);
+  s << ".</p>\n";
+}
+
 void CapsuleSection(std::ostringstream& s, const FittedCapsule& c, bool open) {
   const CapsuleFit& fit = c.fit;
   const LawFit* best = BestLaw(fit);
@@ -221,6 +296,7 @@ void CapsuleSection(std::ostringstream& s, const FittedCapsule& c, bool open) {
   } else {
     ParameterTable(s, *best);
     CriticalRouteLine(s, fit.critical);
+    DescriptorFigures(s, c, *best);
   }
   for (std::size_t i = 0; i < c.measured.profiles.size(); ++i) {
     const MeasuredProfile& m = c.measured.profiles[i];

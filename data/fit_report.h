@@ -9,7 +9,9 @@
 //      index, open when the report holds one capsule. Inside: the law comparison (rank, status,
 //      rms, AIC, delta AIC, BIC, evaluations; laws without a steady state at the measured flow
 //      strengths marked with their message), the best law's parameters with their 1-sigma errors,
-//      and per profile two figures in the manner of the reference paper's figures 13-18: the full
+//      the reference paper's figures 11 and 12 for the capsule (Lx, Lfr and Cr of the measured
+//      profiles against their eps, and the best law's model curve, inverse/model_curve.h), and per
+//      profile two figures in the manner of the reference paper's figures 13-18: the full
 //      outline (half-profiles mirrored) of the measured points and the models in the tube (walls
 //      at r = +-1, equal aspect ratio, lengths in R; best law solid, the others dashed), and the
 //      residual distance of each measured point to the best model.

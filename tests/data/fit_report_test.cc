@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <regex>
 #include <set>
@@ -205,6 +206,47 @@ TEST(FitReportOverview, PlotsHaveOneMarkerPerCapsuleWithAValue) {
   const std::string no_gs = FitReportHtml(batch, Options());
   EXPECT_EQ(Count(no_gs, "clip-gs"), 0);
   EXPECT_NE(no_gs.find("No capsule has a fitted G<sub>s</sub>"), std::string::npos);
+}
+
+// The descriptor figures of a capsule (the paper's figures 11 and 12): three plots (Lx, Lfr, Cr)
+// each with the measured profiles' descriptors (here two spheres of radius 0.8 R, front pole
+// first, at eps 0.05 and 0.1) as circles and the model curve as one path through its 3 steady
+// points; the caption says where the continuation ended and why.
+TEST(FitReport, DescriptorFiguresShowTheProfilesAndTheModelCurve) {
+  FittedCapsule c = Batch()[1];
+  Eigen::Matrix2Xd sphere(2, 41);
+  for (int i = 0; i <= 40; ++i)
+    sphere.col(i) << 0.8 * std::cos(M_PI * i / 40), 0.8 * std::sin(M_PI * i / 40);
+  LawFit& best = c.fit.laws[0];
+  for (double eps : {0.05, 0.1}) {
+    MeasuredProfile m;
+    m.name = "p" + std::to_string(c.measured.profiles.size());
+    m.points = sphere;
+    c.measured.profiles.push_back(m);
+    ProfileFit p;
+    p.name = m.name;
+    p.eps = eps;
+    best.profiles.push_back(p);
+  }
+  c.fit.curve.eps = Eigen::VectorXd{{0.04, 0.08, 0.12}};
+  c.fit.curve.Lx = Eigen::VectorXd{{1.6, 1.62, 1.65}};
+  c.fit.curve.Ly = Eigen::VectorXd{{1.6, 1.58, 1.56}};
+  c.fit.curve.Lfr = Eigen::VectorXd{{1.6, 1.55, 1.52}};
+  c.fit.curve.Cr = Eigen::VectorXd{{1.2, -0.3, -0.8}};
+  c.fit.curve.failure = SolveFailure::kFold;
+  c.fit.curve.failed_eps = 0.16;
+  const std::string html = FitReportHtml({c}, Options());
+  const std::string section = Between(html, "<details", "</details>");
+  for (const char* label : {">x</tspan> (R)</text>", ">fr</tspan> (R)</text>",
+                            ">r</tspan> (1/R)</text>"})
+    EXPECT_EQ(Count(section, label), 1) << label;
+  EXPECT_EQ(Count(section, "r=\"3.5\" fill=\"none\" stroke=\"#c00\""), 3 * 2);
+  const std::regex curve("<path d=\"M[-0-9.e]+,[-0-9.e]+L[-0-9.e]+,[-0-9.e]+L[-0-9.e]+,[-0-9.e]+\" "
+                         "fill=\"none\" stroke=\"#d95f02\"");  // sk's colour
+  EXPECT_EQ(std::distance(std::sregex_iterator(section.begin(), section.end(), curve),
+                          std::sregex_iterator()),
+            3);
+  EXPECT_NE(section.find("ended before &epsilon; = 0.16 (fold)"), std::string::npos);
 }
 
 }  // namespace
