@@ -17,44 +17,14 @@ counts. Standard library only.
 import json
 import os
 import shutil
-import subprocess
 import sys
+
+from cli_common import INVALID_DATA, USAGE, fail, read, runner, without_wall_times
 
 CAPFIT, WORK = sys.argv[1], sys.argv[2]
 FIT = ["--laws", "nh", "--preset", "fast", "--quiet"]
-# Runs are independent of a Slurm job this test may itself run in.
-ENV = {k: v for k, v in os.environ.items() if not k.startswith("SLURM_ARRAY_")}
-INVALID_DATA, USAGE = 6, 2
 FILES = ("results.json", "results.csv", "results.h5", "report.html")
-
-
-def fail(message):
-    print("FAIL: " + message)
-    sys.exit(1)
-
-
-def run(args, expect=0, env=None, says=None):
-    p = subprocess.run([CAPFIT] + args, capture_output=True, text=True,
-                       env=dict(ENV, **(env or {})))
-    if p.returncode != expect:
-        fail("%s (env %s) exited %d, expected %d\n%s%s"
-             % (args, env, p.returncode, expect, p.stdout, p.stderr))
-    if says and says not in p.stderr:
-        fail("%s: the message does not say %r:\n%s" % (args, says, p.stderr))
-    return p
-
-
-def read(path):
-    with open(path, "rb") as f:
-        return f.read()
-
-
-def without_wall_times(value):
-    if isinstance(value, dict):
-        return {k: without_wall_times(v) for k, v in value.items() if k != "wall_seconds"}
-    if isinstance(value, list):
-        return [without_wall_times(v) for v in value]
-    return value
+run = runner(CAPFIT)
 
 
 def refused(args, says):

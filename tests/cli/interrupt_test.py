@@ -24,22 +24,14 @@ import subprocess
 import sys
 import time
 
+from cli_common import fail, read, runner, without_wall_times
+
 CAPFIT, WORK, MODE = sys.argv[1], sys.argv[2], sys.argv[3]
 FIT_ARGS = ["--laws", "nh", "--preset", "fast"]  # one free parameter: about 3 s per capsule
 SWEEP_ARGS = ["sweep", "--law", "sk", "--alpha", "0.02,0.03,0.04", "--size", "0.8",
               "--eps", "0.01,0.02,0.03", "--preset", "fast"]
 
-
-def fail(message):
-    print("FAIL: " + message)
-    sys.exit(1)
-
-
-def run(args, expect=0):
-    p = subprocess.run([CAPFIT] + args, capture_output=True, text=True)
-    if p.returncode != expect:
-        fail("%s exited %d, expected %d\n%s%s" % (args, p.returncode, expect, p.stdout, p.stderr))
-    return p
+run = runner(CAPFIT)
 
 
 def capsules():
@@ -104,19 +96,6 @@ def temporaries(out, kind):
     return left
 
 
-def read(path):
-    with open(path, "rb") as f:
-        return f.read()
-
-
-def without_timing(j):
-    if isinstance(j, dict):
-        return {k: without_timing(v) for k, v in j.items() if k != "wall_seconds"}
-    if isinstance(j, list):
-        return [without_timing(v) for v in j]
-    return j
-
-
 def compare_outputs(kind, out, ref):
     # results.h5 holds the fits' durations too (wall_seconds attributes), so it is not compared.
     files = ["results.csv"] if kind == "fit" else ["sweep.csv", "sweep.h5"]
@@ -124,15 +103,15 @@ def compare_outputs(kind, out, ref):
         if read(os.path.join(out, name)) != read(os.path.join(ref, name)):
             fail("%s differs from the uninterrupted run's" % name)
     if kind == "fit":
-        a = without_timing(json.loads(read(os.path.join(out, "results.json"))))
-        b = without_timing(json.loads(read(os.path.join(ref, "results.json"))))
+        a = without_wall_times(json.loads(read(os.path.join(out, "results.json"))))
+        b = without_wall_times(json.loads(read(os.path.join(ref, "results.json"))))
         if a != b:
             fail("results.json differs from the uninterrupted run's (wall_seconds removed)")
     mine = states(kind, out)
     for name, (_, content) in states(kind, ref).items():
         if name not in mine:
             fail("state file %s missing after the rerun" % name)
-        if without_timing(json.loads(mine[name][1])) != without_timing(json.loads(content)):
+        if without_wall_times(json.loads(mine[name][1])) != without_wall_times(json.loads(content)):
             fail("state file %s differs from the uninterrupted run's (wall_seconds removed)" % name)
 
 

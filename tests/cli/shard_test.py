@@ -16,37 +16,15 @@ only.
 """
 import os
 import shutil
-import subprocess
 import sys
+
+from cli_common import INVALID_DATA, USAGE, fail, read, runner
 
 CAPFIT, WORK = sys.argv[1], sys.argv[2]
 GRID = ["sweep", "--law", "sk", "--alpha", "0.02,0.03", "--size", "0.75,0.8,0.85",
         "--preset", "fast", "--quiet"]
 SWEEP = GRID + ["--eps", "0.01,0.02"]
-# Runs are independent of a Slurm job this test may itself run in.
-ENV = {k: v for k, v in os.environ.items() if not k.startswith("SLURM_ARRAY_")}
-INVALID_DATA, USAGE = 6, 2
-
-
-def fail(message):
-    print("FAIL: " + message)
-    sys.exit(1)
-
-
-def run(args, expect=0, env=None, says=None):
-    p = subprocess.run([CAPFIT] + args, capture_output=True, text=True,
-                       env=dict(ENV, **(env or {})))
-    if p.returncode != expect:
-        fail("%s (env %s) exited %d, expected %d\n%s%s"
-             % (args, env, p.returncode, expect, p.stdout, p.stderr))
-    if says and says not in p.stderr:
-        fail("%s: the message does not say %r:\n%s" % (args, says, p.stderr))
-    return p
-
-
-def read(path):
-    with open(path, "rb") as f:
-        return f.read()
+run = runner(CAPFIT)
 
 
 def same_files(out, ref, what):
