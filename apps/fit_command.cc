@@ -56,11 +56,6 @@ class Progress {
   Clock::time_point start_;
 };
 
-constexpr capfit::ProfileMetric kMetrics[] = {
-    capfit::ProfileMetric::kRmsClosestPoint, capfit::ProfileMetric::kSymmetricRms,
-    capfit::ProfileMetric::kHausdorff, capfit::ProfileMetric::kSymmetricDifferenceArea,
-    capfit::ProfileMetric::kDescriptors};
-
 bool ParseOptions(const FitArgs& a, capfit::FitOptions* o, std::string* error) {
   if (!capfit::ParseFitLawList(a.laws, &o->laws, error)) {
     *error = "--laws: " + *error;
@@ -179,7 +174,7 @@ CLI::Option* AddFitOptions(CLI::App* cmd, FitArgs& a) {
                   "come from the sensitivities")
       ->check(CLI::IsMember({"sensitivity", "differences"}));
   std::vector<std::string> metrics;
-  for (capfit::ProfileMetric m : kMetrics) metrics.push_back(capfit::ToString(m));
+  for (capfit::ProfileMetric m : capfit::kProfileMetrics) metrics.push_back(capfit::ToString(m));
   cmd->add_option("--metric", a.metric, "Profile distance minimised by nlopt")
       ->check(CLI::IsMember(metrics));
   cmd->add_option("--preset", a.preset, "Forward resolution: fast, standard, fine, extra")

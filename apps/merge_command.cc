@@ -22,7 +22,8 @@ int MergeFit(const std::string& out, const std::vector<std::string>& inputs) {
   }
   for (const std::string& s : r.skipped)
     std::fprintf(stderr, "capfit merge: skipped by its shard: %s\n", s.c_str());
-  std::printf("%s; wrote results.json, results.csv, results.h5 and report.html in %s\n",
+  std::printf("%s; wrote results.json, results.csv, results-best.csv, results.h5 and report.html "
+              "in %s\n",
               r.BriefReport().c_str(), out.c_str());
   return kOk;
 }

@@ -106,13 +106,6 @@ std::string LinkName(const std::string& s) {
   return n;
 }
 
-// The --atlas files of a fit, as results.json and results.h5 record them.
-std::vector<std::string> AtlasSources(const FitOptions& options) {
-  std::vector<std::string> sources;
-  for (const auto& atlas : options.atlases) sources.push_back(atlas->source);
-  return sources;
-}
-
 std::string Join(const std::vector<std::string>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];

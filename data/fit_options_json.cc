@@ -6,6 +6,12 @@
 
 namespace capfit {
 
+std::vector<std::string> AtlasSources(const FitOptions& options) {
+  std::vector<std::string> sources;
+  for (const auto& atlas : options.atlases) sources.push_back(atlas->source);
+  return sources;
+}
+
 nlohmann::json FitOptionsJson(const FitOptions& options) {
   nlohmann::json o;
   o["laws"] = nlohmann::json::array();
@@ -15,8 +21,7 @@ nlohmann::json FitOptionsJson(const FitOptions& options) {
   o["preset"] = options.preset;
   o["free_eps"] = options.free_eps;
   o["max_wall_seconds"] = options.max_wall_seconds;
-  o["atlases"] = nlohmann::json::array();
-  for (const auto& atlas : options.atlases) o["atlases"].push_back(atlas->source);
+  o["atlases"] = AtlasSources(options);
   return o;
 }
 

@@ -7,12 +7,15 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "inverse/fit.h"
 
 namespace capfit {
 
 nlohmann::json FitOptionsJson(const FitOptions& options);
+// The --atlas files of a fit (each atlas's source), as the result files record them.
+std::vector<std::string> AtlasSources(const FitOptions& options);
 // False with *error naming the field.
 bool ParseFitOptionsJson(const nlohmann::json& j, FitOptions* options, std::string* error);
 

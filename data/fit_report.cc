@@ -204,8 +204,6 @@ void CriticalRouteLine(std::ostringstream& s, const CriticalRouteResult& c) {
     s << Escape(ToString(c.status)) << ": " << Escape(c.message) << ".</p>\n";
 }
 
-// A collapsible section: its summary line names the capsule, its best law and status; the overview
-// links to its id.
 // The measured profiles' Lx, Lfr and Cr against their eps (red circles; the descriptors of each
 // profile's averaged half-profile, ComputeDescriptors) and the best law's along eps at its fitted
 // parameters (its model curve, a line in the law's colour): the reference paper's figures 11
@@ -279,6 +277,8 @@ void DescriptorFigures(std::ostringstream& s, const FittedCapsule& c, const LawF
   s << ".</p>\n";
 }
 
+// A collapsible section: its summary line names the capsule, its best law and status; the overview
+// links to its id.
 void CapsuleSection(std::ostringstream& s, const FittedCapsule& c, bool open) {
   const CapsuleFit& fit = c.fit;
   const LawFit* best = BestLaw(fit);

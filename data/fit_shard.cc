@@ -25,7 +25,10 @@ nlohmann::json FitShardJson(const FitShardRecord& r) {
   j["folders"] = r.folders;
   j["entries"] = nlohmann::json::array();
   for (const FitShardEntry& e : r.entries)
-    j["entries"].push_back({{"folder", e.folder}, {"state", e.state}, {"reason", e.reason}});
+    j["entries"].push_back({{"folder", e.folder},
+                            {"state", e.state},
+                            {"fingerprint", e.fingerprint},
+                            {"reason", e.reason}});
   return j;
 }
 
@@ -55,13 +58,22 @@ bool ParseFitShard(const nlohmann::json& j, FitShardRecord* record, std::string*
   for (const nlohmann::json& e : entries) {
     FitShardEntry entry;
     if (!e.is_object() || !Field(e, "folder", &entry.folder, &why) ||
-        !Field(e, "state", &entry.state, &why) || !Field(e, "reason", &entry.reason, &why)) {
+        !Field(e, "state", &entry.state, &why) ||
+        !Field(e, "fingerprint", &entry.fingerprint, &why) ||
+        !Field(e, "reason", &entry.reason, &why)) {
       *error = "entries: " + (why.empty() ? std::string("not an object") : why);
       return false;
     }
     if (entry.folder < 0 || entry.folder >= static_cast<int>(r.folders.size())) {
       *error = "entries: folder " + std::to_string(entry.folder) + " is not one of the " +
                std::to_string(r.folders.size()) + " folders";
+      return false;
+    }
+    // A stored fit lies in the shard's capsules/ folder, never elsewhere.
+    if (!entry.state.empty() &&
+        (entry.state.rfind("capsules/", 0) != 0 || entry.state.find("..") != std::string::npos ||
+         entry.state.find('/', 9) != std::string::npos)) {
+      *error = "entries: state '" + entry.state + "' is not a file in the shard's capsules/";
       return false;
     }
     r.entries.push_back(std::move(entry));

@@ -23,10 +23,11 @@ inline constexpr const char* kFitShardName = "shard.json";
 inline constexpr int kFitShardVersion = 1;
 
 struct FitShardEntry {
-  int folder = 0;      // index in FitShardRecord::folders
-  std::string state;   // the stored fit (data/fit_state.h), relative to the shard's folder;
-                       // empty when skipped
-  std::string reason;  // why it was skipped (the folder's read errors)
+  int folder = 0;            // index in FitShardRecord::folders
+  std::string state;         // the stored fit (data/fit_state.h), relative to the shard's
+                             // folder (capsules/<name>.json); empty when skipped
+  std::string fingerprint;   // the stored fit's (FitFingerprint, inverse/fit_batch.h)
+  std::string reason;        // why it was skipped (the folder's read errors)
 };
 
 struct FitShardRecord {

@@ -1,7 +1,8 @@
 // The SVG plots of report.html (fit_overview.cc's population plots, fit_report.cc's descriptor
 // figures): a fixed frame in pixels, linear axes with about five round ticks, the frame with its
 // grid, tick labels and axis labels, and a colour and marker shape per membrane law. Internal to
-// the data library; every number written with html::Sig.
+// the data library; every number computed from the data is written with html::Sig (the frame's
+// constants as they are).
 #ifndef CAPFIT_DATA_SVG_PLOT_H_
 #define CAPFIT_DATA_SVG_PLOT_H_
 

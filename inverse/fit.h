@@ -252,7 +252,8 @@ CapsuleFit FitCapsule(const MeasuredCapsule& capsule, const FitOptions& options)
 // One law.
 LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOptions& options);
 // Ranks the capsule's law fits (converged first, by AIC) and, with options.critical_route, runs
-// the critical route with the best law, and with options.model_curve its curve along eps. The laws may have been fitted on different threads.
+// the critical route with the best law, and with options.model_curve its curve along eps. The
+// laws may have been fitted on different threads.
 CapsuleFit RankLawFits(const MeasuredCapsule& capsule, std::vector<LawFit> laws,
                        const FitOptions& options);
 // What one law's fit costs, relative to others, to order a batch longest first: the forward solves

@@ -177,11 +177,13 @@ FitBatchResult RunFitBatch(const std::vector<std::string>& folders,
 
   // Reading the folders and the stored results is cheap: done first, in order.
   std::vector<std::string> states(n), fingerprints(n), skipped(n);
+  std::vector<bool> unreadable(n, false);
   std::vector<size_t> to_fit;
   for (size_t i : mine) {
     FittedCapsule& c = capsules[i];
     std::vector<ReadError> errors;
     if (!LoadMeasuredCapsule(folders[i], &c.measured, &errors)) {
+      unreadable[i] = true;
       std::string& why = skipped[i];
       for (const ReadError& r : errors) why += "\n  " + r.ToString();
       result.skipped.push_back(folders[i] + ":" + why);
@@ -265,11 +267,13 @@ FitBatchResult RunFitBatch(const std::vector<std::string>& folders,
   if (options.shard) {
     record.complete = io_error.empty() && !Stopped(fit_options);
     for (size_t i : mine) {
-      FitShardEntry e{static_cast<int>(i), "", skipped[i]};
-      if (finished[i])
+      FitShardEntry e{static_cast<int>(i), "", "", skipped[i]};
+      if (finished[i]) {
         e.state = "capsules/" + fs::path(states[i]).filename().string();
-      else if (skipped[i].empty())
+        e.fingerprint = fingerprints[i];
+      } else if (!unreadable[i]) {
         record.complete = false;  // neither fitted nor skipped: cut short
+      }
       record.entries.push_back(std::move(e));
     }
     std::string e;

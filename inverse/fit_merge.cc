@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "data/atomic_file.h"
@@ -21,13 +23,13 @@ bool IsShardFolder(const fs::path& p) {
          fs::exists(p / kFitShardName, ec);
 }
 
-// The shard folders an input stands for, sorted.
+// The shard folders an input stands for, sorted; none where it cannot be read.
 std::vector<fs::path> ShardFolders(const fs::path& input) {
   std::error_code ec;
   if (fs::exists(input / kFitShardName, ec)) return {input};
   std::vector<fs::path> found;
-  for (const fs::directory_entry& e : fs::directory_iterator(input, ec))
-    if (e.is_directory() && IsShardFolder(e.path())) found.push_back(e.path());
+  for (fs::directory_iterator it(input, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_directory(ec) && IsShardFolder(it->path())) found.push_back(it->path());
   std::sort(found.begin(), found.end());
   return found;
 }
@@ -71,7 +73,7 @@ FitMergeResult MergeFitShards(const std::string& out, const std::vector<std::str
   // One whole batch: shards 0..N-1 of one N, each once and complete, of one batch.
   const FitShardRecord& first = records[0];
   const int n = first.shard.count;
-  std::vector<const fs::path*> by_index(n, nullptr);
+  std::map<int, const fs::path*> by_index;  // (not a vector of N: N comes from a file)
   for (size_t i = 0; i < records.size(); ++i) {
     const FitShardRecord& s = records[i];
     const std::string name = folders[i].string();
@@ -79,7 +81,7 @@ FitMergeResult MergeFitShards(const std::string& out, const std::vector<std::str
       return invalid(name + " is shard " + std::to_string(s.shard.index) + " of " +
                      std::to_string(s.shard.count) + ", " + folders[0].string() + " one of " +
                      std::to_string(n));
-    if (by_index[s.shard.index])
+    if (by_index.count(s.shard.index))
       return invalid("shard " + std::to_string(s.shard.index) + " of " + std::to_string(n) +
                      " twice: " + by_index[s.shard.index]->string() + " and " + name);
     by_index[s.shard.index] = &folders[i];
@@ -97,8 +99,8 @@ FitMergeResult MergeFitShards(const std::string& out, const std::vector<std::str
       return invalid(name + ": its capsule folders are not those of shard " +
                      std::to_string(s.shard.index) + " of " + std::to_string(n));
   }
-  for (int k = 0; k < n; ++k)
-    if (!by_index[k])
+  for (int k = 0; k < n; ++k)  // ends at the first missing shard, k <= the shards found
+    if (!by_index.count(k))
       return invalid("shard " + std::to_string(k) + " of " + std::to_string(n) +
                      " is missing (shard-" + std::to_string(k) + "-of-" + std::to_string(n) +
                      "/" + kFitShardName + ")");
@@ -107,6 +109,7 @@ FitMergeResult MergeFitShards(const std::string& out, const std::vector<std::str
   std::vector<FittedCapsule> capsules(first.folders.size());
   std::vector<bool> fitted(first.folders.size(), false);
   std::vector<std::string> skipped(first.folders.size());
+  std::set<std::string> ids;
   for (size_t i = 0; i < records.size(); ++i)
     for (const FitShardEntry& e : records[i].entries) {
       if (e.state.empty()) {
@@ -116,12 +119,16 @@ FitMergeResult MergeFitShards(const std::string& out, const std::vector<std::str
       std::string fingerprint;
       const std::string path = (folders[i] / e.state).string();
       if (!ReadFitState(path, &capsules[e.folder], &fingerprint, &error)) return invalid(error);
-      // FitFingerprint: the folder's files' hash, '-', the options' fingerprint.
+      // FitFingerprint: the folder's files' hash, '-', the options' fingerprint. Another one is
+      // another fit (a state overwritten since, by another capsule of the same file name).
       const std::string& options = records[i].options_fingerprint;
-      if (fingerprint.size() <= options.size() ||
-          fingerprint.compare(fingerprint.size() - options.size(), options.size(), options) != 0 ||
-          fingerprint[fingerprint.size() - options.size() - 1] != '-')
-        return invalid(path + ": fitted with other options than its shard records");
+      if (fingerprint != e.fingerprint || fingerprint.size() <= options.size() ||
+          fingerprint.compare(fingerprint.size() - options.size(), options.size(), options) != 0)
+        return invalid(path + ": not the fit its shard records (other options or inputs)");
+      // The results files hold one capsule per id (results.h5's groups are named by it).
+      if (!ids.insert(capsules[e.folder].fit.id).second)
+        return invalid(path + ": capsule id '" + capsules[e.folder].fit.id +
+                       "' twice in the batch");
       fitted[e.folder] = true;
     }
   std::vector<FittedCapsule> done;

@@ -4,8 +4,9 @@
 // each once and complete, all of the same capsule folders and options fingerprint, each owning
 // exactly its folders (data/shard.h) and each stored fit (data/fit_state.h) fitted with those
 // options. Then their capsules, in the batch's folder order, are written by WriteFitOutputs
-// (data/fit_outputs.h) into out/: the same results.json, results.csv, results.h5 and report.html
-// as the batch run whole, for the same fits. Nothing is written unless every check passes.
+// (data/fit_outputs.h) into out/: the same results.json, results.csv, results-best.csv,
+// results.h5 and report.html as the batch run whole, for the same fits. Nothing is written unless
+// every check passes (capsule ids included: one capsule per id, as the files need).
 #ifndef CAPFIT_INVERSE_FIT_MERGE_H_
 #define CAPFIT_INVERSE_FIT_MERGE_H_
 

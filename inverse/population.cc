@@ -11,9 +11,11 @@ WeightedMean InverseVarianceMean(const std::vector<double>& values,
   std::vector<double> x, w;
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) continue;
-    if (std::isfinite(errors[i]) && errors[i] != 0.0) {
+    // An error so small that its weight overflows is no better known than a zero one.
+    const double weight = 1.0 / (errors[i] * errors[i]);
+    if (std::isfinite(errors[i]) && std::isfinite(weight)) {
       x.push_back(values[i]);
-      w.push_back(1.0 / (errors[i] * errors[i]));
+      w.push_back(weight);
     } else {
       ++m.left_out;
     }

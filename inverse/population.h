@@ -23,7 +23,7 @@ namespace capfit {
 
 struct WeightedMean {
   int count = 0;     // values in the mean
-  int left_out = 0;  // finite values left out: their error is not finite, or zero
+  int left_out = 0;  // finite values left out: their error not finite, zero or below 1e-154
   double mean = std::numeric_limits<double>::quiet_NaN();  // NaN when count is 0
   double error = std::numeric_limits<double>::quiet_NaN();
   double spread = std::numeric_limits<double>::quiet_NaN();  // 0 for one value

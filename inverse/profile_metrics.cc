@@ -263,9 +263,7 @@ const char* ToString(ProfileMetric m) {
 }
 
 bool ParseProfileMetric(const std::string& name, ProfileMetric* metric) {
-  for (ProfileMetric m : {ProfileMetric::kRmsClosestPoint, ProfileMetric::kSymmetricRms,
-                          ProfileMetric::kHausdorff, ProfileMetric::kSymmetricDifferenceArea,
-                          ProfileMetric::kDescriptors})
+  for (ProfileMetric m : kProfileMetrics)
     if (name == ToString(m)) {
       *metric = m;
       return true;

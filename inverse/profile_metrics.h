@@ -50,6 +50,10 @@ enum class ProfileMetric {
   kDescriptors,
 };
 
+inline constexpr ProfileMetric kProfileMetrics[] = {
+    ProfileMetric::kRmsClosestPoint, ProfileMetric::kSymmetricRms, ProfileMetric::kHausdorff,
+    ProfileMetric::kSymmetricDifferenceArea, ProfileMetric::kDescriptors};
+
 const char* ToString(ProfileMetric m);
 // The inverse of ToString; false for another name.
 bool ParseProfileMetric(const std::string& name, ProfileMetric* metric);

@@ -8,11 +8,12 @@ preset, fitted with nh alone) and one that cannot be read, are fitted whole, the
 of 4: shard 1 through a Slurm array's SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT, shard 3 with
 --shard overriding contradictory Slurm variables. Each fit is the same computation wherever it
 runs, so the merged results.csv must equal the whole run's byte for byte and results.json must
-equal it apart from the wall times. The merged files must also equal, byte for byte and all four
+equal it apart from the wall times. The merged files must also equal, byte for byte and all five
 of them, the files a whole run writes when it resumes from the shards' stored capsules: the
 merge writes what the batch writes. capfit merge must refuse (exit 6, nothing written) a missing
-shard, a duplicated one, an incomplete one, one of another fit (options) and a mix of shard
-counts. Standard library only.
+shard, a duplicated one, an incomplete one, one of another fit (options), a mix of shard
+counts, one whose folders are not its own and a stored fit that is not the one its shard
+records. Standard library only.
 """
 import json
 import os
@@ -23,7 +24,7 @@ from cli_common import INVALID_DATA, USAGE, fail, read, runner, without_wall_tim
 
 CAPFIT, WORK = sys.argv[1], sys.argv[2]
 FIT = ["--laws", "nh", "--preset", "fast", "--quiet"]
-FILES = ("results.json", "results.csv", "results.h5", "report.html")
+FILES = ("results.json", "results.csv", "results-best.csv", "results.h5", "report.html")
 run = runner(CAPFIT)
 
 
@@ -111,4 +112,11 @@ shutil.rmtree(other)
 shutil.copytree(sharded, other)
 edit_record(os.path.join(other, "shard-3-of-4"), shard=1, shards=2)
 refused([merged, other], "is shard 1 of 2")
+edit_record(os.path.join(other, "shard-3-of-4"), shard=3, shards=4)
+with open(os.path.join(other, "shard-2-of-4", "shard.json")) as f:
+    entries = json.load(f)["entries"]
+edit_record(os.path.join(other, "shard-2-of-4"), entries=[dict(entries[0], folder=1)])
+refused([merged, other], "are not those of shard 2 of 4")
+edit_record(os.path.join(other, "shard-2-of-4"), entries=[dict(entries[0], fingerprint="x-y")])
+refused([merged, other], "not the fit its shard records")
 print("ok")

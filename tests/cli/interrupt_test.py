@@ -24,7 +24,7 @@ import subprocess
 import sys
 import time
 
-from cli_common import fail, read, runner, without_wall_times
+from cli_common import ENV, fail, read, runner, without_wall_times
 
 CAPFIT, WORK, MODE = sys.argv[1], sys.argv[2], sys.argv[3]
 FIT_ARGS = ["--laws", "nh", "--preset", "fast"]  # one free parameter: about 3 s per capsule
@@ -71,7 +71,7 @@ def start_and_signal(kind, out, sig):
     """Starts the command, sends sig once the first state file exists; returns (process, states
     at that moment)."""
     p = subprocess.Popen([CAPFIT] + command(kind, out), stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
+                         stderr=subprocess.PIPE, text=True, env=ENV)
     deadline = time.time() + 600
     while not states(kind, out):
         if p.poll() is not None:

@@ -22,12 +22,9 @@ import subprocess
 import sys
 import time
 
+from cli_common import fail
+
 SKIP = 77
-
-
-def fail(message):
-    print("FAIL: " + message)
-    sys.exit(1)
 
 
 def browser():

@@ -24,7 +24,7 @@ FitShardRecord Record() {
   auto atlas = std::make_shared<Atlas>();
   atlas->source = "atlases/sk/sweep.h5";
   r.options.atlases.push_back(atlas);
-  r.entries = {{2, "capsules/c.json", ""}};
+  r.entries = {{2, "capsules/c.json", "0123abcd-" + r.options_fingerprint, ""}};
   r.complete = true;
   return r;
 }
@@ -44,6 +44,7 @@ TEST(FitShard, RoundTripsThroughAFile) {
   ASSERT_EQ(back.entries.size(), 1u);
   EXPECT_EQ(back.entries[0].folder, 2);
   EXPECT_EQ(back.entries[0].state, "capsules/c.json");
+  EXPECT_EQ(back.entries[0].fingerprint, r.entries[0].fingerprint);
   // What the result files record of the options comes back as it went.
   EXPECT_EQ(FitOptionsJson(back.options), FitOptionsJson(r.options));
   EXPECT_EQ(back.options.max_wall_seconds, r.options.max_wall_seconds);
@@ -81,6 +82,11 @@ TEST(FitShard, MalformedRecordsAreErrorsNamingTheFileAndField) {
   j = good;
   j["options"]["metric"] = "closest";
   EXPECT_NE(read(j).find("metric 'closest'"), std::string::npos);
+  for (const char* state : {"/etc/passwd", "capsules/../../x.json", "capsules/a/b.json"}) {
+    j = good;
+    j["entries"][0]["state"] = state;
+    EXPECT_NE(read(j).find("is not a file in the shard's capsules/"), std::string::npos) << state;
+  }
   j = good;
   j["folders"] = "caps/a";
   EXPECT_NE(read(j).find("'folders' is not of the expected type"), std::string::npos);

@@ -53,9 +53,10 @@ TEST(Population, OneValueHasNoSpreadAndNoneHasNoMean) {
 // the one weighted value (0.05). A NaN value (G_s not fitted) is not a value: not counted at all.
 TEST(Population, ValuesWithoutAFiniteNonZeroErrorAreLeftOutAndCounted) {
   const WeightedMean m =
-      InverseVarianceMean({0.01, 0.02, 0.03, 0.05, kNaN}, {kNaN, kInf, 0.0, 0.01, 0.01});
+      InverseVarianceMean({0.01, 0.02, 0.03, 0.04, 0.05, kNaN},
+                          {kNaN, kInf, 0.0, 1e-200, 0.01, 0.01});  // 1e-200: 1/e^2 overflows
   EXPECT_EQ(m.count, 1);
-  EXPECT_EQ(m.left_out, 3);
+  EXPECT_EQ(m.left_out, 4);
   EXPECT_DOUBLE_EQ(m.mean, 0.05);
   EXPECT_DOUBLE_EQ(m.error, 0.01);
 }
