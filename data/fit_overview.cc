@@ -57,7 +57,10 @@ std::string ScatterPlot(const char* name, const std::vector<Mark>& marks, const 
       ymin = std::min(ymin, m.y - std::min(m.error, reach));
       ymax = std::max(ymax, m.y + std::min(m.error, reach));
     }
-  const Axis x = NiceAxis(xmin, xmax, kLeft, kRight), y = NiceAxis(ymin, ymax, kBottom, kTop);
+  // a/R ticks of at least 0.01: capsules of nearly one size would otherwise get ticks finer than
+  // 4 digits print apart.
+  const Axis x = NiceAxis(xmin, xmax, kLeft, kRight, 0.01);
+  const Axis y = NiceAxis(ymin, ymax, kBottom, kTop);
   std::ostringstream s;
   s << SvgOpen(kRight + 90) << "<clipPath id=\"clip-" << name << "\"><rect x=\"" << kLeft
     << "\" y=\"" << kTop << "\" width=\"" << kRight - kLeft << "\" height=\"" << kBottom - kTop

@@ -24,7 +24,7 @@ WeightedMean InverseVarianceMean(const std::vector<double>& values,
   if (x.empty()) return m;
   double sum_w = 0.0, sum_wx = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) sum_w += w[i], sum_wx += w[i] * x[i];
-  m.mean = sum_wx / sum_w;
+  m.mean = x.size() == 1 ? x[0] : sum_wx / sum_w;  // one value is its own mean, to the bit
   m.error = 1.0 / std::sqrt(sum_w);
   // About the mean, not sum w x^2 - m^2 sum w: no cancellation for close values.
   double sum_wd2 = 0.0;

@@ -44,6 +44,11 @@ TEST(Population, OneValueHasNoSpreadAndNoneHasNoMean) {
   EXPECT_DOUBLE_EQ(one.mean, 0.03);
   EXPECT_DOUBLE_EQ(one.error, 0.005);
   EXPECT_EQ(one.spread, 0.0);
+  // For 0.030337 +- 0.000801, (w x) / w is not x to the bit: a single capsule's spread was
+  // printed as 3.5e-16 % before one value became its own mean.
+  const WeightedMean rounded = InverseVarianceMean({0.030337}, {0.000801});
+  EXPECT_EQ(rounded.mean, 0.030337);
+  EXPECT_EQ(rounded.spread, 0.0);
   const WeightedMean none = InverseVarianceMean({}, {});
   EXPECT_EQ(none.count, 0);
   EXPECT_TRUE(std::isnan(none.mean) && std::isnan(none.error) && std::isnan(none.spread));
