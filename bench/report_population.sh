@@ -5,7 +5,7 @@
 #   bench/report_population.sh CAPFIT WORK
 # 200 capsules: 150 Skalak (C 1) and 50 Evans-Skalak (A 3), alpha ~ N(3%, 0.5%), a/R uniform in
 # 0.75..0.9, three flow rates each at eps 0.1, 0.14, 0.18 (parachutes; G_s fitted), noise 0.004 R,
-# seeded; fitted with sk and es, --jobs 2. About 35 min on this 2-core machine.
+# seeded; fitted with sk and es, --jobs 2. About 30 min on this 2-core machine.
 set -euo pipefail
 C=$(realpath "$1")
 WORK=$2
