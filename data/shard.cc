@@ -22,4 +22,8 @@ std::string ShardName(const Shard& shard) {
   return "shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count);
 }
 
+bool IsShardName(const std::string& name) {
+  return name.rfind("shard-", 0) == 0 && name.find("-of-") != std::string::npos;
+}
+
 }  // namespace capfit

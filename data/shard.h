@@ -26,6 +26,8 @@ std::vector<std::size_t> ShardTasks(const Shard& shard, std::size_t tasks);
 
 // "shard-K-of-N", the name of the shard's own folder.
 std::string ShardName(const Shard& shard);
+// Whether a folder's name is of that form ("shard-", then "-of-"): where a merge looks for shards.
+bool IsShardName(const std::string& name);
 
 }  // namespace capfit
 

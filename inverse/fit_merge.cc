@@ -17,10 +17,8 @@ namespace capfit {
 namespace {
 
 bool IsShardFolder(const fs::path& p) {
-  const std::string name = p.filename().string();
   std::error_code ec;
-  return name.rfind("shard-", 0) == 0 && name.find("-of-") != std::string::npos &&
-         fs::exists(p / kFitShardName, ec);
+  return IsShardName(p.filename().string()) && fs::exists(p / kFitShardName, ec);
 }
 
 // The shard folders an input stands for, sorted; none where it cannot be read.
@@ -102,8 +100,7 @@ FitMergeResult MergeFitShards(const std::string& out, const std::vector<std::str
   for (int k = 0; k < n; ++k)  // ends at the first missing shard, k <= the shards found
     if (!by_index.count(k))
       return invalid("shard " + std::to_string(k) + " of " + std::to_string(n) +
-                     " is missing (shard-" + std::to_string(k) + "-of-" + std::to_string(n) +
-                     "/" + kFitShardName + ")");
+                     " is missing (" + ShardName({k, n}) + "/" + kFitShardName + ")");
 
   // The stored fits, in the batch's folder order.
   std::vector<FittedCapsule> capsules(first.folders.size());

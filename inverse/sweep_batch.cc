@@ -248,8 +248,7 @@ SweepMergeResult MergeSweepFolders(const std::string& out, const std::vector<std
     std::vector<std::string> found;
     for (const fs::directory_entry& e : fs::directory_iterator(input, ec)) {
       const std::string name = e.path().filename().string();
-      if (e.is_directory() && name.rfind("shard-", 0) == 0 &&
-          name.find("-of-") != std::string::npos && fs::exists(e.path() / "sweep.h5"))
+      if (e.is_directory() && IsShardName(name) && fs::exists(e.path() / "sweep.h5"))
         found.push_back((e.path() / "sweep.h5").string());
     }
     if (found.empty())
