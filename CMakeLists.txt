@@ -74,6 +74,7 @@ pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CapfitHelpers)
+include(CapfitOpenCV)
 
 add_subdirectory(forward)
 add_subdirectory(inverse)

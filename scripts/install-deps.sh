@@ -12,6 +12,8 @@ packages=(
   build-essential cmake pkg-config python3
   libeigen3-dev libgsl-dev libnlopt-cxx-dev libceres-dev libhdf5-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  # OpenCV's four modules capfit uses (images and videos; optional at build time, CAPFIT_WITH_OPENCV)
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
 )
 for extra in "$@"; do
   case $extra in
