@@ -50,7 +50,7 @@ python3 - "$out" <<'PY'
 import collections, glob, json, os, sys
 root = sys.argv[1]
 kinds = ["steady", "fold", "under_resolved", "unstable", "stalled", "out_of_bounds", "singular",
-         "non_finite", "time_limit", "stopped", "invalid_input"]
+         "non_finite", "time_limit", "work_limit", "stopped", "invalid_input"]
 rows = collections.OrderedDict()
 for path in sorted(glob.glob(os.path.join(root, "*", "**", "branches", "*.json"), recursive=True)):
     law = os.path.relpath(path, root).split(os.sep)[0]

@@ -23,8 +23,9 @@ namespace capfit {
 // 2: the critical-capillary route; 3: failed evaluations by reason; 4: typed failures and the
 // evidence of a shape; 5: the growth rate in that evidence (ShapeEvidence::growth_rate); 6: both
 // halves of a full outline as measured points; 7: a profile's crossing scale; 8: solver_edge; 9:
-// the best law's model curve along eps.
-inline constexpr int kFitStateVersion = 9;
+// the best law's model curve along eps; 10: per-solve limits in work units, not seconds, and
+// failures counted as work_limit.
+inline constexpr int kFitStateVersion = 10;
 
 nlohmann::json FitStateJson(const FittedCapsule& capsule, const std::string& input_fingerprint);
 // Returns false with *error set (out untouched) for another version or a missing or ill-typed

@@ -95,6 +95,7 @@ nlohmann::json ToJson(const CapsuleSolution& s) {
   }
   j["iterations"] = s.iterations;
   j["operator_evaluations"] = s.operator_evaluations;
+  j["work"] = s.work;  // in work units (forward/capsule.h, EvaluationWork)
   j["continuation_steps"] = s.continuation_steps;
   j["membrane_intervals"] = s.membrane_intervals;
   j["wall_h"] = s.wall_h;

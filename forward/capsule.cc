@@ -91,6 +91,7 @@ bool CapsuleExplicitOptions::IsValid(std::string* error) const {
 
 bool CapsuleSolverOptions::IsValid(std::string* error) const {
   if (!(max_wall_seconds > 0.0)) return Invalid(error, "max_wall_seconds must be > 0");
+  if (!(max_work >= 0.0)) return Invalid(error, "max_work must be >= 0 (0: none)");
   return resolution.IsValid(error) && acceptance.IsValid(error) && newton.IsValid(error) &&
          continuation.IsValid(error) && routes.IsValid(error) && time_integration.IsValid(error) &&
          tube.IsValid(error) && quadrature.IsValid(error);
@@ -173,6 +174,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
   // Every solver this solve uses, each started once: the wall clock and its meter are the solve's.
   std::vector<Impl*> used;
   CostMeter meter;
+  double work = 0.0;  // of every solver used, against max_work
   // What a solver carries from one continuation to the next (its warm state, its hand-over),
   // emptied at its first use in this solve and for the fallback from a failed warm start.
   const auto empty = [](Impl* s) {
@@ -183,6 +185,7 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     if (std::find(used.begin(), used.end(), s) != used.end()) return s;
     s->start = t0;
     s->meter = &meter;
+    s->work = &work;
     s->operator_evaluations = 0;
     s->iterations = 0;
     empty(s);
@@ -452,7 +455,9 @@ CapsuleSolution CapsuleSolver::Solve(const CapsuleParameters& p, const CapsuleSo
     out.iterations += s->iterations;
     out.operator_evaluations += s->operator_evaluations;
     s->meter = nullptr;
+    s->work = nullptr;
   }
+  out.work = work;
   out.cost = meter.Read();
   out.wall_seconds = Seconds(t0);
   return out;

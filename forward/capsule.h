@@ -67,7 +67,8 @@
 // states handed between them, GSL's error handler, switched off once process-wide the same way
 // (gsl_errors.h), and nothing else (the GSL solvers they use are allocated per call).
 // Results do not depend on what other solvers run meanwhile, unless a solve reaches
-// max_wall_seconds (a loaded machine reaches it sooner).
+// max_wall_seconds (a loaded machine reaches it sooner); max_work is the limit that does not
+// depend on the machine.
 #ifndef CAPFIT_FORWARD_CAPSULE_H_
 #define CAPFIT_FORWARD_CAPSULE_H_
 
@@ -254,6 +255,15 @@ struct CapsuleExplicitOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The work of one boundary-integral operator evaluation on N membrane intervals, in work units:
+// (N/48)^2, one unit at N = 48. The membrane's single layer (N^2 target-element pairs) dominates
+// as N grows. Measured per evaluation, with the Newton and continuation work around it, a unit is
+// 5.4 to 8.3 ms of one core of the CI machine at N = 32 to 160 (docs/numerics.md, "Work units").
+inline double EvaluationWork(int intervals) {
+  const double r = intervals / 48.0;
+  return r * r;
+}
+
 // One nested struct per component.
 struct CapsuleSolverOptions {
   SteadyMethod method = SteadyMethod::kNewton;
@@ -266,6 +276,10 @@ struct CapsuleSolverOptions {
   CapsuleRouteOptions routes;
   CapsuleExplicitOptions time_integration;
   double max_wall_seconds = 600.0;
+  // The solve's work budget, in work units (EvaluationWork); 0: none. Unlike max_wall_seconds it
+  // ends a solve at the same point on any machine and at any load, so that a fit's outcome does
+  // not depend on them: reaching it is kWorkLimit.
+  double max_work = 0.0;
   // Polled with the wall-time limit (once per Newton iteration or time step): when it returns
   // true the solve stops as kNotConverged, "stopped by request" (a fit's own time limit, or an
   // interrupted batch). Empty: never.
@@ -327,6 +341,7 @@ struct CapsuleSolution {
   ShapeEvidence last_shape;       // the shape behind the status (see ShapeEvidence)
   int iterations = 0;             // Newton iterations (time steps for kExplicit)
   int operator_evaluations = 0;   // boundary-integral operator assemblies
+  double work = 0.0;              // their work units (EvaluationWork), as max_work counts them
   int continuation_steps = 0;
   int membrane_intervals = 0;     // the N the result was computed with (adaptive resolution)
   double wall_h = 0.0;            // the wall element length it was computed with (the film)

@@ -53,9 +53,10 @@ struct Failure {
   }
 };
 
-// The wall-time limit or a stop: a failure after which nothing more is tried.
+// A limit (wall time, work) or a stop: a failure after which nothing more is tried.
 inline bool IsStop(SolveFailure f) {
-  return f == SolveFailure::kTimeLimit || f == SolveFailure::kStopped;
+  return f == SolveFailure::kTimeLimit || f == SolveFailure::kWorkLimit ||
+         f == SolveFailure::kStopped;
 }
 
 // Marks `out` failed for `f`, with `message` (kFold is the one reason that is kNoSteadyState).
@@ -169,6 +170,9 @@ struct CapsuleSolver::Impl {
   CapsuleWarmState state;
   int operator_evaluations = 0;
   int iterations = 0;
+  // The work of the solve under way, in the units of CapsuleSolverOptions::max_work (set by
+  // CapsuleSolver::Solve for every solver it uses, which all count into it; null: not counted).
+  double* work = nullptr;
   // The meter of the solve under way (set by CapsuleSolver::Solve for every solver it uses).
   CostMeter* meter = nullptr;
   CostMeter::Scope Time(SolveComponent c) const { return CostMeter::Scope(meter, c); }
@@ -219,14 +223,16 @@ struct CapsuleSolver::Impl {
     return Z;
   }
 
+  bool OutOfWork() const { return work && options.max_work > 0.0 && *work > options.max_work; }
   bool OutOfTime() const {
-    return Seconds(start) > options.max_wall_seconds || (options.stop && options.stop());
+    return OutOfWork() || Seconds(start) > options.max_wall_seconds ||
+           (options.stop && options.stop());
   }
   // Why OutOfTime() is true.
   Failure StopReason() const {
-    return options.stop && options.stop()
-               ? Failure{SolveFailure::kStopped, "stopped by request"}
-               : Failure{SolveFailure::kTimeLimit, "wall-time limit reached"};
+    if (options.stop && options.stop()) return {SolveFailure::kStopped, "stopped by request"};
+    if (OutOfWork()) return {SolveFailure::kWorkLimit, "work limit reached"};
+    return {SolveFailure::kTimeLimit, "wall-time limit reached"};
   }
 
   // Uses the material nodes of `map` from now on; the measured shape sensitivity belongs to the

@@ -106,6 +106,7 @@ bool CapsuleSolver::Impl::Evaluate(const Problem& pr, const Eigen::VectorXd& Z, 
     ev->G = S_MM + S_MC * ev->response;
   }
   ++operator_evaluations;
+  if (work) *work += EvaluationWork(n);
   // u = u_P - G f with the fluid traction f = -load/eps.
   ev->velocity = ev->G * ev->load / eps;
   for (int j = 0; j <= n; ++j) ev->velocity.segment<2>(2 * j) += PoiseuilleVelocity(X.col(j));

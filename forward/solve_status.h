@@ -27,10 +27,11 @@ enum class SolveFailure {
   kSingular,       // a degenerate shape, a singular system, an uncheckable stability
   kNonFinite,      // a residual, step or descriptor that is not finite
   kTimeLimit,      // the wall-time limit
+  kWorkLimit,      // the work budget (CapsuleSolverOptions::max_work): the same on any machine
   kStopped,        // stopped by request (CapsuleSolverOptions::stop)
   kInvalidInput,   // parameters or options out of range
 };
-inline constexpr int kSolveFailureKinds = 11;
+inline constexpr int kSolveFailureKinds = 12;
 
 inline const char* ToString(SolveFailure f) {
   switch (f) {
@@ -43,6 +44,7 @@ inline const char* ToString(SolveFailure f) {
     case SolveFailure::kSingular: return "singular";
     case SolveFailure::kNonFinite: return "non_finite";
     case SolveFailure::kTimeLimit: return "time_limit";
+    case SolveFailure::kWorkLimit: return "work_limit";
     case SolveFailure::kStopped: return "stopped";
     case SolveFailure::kInvalidInput: return "invalid_input";
   }

@@ -101,7 +101,7 @@ const char* ToString(FitStatus status) {
   return "?";
 }
 
-static_assert(static_cast<int>(EvaluationFailure::kStopped) + 1 == kEvaluationFailureKinds);
+static_assert(static_cast<int>(EvaluationFailure::kWorkLimit) + 1 == kEvaluationFailureKinds);
 
 const char* ToString(EvaluationFailure failure) {
   switch (failure) {
@@ -113,6 +113,7 @@ const char* ToString(EvaluationFailure failure) {
     case EvaluationFailure::kNonFinite: return "non_finite";
     case EvaluationFailure::kProfileDistance: return "profile_distance";
     case EvaluationFailure::kStopped: return "stopped";
+    case EvaluationFailure::kWorkLimit: return "work_limit";
   }
   return "not_converged";
 }
@@ -134,6 +135,7 @@ EvaluationFailure EvaluationFailureOf(SolveFailure failure) {
     case SolveFailure::kNonFinite: return EvaluationFailure::kNonFinite;
     case SolveFailure::kTimeLimit: return EvaluationFailure::kTimeLimit;
     case SolveFailure::kStopped: return EvaluationFailure::kStopped;
+    case SolveFailure::kWorkLimit: return EvaluationFailure::kWorkLimit;
     case SolveFailure::kNone:
     case SolveFailure::kStalled:
     case SolveFailure::kOutOfBounds:
@@ -164,10 +166,10 @@ bool FitOptions::IsValid(std::string* error) const {
   // max_wall_seconds up to 1e9 (30 years): a deadline the clock can represent.
   if (what.empty() &&
       !(max_iterations > 0 && global_evaluations >= 0 && max_wall_seconds >= 0.0 &&
-        max_wall_seconds <= 1e9 && max_solve_seconds > 0.0 && start_solve_seconds > 0.0 &&
+        max_wall_seconds <= 1e9 && max_solve_work > 0.0 && start_solve_work > 0.0 &&
         max_membrane_intervals >= 8 && threads >= 1 && starts >= 1))
     what =
-        "iteration, solve-time, start and thread limits must be positive, "
+        "iteration, solve-work, start and thread limits must be positive, "
         "max_membrane_intervals at least 8, max_wall_seconds in [0, 1e9]";
   std::string preset_error;
   CapsuleSolverOptions probe;
@@ -220,8 +222,8 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   // stiffer starts are tried (OtherStarts); a law that has none at any of them is reported so,
   // as no_steady_state only when every start ended at a located fold (the paper's argument
   // against the neo-Hookean law). The starts are tried in two passes: first each with at most
-  // start_solve_seconds per forward solve, so that a start whose continuation crawls for the
-  // whole max_solve_seconds does not hold up a later one whose shapes come at once; then, when
+  // start_solve_work per forward solve, so that a start whose continuation crawls for the
+  // whole max_solve_work does not hold up a later one whose shapes come at once; then, when
   // none had a steady shape at every profile, the ones that reached that limit again with the
   // full one, those that had come furthest up the profiles first. A solve's result does not
   // depend on its limit unless it reaches it, so the verdict is that of every start tried with the
@@ -243,7 +245,7 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
     for (const ProfileFit& f : fits)
       if (!f.name.empty() && f.model.status != SolveStatus::kSteady) {
         why << (why.tellp() > 0 ? ", " : "") << ToString(f.model.failure) << " at eps " << f.eps;
-        *timed_out = *timed_out || f.model.failure == SolveFailure::kTimeLimit;
+        *timed_out = *timed_out || f.model.failure == SolveFailure::kWorkLimit;
       }
     if (why.tellp() == 0) why << ToString(residual.last_failure());
     log << DescribeStart(L, y) << ": " << why.str();
@@ -261,13 +263,13 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
   std::ostringstream failed_starts;
   bool ok = false;
   int tried = 0;
-  const double quick = std::min(options.start_solve_seconds, so.max_wall_seconds);
-  for (const double limit : {quick, so.max_wall_seconds}) {
+  const double quick = std::min(options.start_solve_work, so.max_work);
+  for (const double limit : {quick, so.max_work}) {
     const bool again = tried > 0;
     if (again && (limit <= quick ||
                   std::none_of(timed_out.begin(), timed_out.end(), [](char t) { return t; })))
       break;
-    residual.LimitSolveSeconds(limit);
+    residual.LimitSolveWork(limit);
     // The second pass tries first the starts that had come furthest up the profiles.
     if (again)
       std::stable_sort(order.begin(), order.end(),
@@ -291,12 +293,12 @@ LawFit FitLawToCapsule(const MeasuredCapsule& capsule, FitLaw law, const FitOpti
       } else {
         ended[k] = worst;
         failed_starts << (failed_starts.tellp() > 0 ? "; " : "") << log.str();
-        if (timed_out[k] && !again) failed_starts << " (" << limit << " s per solve)";
+        if (timed_out[k] && !again) failed_starts << " (" << limit << " work units per solve)";
       }
     }
     if (ok) break;
   }
-  residual.LimitSolveSeconds(so.max_wall_seconds);
+  residual.LimitSolveWork(so.max_work);
   out.work.start_seconds = Seconds(t0);
   const FitWork at_start = residual.work();
   out.work.start_solves = at_start.solves;
@@ -499,7 +501,7 @@ CapsuleFit RankLawFits(const MeasuredCapsule& capsule, std::vector<LawFit> laws,
     if (options.model_curve) {
       ModelCurveOptions curve;
       curve.preset = options.preset;
-      curve.max_solve_seconds = options.max_solve_seconds;
+      curve.max_solve_work = options.max_solve_work;
       curve.stop = options.stop;
       out.curve = BestLawCurve(best, curve);
     }

@@ -85,8 +85,9 @@ enum class FitStatus { kConverged, kNoSteadyState, kNotConverged, kInvalidInput,
 // "converged", "no_steady_state", "not_converged", "invalid_input", "solver_edge"
 const char* ToString(FitStatus status);
 // Why a residual evaluation failed: the forward solve's typed reason (EvaluationFailureOf), or the
-// fit's own (profile distance, its limits); kTimeLimit covers FitOptions::max_solve_seconds and
-// max_wall_seconds.
+// fit's own (profile distance, its limits); kWorkLimit is a solve that reached
+// FitOptions::max_solve_work or start_solve_work, kTimeLimit one that reached a wall-clock limit
+// (FitOptions::max_wall_seconds, or the preset's per-solve backstop).
 enum class EvaluationFailure {
   kNoSteadyState,
   kNotConverged,
@@ -95,11 +96,12 @@ enum class EvaluationFailure {
   kTimeLimit,
   kNonFinite,
   kProfileDistance,
-  kStopped
+  kStopped,
+  kWorkLimit
 };
-inline constexpr int kEvaluationFailureKinds = 8;
+inline constexpr int kEvaluationFailureKinds = 9;
 // "no_steady_state", "not_converged", "under_resolved", "unstable", "time_limit", "non_finite",
-// "profile_distance", "stopped"
+// "profile_distance", "stopped", "work_limit"
 const char* ToString(EvaluationFailure failure);
 bool ParseEvaluationFailure(const std::string& name, EvaluationFailure* failure);
 // The fit's reason for a failed forward solve's SolveFailure: a located fold is kNoSteadyState;
@@ -132,23 +134,26 @@ struct FitOptions {
   int global_evaluations = 40;   // NLopt DIRECT-L stage (at the fast preset); 0 skips it
   // Per law: a fit still running then stops (status not_converged, "wall-time limit"); 0: none.
   double max_wall_seconds = 900.0;
-  // Per forward solve: a solve that takes longer (a continuation crawling towards a turning
-  // point) makes that evaluation infeasible rather than stalling the fit.
-  double max_solve_seconds = 30.0;
+  // Per forward solve, in work units (forward/capsule.h, EvaluationWork; 5 to 8 ms each on one
+  // core of the CI machine, so 4000 is 20 to 33 s): a solve that takes more (a continuation
+  // crawling towards a turning point) makes that evaluation infeasible (work_limit) rather than
+  // stalling the fit. Work, not seconds, so that a fit ends the same on any machine and at any
+  // load (docs/results.md, "Method").
+  double max_solve_work = 4000.0;
   // Per forward solve: the most membrane intervals an under-resolved shape is refined to (the
   // preset's maximum when lower). A fit's evaluation is a solve at a point the search chose, and
   // its failure is one infeasible point: refining to N = 160, as a single solve may, costs it the
-  // whole max_solve_seconds (docs/results.md, "Method").
+  // whole max_solve_work (docs/results.md, "Method").
   int max_membrane_intervals = 96;
   // Starting points tried before a law is given up: the given one (or the atlas's), then up to
   // starts - 1 stiffer ones where it has no steady shape at some profile (the law parameter at its
   // strain-hardening end, alpha 8% or its upper bound, G_s x 3, the stiffest of all last;
   // docs/results.md, "Where a fit starts").
   int starts = 4;
-  // Per forward solve of the starts' first pass (docs/results.md, "Where a fit starts"): a start
-  // whose solve takes longer is tried again with max_solve_seconds only when no start has a
-  // steady shape at every profile within it.
-  double start_solve_seconds = 5.0;
+  // Per forward solve of the starts' first pass, in work units (3 to 5 s; docs/results.md,
+  // "Where a fit starts"): a start whose solve takes more is tried again with max_solve_work only
+  // when no start has a steady shape at every profile within it.
+  double start_solve_work = 600.0;
   int threads = 1;               // profiles solved in parallel within one residual evaluation
   bool critical_route = true;    // also bound alpha from the slug-to-parachute transition
   bool model_curve = true;       // also the best law's descriptors along eps (model_curve.h)

@@ -95,7 +95,8 @@ MinimumTest TestMinimum(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
       }
       continue;
     }
-    if (why == EvaluationFailure::kTimeLimit || why == EvaluationFailure::kStopped) {
+    if (why == EvaluationFailure::kTimeLimit || why == EvaluationFailure::kWorkLimit ||
+        why == EvaluationFailure::kStopped) {
       out.verdict = MinimumVerdict::kUndecided;
       out.failure = why;
       out.message = std::string("the test of the final point was cut short: ") + ToString(why);

@@ -14,7 +14,7 @@ namespace fit_internal {
 
 bool FitSolverOptions(const FitOptions& options, CapsuleSolverOptions* so, std::string* error) {
   if (!ApplyPreset(options.preset, so, error)) return false;
-  so->max_wall_seconds = std::min(so->max_wall_seconds, options.max_solve_seconds);
+  so->max_work = options.max_solve_work;
   so->resolution.max_membrane_intervals =
       std::max(so->resolution.membrane_intervals,
                std::min(so->resolution.max_membrane_intervals, options.max_membrane_intervals));
@@ -136,7 +136,8 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
                                                               : last_[i]);
       const SolveFailure why = out[i].model.failure;
       if (failure[i].empty() || start.nearest.status != SolveStatus::kSteady ||
-          why == SolveFailure::kTimeLimit || why == SolveFailure::kStopped)
+          why == SolveFailure::kTimeLimit || why == SolveFailure::kWorkLimit ||
+          why == SolveFailure::kStopped)
         return;
       std::string on_the_way;
       const CapsuleSolution s = Approach(i, start.nearest, p, &on_the_way);

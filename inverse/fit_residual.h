@@ -35,7 +35,7 @@ struct HaltCheck {
 };
 
 // The forward solver's options in a fit: the preset's, each solve limited to
-// FitOptions::max_solve_seconds and refined to at most max_membrane_intervals, and no solve from
+// FitOptions::max_solve_work and refined to at most max_membrane_intervals, and no solve from
 // the sphere after a failed warm start (the optimiser treats the failure as an infeasible point
 // and steps back). False, with *error, for an unknown preset.
 bool FitSolverOptions(const FitOptions& options, CapsuleSolverOptions* so, std::string* error);
@@ -79,11 +79,11 @@ class FitResidual {
     last_jacobian_x_.clear();
   }
 
-  // Each forward solve from now on stops at `seconds` (at most the solver options' own limit),
-  // as time_limit. The solvers are made anew: they hold working state only.
-  void LimitSolveSeconds(double seconds) {
+  // Each forward solve from now on stops after `work` units (forward/capsule.h, EvaluationWork),
+  // as work_limit. The solvers are made anew: they hold working state only.
+  void LimitSolveWork(double work) {
     CapsuleSolverOptions o = solver_options_;
-    o.max_wall_seconds = std::min(o.max_wall_seconds, seconds);
+    o.max_work = work;
     for (auto& s : solvers_) s = std::make_unique<CapsuleSolver>(o);
   }
 

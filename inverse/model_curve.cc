@@ -10,8 +10,8 @@
 namespace capfit {
 
 bool ModelCurveOptions::IsValid(std::string* error) const {
-  if (points >= 2 && reach >= 1.0 && max_solve_seconds > 0.0) return true;
-  if (error) *error = "ModelCurveOptions: at least 2 points, reach >= 1, a positive time limit";
+  if (points >= 2 && reach >= 1.0 && max_solve_work > 0.0) return true;
+  if (error) *error = "ModelCurveOptions: at least 2 points, reach >= 1, a positive work limit";
   return false;
 }
 
@@ -23,7 +23,7 @@ ModelCurve BestLawCurve(const LawFit& fit, const ModelCurveOptions& options) {
     curve.message = error;
     return curve;
   }
-  so.max_wall_seconds = std::min(so.max_wall_seconds, options.max_solve_seconds);
+  so.max_work = options.max_solve_work;
   so.stop = options.stop;
   const CapsuleSolution* fitted = nullptr;
   double eps_max = 0.0;

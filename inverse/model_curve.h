@@ -23,7 +23,7 @@ struct ModelCurveOptions {
   int points = 8;
   double reach = 1.15;          // the last eps, in units of the largest fitted one
   std::string preset = "fast";  // the fit's, so that the curve is the fitted model
-  double max_solve_seconds = 30.0;
+  double max_solve_work = 4000.0;  // per solve, in work units (FitOptions::max_solve_work)
   std::function<bool()> stop;   // CapsuleSolverOptions::stop of its solves
 
   bool IsValid(std::string* error) const;

@@ -95,5 +95,47 @@ TEST(SolverFailure, WallTimeLimitIsTheReason) {
   }
 }
 
+// The work budget ends a solve at the same point wherever it runs: a solve counts its operator
+// evaluations' work exactly (EvaluationWork per evaluation at its N, so an unrefined solve's work
+// is its evaluation count times (N/48)^2), the same work on a second run; a budget the solve
+// needs more than ends it as work_limit after no more than the budget plus the one check
+// interval's evaluations, and a budget it does not reach leaves the result as it was, bit for bit.
+TEST(SolverFailure, WorkLimitIsTheReasonAndDoesNotDependOnTheMachine) {
+  for (SteadyMethod method : {SteadyMethod::kNewton, SteadyMethod::kExplicit}) {
+    CapsuleSolverOptions o = Fast();
+    o.method = method;
+    CapsuleSolver free_solver(o);
+    const CapsuleSolution full = free_solver.Solve(Skalak(1.0, 0.05));
+    ASSERT_EQ(full.status, SolveStatus::kSteady) << full.message;
+    EXPECT_GT(full.work, 0.0);
+    if (full.membrane_intervals == o.resolution.membrane_intervals) {
+      EXPECT_NEAR(full.work, full.operator_evaluations * EvaluationWork(full.membrane_intervals),
+                  1e-12 * full.work);  // a sum's rounding
+    }
+    CapsuleSolver again(o);
+    EXPECT_EQ(again.Solve(Skalak(1.0, 0.05)).work, full.work);
+
+    o.max_work = 0.5 * full.work;
+    CapsuleSolver limited(o);
+    const CapsuleSolution s = limited.Solve(Skalak(1.0, 0.05));
+    EXPECT_EQ(s.status, SolveStatus::kNotConverged);
+    EXPECT_EQ(s.failure, SolveFailure::kWorkLimit) << s.message;
+    EXPECT_NE(s.message.find("work limit reached"), std::string::npos) << s.message;
+    EXPECT_GT(s.work, o.max_work);
+    EXPECT_LT(s.work, full.work);
+
+    o.max_work = 2.0 * full.work;
+    CapsuleSolver roomy(o);
+    const CapsuleSolution r = roomy.Solve(Skalak(1.0, 0.05));
+    EXPECT_EQ(r.status, SolveStatus::kSteady);
+    EXPECT_EQ(r.work, full.work);
+    EXPECT_EQ(r.Lx, full.Lx);
+    EXPECT_EQ(r.Cr, full.Cr);
+  }
+  CapsuleSolverOptions bad = Fast();
+  bad.max_work = -1.0;
+  EXPECT_FALSE(bad.IsValid(nullptr));
+}
+
 }  // namespace
 }  // namespace capfit

@@ -139,9 +139,9 @@ TEST(FitFailure, StopDuringTheOptimisationEndsBothBackends) {
   }
 }
 
-// The starts' first pass limits each forward solve to start_solve_seconds; a start that reached
+// The starts' first pass limits each forward solve to start_solve_work; a start that reached
 // it is tried again with the full limit only when no start had a steady shape at every profile.
-// With a limit no solve meets, every start fails the first pass as time_limit, and the second
+// With a limit no solve meets, every start fails the first pass as work_limit, and the second
 // pass gives the first start back: the fit is the one without the first pass, to the last bit
 // (a solve does not depend on its limit unless it reaches it).
 TEST(FitFailure, StartsTimedOutInTheFirstPassAreTriedAgain) {
@@ -150,20 +150,20 @@ TEST(FitFailure, StartsTimedOutInTheFirstPassAreTriedAgain) {
   const LawFit normal = FitLawToCapsule(c, FitLaw::kSkalak, o);
   ASSERT_EQ(normal.status, FitStatus::kConverged) << normal.message;
   FitOptions quick = o;
-  quick.start_solve_seconds = 1e-9;
+  quick.start_solve_work = 1e-9;
   const LawFit f = FitLawToCapsule(c, FitLaw::kSkalak, quick);
   ASSERT_EQ(f.status, FitStatus::kConverged) << f.message;
   EXPECT_EQ(f.alpha, normal.alpha);
   EXPECT_EQ(f.law_parameter, normal.law_parameter);
   EXPECT_EQ(f.cost, normal.cost);
   // Four starts (alpha 3% and 8% or 25%, C 1 and 5) each failed once in the first pass.
-  EXPECT_EQ(Count(f, EvaluationFailure::kTimeLimit), 4) << f.failure_summary;
+  EXPECT_EQ(Count(f, EvaluationFailure::kWorkLimit), 4) << f.failure_summary;
   EXPECT_EQ(f.failed_evaluations, normal.failed_evaluations + 4);
   EXPECT_NE(f.message.find("start at alpha 0.03, C 1 (start 1; no steady shape at: alpha 0.03, "
-                           "C 1: time_limit at eps 0.02 (1e-09 s per solve); "),
+                           "C 1: work_limit at eps 0.02 (1e-09 work units per solve); "),
             std::string::npos)
       << f.message;
-  quick.start_solve_seconds = 0.0;
+  quick.start_solve_work = 0.0;
   EXPECT_FALSE(quick.IsValid(nullptr));
 }
 
@@ -194,6 +194,7 @@ TEST(FitFailure, MapsSolveFailures) {
   EXPECT_EQ(EvaluationFailureOf(SolveFailure::kUnderResolved), EvaluationFailure::kUnderResolved);
   EXPECT_EQ(EvaluationFailureOf(SolveFailure::kUnstable), EvaluationFailure::kUnstable);
   EXPECT_EQ(EvaluationFailureOf(SolveFailure::kTimeLimit), EvaluationFailure::kTimeLimit);
+  EXPECT_EQ(EvaluationFailureOf(SolveFailure::kWorkLimit), EvaluationFailure::kWorkLimit);
   EXPECT_EQ(EvaluationFailureOf(SolveFailure::kStopped), EvaluationFailure::kStopped);
   EXPECT_EQ(EvaluationFailureOf(SolveFailure::kNonFinite), EvaluationFailure::kNonFinite);
   for (SolveFailure f : {SolveFailure::kStalled, SolveFailure::kOutOfBounds,

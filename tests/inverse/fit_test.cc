@@ -62,10 +62,6 @@ FitOptions Options(FitBackend backend) {
   o.preset = "fast";
   o.alpha.initial = 0.06;
   o.skalak_C.initial = 2.0;
-  // The verdicts must not depend on the machine's speed: under load, or in the sanitizer build
-  // (docs/reliability.md), the neo-Hookean solve of RanksTheGeneratingLawFirst passed the default
-  // 30 s and came back not converged instead of without a steady state.
-  o.max_solve_seconds = 600.0;
   return o;
 }
 
