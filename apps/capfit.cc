@@ -14,6 +14,8 @@
 //   capfit fit data/examples --shard 0/4 --out fit4 (and 1/4, 2/4, 3/4), then capfit merge fit4
 //   capfit import tests/data/capsules/good
 //   capfit synth --law sk --alpha 0.03 --size 0.83 --eps 0.06,0.24 --sigma 0.005 --out caps1
+//   capfit extract run.avi --pixel-size "0.5 um" --flow-rate "2 uL/min" --viscosity "1 mPa s"
+//       --out caps2
 //
 // Description:
 //   fit       fits every capsule folder under PATH with each candidate law (inverse/fit.h) and
@@ -38,12 +40,15 @@
 //             what it understood, in file units, and the capsule's a/R from its profiles.
 //   synth     solves a capsule at several eps and writes its profiles as a digitised capsule
 //             folder (profile files in pixels, capsule.toml, truth.json); inverse/synth.h.
+//   extract   capsule outlines from a video's frames (background, tube walls, sub-pixel
+//             outlines, steady check) written as a capsule folder; data/extract.h (OpenCV).
 //
 // Exit codes: 0 steady result, 2 invalid command line or parameter, 3 the solver did not
 // converge, 4 an output file could not be written (or an input file read), 5 no steady state
 // exists (the capsule keeps elongating), 6 invalid input data (a manifest or profile file, or
-// shards that do not make one whole fit or sweep), 130 fit or sweep stopped by SIGINT or SIGTERM
-// (what was finished is written; apps/interrupt.h).
+// shards that do not make one whole fit or sweep; for extract: frames it cannot measure), 7 a
+// subcommand this build lacks (extract without OpenCV), 130 fit or sweep stopped by SIGINT or
+// SIGTERM (what was finished is written; apps/interrupt.h).
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -54,6 +59,7 @@
 
 #include "apps/command_args.h"
 #include "apps/exit_codes.h"
+#include "apps/extract_command.h"
 #include "apps/fit_command.h"
 #include "apps/folder_commands.h"
 #include "apps/interrupt.h"
@@ -227,6 +233,9 @@ int main(int argc, char** argv) {
   SynthArgs synth;
   CLI::App* synth_cmd = AddSynthCommand(&app, synth);
 
+  ExtractArgs extract;
+  CLI::App* extract_cmd = AddExtractCommand(&app, extract);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -251,5 +260,6 @@ int main(int argc, char** argv) {
   if (merge_cmd->parsed()) return Merge(merge_out, merge_inputs);
   if (import_cmd->parsed()) return RunImport(import_folder);
   if (synth_cmd->parsed()) return RunSynth(synth);
+  if (extract_cmd->parsed()) return RunExtract(extract);
   return kUsage;
 }

@@ -10,6 +10,8 @@ enum ExitCode {
                        // written
   kNoSteadyState = 5,  // the capsule keeps elongating
   kInvalidData = 6,    // a manifest or profile file is invalid
+  kNotBuilt = 7,       // the subcommand needs what this build was configured without (capfit
+                       // extract without OpenCV)
   kInterrupted = 130   // stopped by SIGINT or SIGTERM after writing what was finished (128 + 2,
                        // as shells report a SIGINT)
 };

@@ -42,8 +42,32 @@ CLI::App* AddSynthCommand(CLI::App* app, SynthArgs& synth) {
       ->excludes(pixel_size);
   synth_cmd->add_option("--outline", synth.outline, "full (both sides of the axis) or half")
       ->check(CLI::IsMember({"full", "half"}));
-  synth_cmd->add_option("--format", synth.format, "Profile files: csv, wpd-csv, wpd-json")
-      ->check(CLI::IsMember({"csv", "wpd-csv", "wpd-json"}));
+  synth_cmd
+      ->add_option("--format", synth.format,
+                   "Profile files: csv, wpd-csv, wpd-json; or rendered pictures (needs OpenCV): "
+                   "png, tiff, video (an MJPG AVI per eps)")
+      ->check(CLI::IsMember({"csv", "wpd-csv", "wpd-json", "png", "tiff", "video"}));
+  // The pictures' appearance (data/capsule_image.h); lengths in px.
+  capfit::CapsuleImageOptions& render = synth.options.image.render;
+  synth_cmd->add_option("--line-width", render.line_width, "Width of the dark lines, px (2)");
+  synth_cmd->add_option("--blur", render.blur_sigma, "Gaussian blur sigma, px (1.5)");
+  synth_cmd->add_option("--image-noise", render.noise,
+                        "Pixel noise std at the background, fraction of the contrast (0)");
+  synth_cmd->add_option("--noise-model", synth.noise_model, "gaussian, or shot (variance ~ I)")
+      ->check(CLI::IsMember({"gaussian", "shot"}));
+  synth_cmd->add_option("--gradient-x", render.gradient_x,
+                        "Illumination change across the width, relative (0)");
+  synth_cmd->add_option("--gradient-y", render.gradient_y,
+                        "Illumination change across the height, relative (0)");
+  synth_cmd->add_option("--texture", render.texture,
+                        "Background texture RMS, fraction of the contrast (0)");
+  synth_cmd->add_option("--texture-scale", render.texture_scale, "Texture wavelength, px (40)");
+  synth_cmd->add_option("--bits", render.bits, "Bit depth of png and tiff: 8 or 16 (8)")
+      ->check(CLI::IsMember({8, 16}));
+  synth_cmd->add_option("--frames", synth.options.image.frames, "Frames per video (5)");
+  synth_cmd->add_option("--frame-step", synth.options.image.frame_step,
+                        "The capsule's move between video frames, in R (0.2)");
+  synth_cmd->add_option("--fps", synth.options.image.fps, "Video frame rate (25)");
   synth_cmd->add_option("--points", synth.options.points, "Points per half-profile (default 150)");
   synth_cmd->add_option("--seed", synth.options.seed, "Seed of the noise (std::mt19937_64)");
   synth_cmd
@@ -71,9 +95,10 @@ int RunSynth(SynthArgs& a) {
   capfit::ParseSynthFormat(a.format, &o.format);  // checked by CLI11
   capfit::ParseSynthNoise(a.noise, &o.noise);     // checked by CLI11
   o.flow = a.flow == "Q" ? capfit::SynthFlow::kFlowRate : capfit::SynthFlow::kEps;
+  capfit::ParseImageNoiseModel(a.noise_model, &o.image.render.noise_model);  // checked by CLI11
   if (a.pixel_size > 0) {
     o.pixels_per_R = 1.0 / a.pixel_size;
-    o.round_to_pixels = true;
+    o.round_to_pixels = !capfit::IsImageFormat(o.format);  // a picture is pixels already
   }
   std::string error;
   if (!o.IsValid(&error)) return Fail(error, kUsage);

@@ -12,6 +12,7 @@
 struct SynthArgs {
   SolveArgs law;
   std::string eps, outline = "full", format = "csv", flow = "eps", noise = "normal";
+  std::string noise_model = "gaussian";  // of the image formats' pixel noise
   double pixel_size = 0.0;  // in R; > 0 rounds to pixel centres
   capfit::SynthOptions options;
 };

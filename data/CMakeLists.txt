@@ -21,8 +21,8 @@ else()
   target_link_libraries(capfit_readers PRIVATE PkgConfig::TOMLPLUSPLUS)
 endif()
 
-add_library(capfit_data atlas_io.cc atomic_file.cc fit_io.cc fit_options_json.cc fit_outputs.cc
-            fit_overview.cc fit_report.cc fit_shard.cc fit_state.cc hdf5_writer.cc
+add_library(capfit_data atlas_io.cc atomic_file.cc capsule_image.cc fit_io.cc fit_options_json.cc
+            fit_outputs.cc fit_overview.cc fit_report.cc fit_shard.cc fit_state.cc hdf5_writer.cc
             measured_capsule_io.cc result_io.cc shard.cc sweep_io.cc version.cc)
 add_library(capfit::data ALIAS capfit_data)
 target_include_directories(capfit_data PUBLIC ${PROJECT_SOURCE_DIR})
@@ -32,3 +32,22 @@ target_include_directories(capfit_data PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(capfit_data PRIVATE ${HDF5_LIBRARIES} PkgConfig::TOMLPLUSPLUS)
 target_compile_definitions(capfit_data PRIVATE CAPFIT_VERSION="${PROJECT_VERSION}")
 target_compile_features(capfit_data PUBLIC cxx_std_17)
+
+# Image and video files (data/image_io.h): only with OpenCV.
+if(CAPFIT_WITH_OPENCV)
+  add_library(capfit_image_io image_io.cc)
+  add_library(capfit::image_io ALIAS capfit_image_io)
+  target_link_libraries(capfit_image_io PUBLIC capfit::data PRIVATE capfit::opencv)
+  target_compile_features(capfit_image_io PUBLIC cxx_std_17)
+endif()
+
+# capfit extract's kernels and its capsule folder (data/extract.h, docs/images.md): only with
+# OpenCV.
+if(CAPFIT_WITH_OPENCV)
+  add_library(capfit_extract background.cc extract.cc extract_folder.cc extract_line_centre.cc
+              extract_sidecar.cc outline_extract.cc steady_check.cc tube_walls.cc)
+  add_library(capfit::extract ALIAS capfit_extract)
+  target_link_libraries(capfit_extract PUBLIC capfit::data PRIVATE capfit::opencv
+                        PkgConfig::TOMLPLUSPLUS)
+  target_compile_features(capfit_extract PUBLIC cxx_std_17)
+endif()

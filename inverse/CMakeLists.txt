@@ -29,7 +29,12 @@ set_source_files_properties(profile_geometry.cc profile_metrics.cc PROPERTIES
 # Workflows over the library: the batch fit of capsule folders (capfit fit), the sweep of a grid
 # (capfit sweep, capfit atlas build) and synthetic capsule folders (capfit synth). They read and
 # write files, so they link the data layer, which the fits themselves do not.
-add_library(capfit_workflows fit_batch.cc fit_merge.cc sweep_batch.cc synth.cc)
+add_library(capfit_workflows fit_batch.cc fit_merge.cc sweep_batch.cc synth.cc synth_images.cc)
 add_library(capfit::workflows ALIAS capfit_workflows)
 target_link_libraries(capfit_workflows PUBLIC capfit::inverse capfit::data PRIVATE Threads::Threads)
 target_compile_features(capfit_workflows PUBLIC cxx_std_17)
+# capfit synth's image formats write their files with OpenCV (data/image_io.h) when it is there.
+if(CAPFIT_WITH_OPENCV)
+  target_link_libraries(capfit_workflows PRIVATE capfit::image_io)
+  target_compile_definitions(capfit_workflows PRIVATE CAPFIT_WITH_OPENCV)
+endif()

@@ -14,6 +14,7 @@
 #include "data/version.h"
 #include "forward/presets.h"
 #include "inverse/atlas.h"
+#include "inverse/synth_images.h"
 
 namespace capfit {
 namespace {
@@ -116,6 +117,10 @@ std::string ProfileText(const Eigen::Matrix2Xd& px, SynthFormat format, bool rou
           {"datasetColl", {{{"name", "capsule"}, {"axesName", "XY"}, {"data", data}}}}};
       return project.dump(1) + "\n";
     }
+    case SynthFormat::kPng:
+    case SynthFormat::kTiff:
+    case SynthFormat::kVideo:
+      break;  // pictures, not profile files (synth_images.h)
   }
   return text;
 }
@@ -141,17 +146,42 @@ const char* ToString(SynthFormat format) {
     case SynthFormat::kCsv: return "csv";
     case SynthFormat::kWpdCsv: return "wpd-csv";
     case SynthFormat::kWpdJson: return "wpd-json";
+    case SynthFormat::kPng: return "png";
+    case SynthFormat::kTiff: return "tiff";
+    case SynthFormat::kVideo: return "video";
   }
   return "csv";
 }
 
 bool ParseSynthFormat(std::string_view name, SynthFormat* format) {
-  for (SynthFormat f : {SynthFormat::kCsv, SynthFormat::kWpdCsv, SynthFormat::kWpdJson})
+  for (SynthFormat f : {SynthFormat::kCsv, SynthFormat::kWpdCsv, SynthFormat::kWpdJson,
+                        SynthFormat::kPng, SynthFormat::kTiff, SynthFormat::kVideo})
     if (name == ToString(f)) {
       *format = f;
       return true;
     }
   return false;
+}
+
+bool IsImageFormat(SynthFormat format) {
+  return format == SynthFormat::kPng || format == SynthFormat::kTiff ||
+         format == SynthFormat::kVideo;
+}
+
+bool SynthImageOptions::IsValid(std::string* error) const {
+  if (frames < 1 || frames > 1000) {
+    SetError(error, "SynthImageOptions: frames: expected 1 to 1000 per video");
+    return false;
+  }
+  if (!(frame_step >= 0) || frame_step > 10) {
+    SetError(error, "SynthImageOptions: frame_step: expected 0 to 10 R between frames");
+    return false;
+  }
+  if (!(fps > 0) || fps > 1000) {
+    SetError(error, "SynthImageOptions: fps: expected (0, 1000] frames per second");
+    return false;
+  }
+  return render.IsValid(error);
 }
 
 const char* ToString(SynthNoise noise) {
@@ -203,7 +233,20 @@ bool SynthOptions::IsValid(std::string* error) const {
   if (out.empty()) return bad("out: expected an output folder");
   if (id.find_first_of("\"\\\n\r\t") != std::string::npos)
     return bad("id: expected no quotes, backslashes or control characters");
-  return true;
+  if (!IsImageFormat(format)) return true;
+  const std::string name = std::string("format ") + ToString(format);
+  if (!SynthImagesSupported())
+    return bad(name + " needs OpenCV (capfit was built without CAPFIT_WITH_OPENCV)");
+  // An image has its own noise, draws both halves, and is made of pixels already.
+  if (sigma > 0) return bad(name + ": sigma is the profile files' point noise; images take "
+                                   "image.render.noise");
+  if (outline != Outline::kFull) return bad(name + ": an image shows the full outline");
+  if (round_to_pixels || shuffle) return bad(name + ": no pixel rounding or shuffled points");
+  if (format == SynthFormat::kVideo && image.render.bits != 8)
+    return bad(name + ": MJPG video frames are 8 bit");
+  if (pixels_per_R < 10 || pixels_per_R > 1000)
+    return bad(name + ": pixels_per_R: expected 10 to 1000 px per R");
+  return image.IsValid(error);
 }
 
 SynthResult SolveSynth(const SynthOptions& options) {
@@ -259,7 +302,10 @@ SynthResult WriteSynthFolder(const SynthOptions& o, const SynthResult& solved) {
   const std::string law = LawLabel(o.capsule.law);
   const std::string note = std::string("capfit synth ") + ToolVersion() + ": " + law + ", units px (R = " +
                            Format("%g", o.pixels_per_R) + " px), image y down, flow +x";
-  const std::string extension = o.format == SynthFormat::kWpdJson ? ".json" : ".csv";
+  const bool image = IsImageFormat(o.format);
+  const std::string extension = image ? SynthImageExtension(o.format)
+                                : o.format == SynthFormat::kWpdJson ? ".json" : ".csv";
+  const std::string manifest = image ? kSynthImageManifestName : kManifestName;
 
   std::string toml =
       std::string("# Synthetic capsule written by capfit synth ") + ToolVersion() +
@@ -267,6 +313,12 @@ SynthResult WriteSynthFolder(const SynthOptions& o, const SynthResult& solved) {
       "# Units: lengths in px (pixel_size below); the tube radius R = " +
       Format("%g", o.pixels_per_R) + " px, its axis at y = " +
       Format("%g", kAxisR * o.pixels_per_R) + " px;\n# image y down, flow towards +x.\n";
+  if (image)
+    toml += std::string("# The profiles are ") +
+            (o.format == SynthFormat::kVideo ? "videos" : "images") +
+            " (capsule.toml's schema, named " + manifest +
+            " so that\n# capfit import and fit do not take them for profile files); the true "
+            "outlines are in truth.json.\n";
   if (sigma_px > 0)
     toml += std::string("# sigma: the RMS distance of the points from the model curve, in px (") +
             (o.sigma > 0 ? "noise" : "") + (o.sigma > 0 && o.round_to_pixels ? " and " : "") +
@@ -287,23 +339,31 @@ SynthResult WriteSynthFolder(const SynthOptions& o, const SynthResult& solved) {
     char name[32];
     std::snprintf(name, sizeof name, "frame%02zu", k + 1);
     p.file = name + extension;
-    const Eigen::Matrix2Xd px = PixelOutline(p.solution, o, o.seed + k);
+    nlohmann::json entry = {{"file", p.file}, {"eps", p.eps}};
     std::string error;
-    const std::string text = ProfileText(px, o.format, o.round_to_pixels, note);
-    if (!WriteFileAtomically(o.out + "/" + p.file, text, &error))
-      return fail(SynthStatus::kIoError, error);
-    toml += "\n[[profile]]\nfile = \"" + p.file + "\"\nformat = \"" +
-            (o.format == SynthFormat::kCsv ? "delimited" : ToString(o.format)) +
-            "\"\noutline = \"" + ToString(o.outline) + "\"\n";
+    if (image) {
+      const SynthStatus status = WriteSynthImages(o, p.solution, static_cast<int>(k),
+                                                  o.out + "/" + p.file, &entry, &error);
+      if (status != SynthStatus::kOk) return fail(status, error);
+    } else {
+      const Eigen::Matrix2Xd px = PixelOutline(p.solution, o, o.seed + k);
+      entry["points"] = px.cols();
+      const std::string text = ProfileText(px, o.format, o.round_to_pixels, note);
+      if (!WriteFileAtomically(o.out + "/" + p.file, text, &error))
+        return fail(SynthStatus::kIoError, error);
+    }
+    toml += "\n[[profile]]\nfile = \"" + p.file + "\"\n";
+    if (!image)
+      toml += std::string("format = \"") +
+              (o.format == SynthFormat::kCsv ? "delimited" : ToString(o.format)) + "\"\n";
+    toml += std::string("outline = \"") + ToString(o.outline) + "\"\n";
     const double Q = p.eps * M_PI * radius_m * radius_m * o.shear_modulus_N_per_m / o.viscosity_Pa_s;
     if (o.flow == SynthFlow::kEps)
       toml += "eps = " + Format("%.12g", p.eps) + "\n";
     else
       toml += "Q = { value = " + Format("%.12g", Q * 1e9 * 60) + ", unit = \"uL/min\" }\n" +
               "mu = { value = " + Format("%.12g", o.viscosity_Pa_s) + ", unit = \"Pa s\" }\n";
-    nlohmann::json model = ToJson(p.solution);
-    nlohmann::json entry = {{"file", p.file}, {"eps", p.eps}, {"points", px.cols()},
-                            {"model", model}};
+    entry["model"] = ToJson(p.solution);
     if (o.flow == SynthFlow::kFlowRate) entry["Q_m3_per_s"] = Q;
     profiles.push_back(entry);
     ++written;
@@ -342,18 +402,20 @@ SynthResult WriteSynthFolder(const SynthOptions& o, const SynthResult& solved) {
       {"profiles", profiles},
       {"units", "lengths in tube radii R (sigma_R, size = a/R), pixels_per_R in px per R; eps = "
                 "mu Q/(pi R^2 G_s); the models' descriptors in the units of capfit solve"}};
+  if (image) truth["image"] = SynthImageTruth(o);
   if (o.flow == SynthFlow::kFlowRate) {
     truth["G_s_N_per_m"] = o.shear_modulus_N_per_m;
     truth["mu_Pa_s"] = o.viscosity_Pa_s;
     truth["R_m"] = radius_m;
   }
   std::string error;
-  if (!WriteFileAtomically(o.out + "/" + kManifestName, toml, &error) ||
+  if (!WriteFileAtomically(o.out + "/" + manifest, toml, &error) ||
       !WriteFileAtomically(o.out + "/truth.json", truth.dump(2) + "\n", &error))
     return fail(SynthStatus::kIoError, error);
   if (result.status == SynthStatus::kOk)
-    result.message = "wrote " + std::to_string(written) + " profiles, " + kManifestName +
-                     " and truth.json into " + o.out;
+    result.message = "wrote " + std::to_string(written) + " " +
+                     (o.format == SynthFormat::kVideo ? "videos" : image ? "images" : "profiles") +
+                     ", " + manifest + " and truth.json into " + o.out;
   return result;
 }
 

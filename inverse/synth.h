@@ -17,6 +17,14 @@
 //
 // Flow: kEps writes eps per profile; kFlowRate writes Q and mu for a physical tube radius,
 // viscosity and G_s with eps = mu Q/(pi R^2 G_s), so that G_s becomes a fit parameter.
+//
+// Images (kPng, kTiff, kVideo; need OpenCV, SynthImagesSupported): instead of a profile file,
+// each steady eps gives a rendered picture of the capsule in the tube (data/capsule_image.h) in
+// the same pixel frame, width 6 pixels_per_R and height 3 pixels_per_R; a video holds `frames`
+// frames of the same steady shape moved by frame_step R along the flow from one to the next
+// (frame f: X = (x + 3 R + f frame_step) pixels_per_R, the width grown to keep it inside). The
+// outline is sampled every 0.25 px or finer; truth.json gives it exactly (inverse/synth_images.h)
+// and the manifest, in capsule.toml's schema, is named images.toml, since its files are images.
 #ifndef CAPFIT_INVERSE_SYNTH_H_
 #define CAPFIT_INVERSE_SYNTH_H_
 
@@ -26,14 +34,17 @@
 #include <string_view>
 #include <vector>
 
+#include "data/capsule_image.h"
 #include "data/manifest.h"
 #include "forward/capsule.h"
 
 namespace capfit {
 
-enum class SynthFormat { kCsv, kWpdCsv, kWpdJson };
-const char* ToString(SynthFormat format);  // "csv", "wpd-csv", "wpd-json"
+enum class SynthFormat { kCsv, kWpdCsv, kWpdJson, kPng, kTiff, kVideo };
+const char* ToString(SynthFormat format);  // "csv", "wpd-csv", "wpd-json", "png", "tiff", "video"
 bool ParseSynthFormat(std::string_view name, SynthFormat* format);
+bool IsImageFormat(SynthFormat format);  // kPng, kTiff, kVideo
+bool SynthImagesSupported();             // built with OpenCV (CAPFIT_WITH_OPENCV)
 
 enum class SynthNoise { kNormal, kIsotropic };
 const char* ToString(SynthNoise noise);  // "normal", "isotropic"
@@ -41,6 +52,18 @@ bool ParseSynthNoise(std::string_view name, SynthNoise* noise);
 
 enum class SynthFlow { kEps, kFlowRate };
 const char* ToString(SynthFlow flow);  // "eps", "Q"
+
+// The pictures of the image formats. render's geometry (width, height, axis_y, tube_radius) is
+// set from pixels_per_R and the frames; its seed is replaced by SynthOptions::seed + 1000 k + f
+// for profile k (from 0) and frame f.
+struct SynthImageOptions {
+  CapsuleImageOptions render;
+  int frames = 5;           // per video
+  double frame_step = 0.2;  // in R, the capsule's move from one video frame to the next
+  double fps = 25.0;
+
+  bool IsValid(std::string* error) const;
+};
 
 struct SynthOptions {
   CapsuleParameters capsule;  // law, alpha, size, bending; capsule.eps is ignored
@@ -53,6 +76,7 @@ struct SynthOptions {
   double pixels_per_R = 100.0;
   bool round_to_pixels = false;
   SynthFormat format = SynthFormat::kCsv;
+  SynthImageOptions image;    // with an image format only
   SynthFlow flow = SynthFlow::kEps;
   bool shuffle = false;       // write the points in random order instead of contour order
   std::uint64_t seed = 1;

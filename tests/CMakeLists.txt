@@ -53,6 +53,23 @@ capfit_add_test(reader_tests LABEL io
   LIBS capfit::data)
 target_compile_definitions(reader_tests PRIVATE
                            CAPFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# capfit extract's kernels on images made in the test with a known truth (OpenCV only).
+if(CAPFIT_WITH_OPENCV)
+  capfit_add_test(extract_tests LABEL unit SOURCES data/extract_test.cc LIBS capfit::extract)
+  target_include_directories(extract_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  # End to end from capfit synth's pictures and video (a fast-preset solve each).
+  capfit_add_test(extract_synth_tests LABEL solver SOURCES data/extract_synth_test.cc
+                  LIBS capfit::extract capfit::image_io capfit::workflows)
+  target_include_directories(extract_synth_tests PRIVATE ${PROJECT_SOURCE_DIR})
+endif()
+# The synthetic capsule image's renderer (no OpenCV); image and video files (OpenCV only).
+capfit_add_test(capsule_image_tests LABEL unit SOURCES data/capsule_image_test.cc
+                LIBS capfit::data)
+if(CAPFIT_WITH_OPENCV)
+  capfit_add_test(image_io_tests LABEL io SOURCES data/image_io_test.cc
+                  LIBS capfit::image_io capfit::opencv)
+  target_include_directories(image_io_tests PRIVATE ${PROJECT_SOURCE_DIR})
+endif()
 # Synthetic capsule folders, solved at the fast preset.
 capfit_add_test(synth_tests LABEL solver SOURCES inverse/synth_test.cc LIBS capfit::workflows)
 # The best law's descriptors along eps (inverse/model_curve.h), at the fast preset.
@@ -141,6 +158,56 @@ set_tests_properties(capfit_synth_import PROPERTIES FIXTURES_REQUIRED synth_fold
 add_test(NAME capfit_synth_bad_eps
          COMMAND capfit synth --alpha 0.03 --size 0.8 --eps 0.02,x --out ${CMAKE_CURRENT_BINARY_DIR}/synth_bad)
 set_tests_properties(capfit_synth_bad_eps PROPERTIES WILL_FAIL TRUE)
+# capfit synth --format png|video renders the capsule (docs/formats.md, "Synthetic images");
+# without OpenCV it says it needs it (exit 2).
+if(CAPFIT_WITH_OPENCV)
+  add_test(NAME capfit_synth_png
+           COMMAND capfit synth --law sk --alpha 0.03 --size 0.8 --eps 0.04 --preset fast
+                   --format png --blur 1.5 --image-noise 0.02 --gradient-x 0.1 --texture 0.05
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/synth_png)
+  set_tests_properties(capfit_synth_png PROPERTIES
+                       PASS_REGULAR_EXPRESSION "wrote 1 images, images.toml and truth.json")
+  add_test(NAME capfit_synth_video
+           COMMAND capfit synth --law sk --alpha 0.03 --size 0.8 --eps 0.04 --preset fast
+                   --format video --frames 3 --out ${CMAKE_CURRENT_BINARY_DIR}/synth_video)
+  set_tests_properties(capfit_synth_video PROPERTIES PASS_REGULAR_EXPRESSION "wrote 1 videos")
+  capfit_label_tests(LABELS solver TESTS capfit_synth_png capfit_synth_video)
+else()
+  add_test(NAME capfit_synth_png_needs_opencv
+           COMMAND capfit synth --alpha 0.03 --size 0.8 --eps 0.04 --format png
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/synth_png)
+  set_tests_properties(capfit_synth_png_needs_opencv PROPERTIES
+                       PASS_REGULAR_EXPRESSION "needs OpenCV")
+  capfit_label_tests(LABELS io TESTS capfit_synth_png_needs_opencv)
+endif()
+# capfit extract end to end (docs/images.md): a synthetic video's frames to a capsule folder that
+# capfit import reads; without OpenCV extract says so (exit 7).
+if(CAPFIT_WITH_OPENCV)
+  add_test(NAME capfit_extract_synth_video
+           COMMAND capfit synth --law sk --alpha 0.03 --size 0.8 --eps 0.04 --preset fast
+                   --format video --image-noise 0.02
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/extract_video_raw)
+  set_tests_properties(capfit_extract_synth_video PROPERTIES FIXTURES_SETUP extract_video_raw)
+  add_test(NAME capfit_extract_video
+           COMMAND capfit extract ${CMAKE_CURRENT_BINARY_DIR}/extract_video_raw/frame01.avi
+                   --eps 0.04 --out ${CMAKE_CURRENT_BINARY_DIR}/extract_video)
+  set_tests_properties(capfit_extract_video PROPERTIES FIXTURES_REQUIRED extract_video_raw
+                       FIXTURES_SETUP extract_video
+                       PASS_REGULAR_EXPRESSION "one steady shape.*wrote 5 profiles")
+  add_test(NAME capfit_extract_import
+           COMMAND capfit import ${CMAKE_CURRENT_BINARY_DIR}/extract_video)
+  set_tests_properties(capfit_extract_import PROPERTIES FIXTURES_REQUIRED extract_video
+                       PASS_REGULAR_EXPRESSION "a/R 0\\.(799|800)[0-9] .*ok: 5 profiles")
+  capfit_label_tests(LABELS solver
+                     TESTS capfit_extract_synth_video capfit_extract_video capfit_extract_import)
+else()
+  add_test(NAME capfit_extract_needs_opencv
+           COMMAND capfit extract frame.png --eps 0.05
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/extract_none)
+  set_tests_properties(capfit_extract_needs_opencv PROPERTIES PASS_REGULAR_EXPRESSION
+                       "capfit was built without OpenCV \\(CAPFIT_WITH_OPENCV\\)")
+  capfit_label_tests(LABELS io TESTS capfit_extract_needs_opencv)
+endif()
 add_test(NAME capfit_import_bad_folder
          COMMAND capfit import ${CMAKE_CURRENT_SOURCE_DIR}/data/capsules/bad)
 set_tests_properties(capfit_import_bad_folder PROPERTIES WILL_FAIL TRUE)

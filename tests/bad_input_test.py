@@ -22,6 +22,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 CORPUS = os.path.join(HERE, "data", "bad")
 TIMEOUT_SECONDS = 60           # "no hang": every case is refused long before this
 ADDRESS_SPACE = 2 << 30        # "bounded memory": a 100 MB file must not be read into memory
+NOT_BUILT = 7                  # apps/exit_codes.h: capfit extract built without OpenCV
 
 
 def manifest(case):
@@ -80,6 +81,8 @@ def run_case(case, capfit, work):
                            env=case_environment())
     except subprocess.TimeoutExpired:
         return f"no answer within {TIMEOUT_SECONDS} s (a hang?)"
+    if args[0] == "extract" and p.returncode == NOT_BUILT and "built without OpenCV" in p.stderr:
+        return None  # a build without image support refuses every image so, and that is right
     problems = []
     if p.returncode < 0:
         problems.append(f"killed by signal {-p.returncode} (a crash?)")
