@@ -2,17 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
+
+#include "data/extract_util.h"
 
 namespace capfit {
 namespace {
 
-std::string Format(const char* format, double a, double b = 0, double c = 0, double d = 0) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, format, a, b, c, d);
-  return buffer;
-}
+using extract_internal::Format;
 
 double CentroidX(const Eigen::Matrix2Xd& p) {
   double area = 0, moment = 0;

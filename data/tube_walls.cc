@@ -7,21 +7,13 @@
 #include <vector>
 
 #include "data/extract_line_centre.h"
+#include "data/extract_util.h"
 
 namespace capfit {
 namespace {
 
-std::string Format(const char* format, double a, double b = 0, double c = 0, double d = 0) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, format, a, b, c, d);
-  return buffer;
-}
-
-double Median(std::vector<double> v) {
-  const std::size_t m = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + m, v.end());
-  return v[m];
-}
+using extract_internal::Format;
+using extract_internal::Median;
 
 // Columns' wall positions and which of them the line fit keeps.
 struct WallPoints {
