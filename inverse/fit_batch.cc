@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <numeric>
 #include <sstream>
@@ -175,6 +176,21 @@ FitBatchResult RunFitBatch(const std::vector<std::string>& folders,
     return best ? std::string("best ") + ToString(best->law) : std::string(ToString(fit.status));
   };
 
+  // A capsule's results go to a state file named by its id: of two folders whose ids give one
+  // name, the later in the folders' order is skipped (it would overwrite the other's results,
+  // and the result files hold one capsule per id). Every folder's manifest is read for it, not
+  // only this shard's, so that a shard skips the folder the whole run skips.
+  std::vector<std::string> same_name_as(n);  // the earlier folder, for a folder skipped so
+  {
+    std::map<std::string, size_t> first_with_name;
+    for (size_t i = 0; i < n; ++i) {
+      const ManifestResult m = LoadManifest((fs::path(folders[i]) / kManifestName).string());
+      if (!m.ok) continue;  // reported, with the rest, when its shard reads the folder
+      const auto [first, inserted] = first_with_name.emplace(SafeName(m.manifest.id), i);
+      if (!inserted) same_name_as[i] = folders[first->second];
+    }
+  }
+
   // Reading the folders and the stored results is cheap: done first, in order.
   std::vector<std::string> states(n), fingerprints(n), skipped(n);
   std::vector<bool> unreadable(n, false);
@@ -182,7 +198,13 @@ FitBatchResult RunFitBatch(const std::vector<std::string>& folders,
   for (size_t i : mine) {
     FittedCapsule& c = capsules[i];
     std::vector<ReadError> errors;
-    if (!LoadMeasuredCapsule(folders[i], &c.measured, &errors)) {
+    const bool read = LoadMeasuredCapsule(folders[i], &c.measured, &errors);
+    if (read && !same_name_as[i].empty())
+      errors.push_back({(fs::path(folders[i]) / kManifestName).string(), 0,
+                        "capsule id '" + c.measured.id + "' names the results of " +
+                            same_name_as[i] + " already (as " + SafeName(c.measured.id) +
+                            "): expected one id per capsule"});
+    if (!errors.empty() || !read) {
       unreadable[i] = true;
       std::string& why = skipped[i];
       for (const ReadError& r : errors) why += "\n  " + r.ToString();

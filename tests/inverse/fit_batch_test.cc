@@ -9,6 +9,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -115,6 +117,35 @@ TEST_F(FitBatch, GoesOnPastAFolderItCannotRead) {
   ASSERT_EQ(r.skipped.size(), 1u);
   EXPECT_NE(r.skipped[0].find("c_broken"), std::string::npos) << r.skipped[0];
   EXPECT_NE(r.skipped[0].find("frame01.csv"), std::string::npos) << r.skipped[0];
+}
+
+// A folder whose capsule id gives the file name of an earlier folder's results ("a capsule" and
+// "a_capsule" are both a_capsule.json) is skipped, naming both, rather than overwriting them; a
+// shard skips it too, although the earlier folder is another shard's.
+TEST_F(FitBatch, SkipsAFolderWhoseIdNamesAnotherFoldersResults) {
+  const std::string twin = dir_ / "capsules/c_twin";
+  fs::copy(Folders()[0], twin);
+  std::ifstream in(twin + "/capsule.toml");
+  std::string manifest((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = manifest.find("\"a_capsule\"");
+  ASSERT_NE(at, std::string::npos) << manifest;
+  manifest.replace(at, 11, "\"a capsule\"");
+  std::ofstream(twin + "/capsule.toml") << manifest;
+  std::string error;
+  const std::vector<std::string> folders = CapsuleFolders(dir_ / "capsules", &error);
+  ASSERT_EQ(folders.size(), 3u);
+  FitBatchOptions o = Options();
+  for (const std::optional<Shard>& shard : {std::optional<Shard>{}, std::optional<Shard>{{0, 2}}}) {
+    o.shard = shard;
+    const FitBatchResult r = RunFitBatch(folders, o);
+    EXPECT_EQ(r.status, FitBatchStatus::kInvalidData) << r.BriefReport();
+    EXPECT_EQ(r.capsules.size(), shard ? 1u : 2u);
+    ASSERT_EQ(r.skipped.size(), 1u);
+    EXPECT_NE(r.skipped[0].find("c_twin"), std::string::npos) << r.skipped[0];
+    EXPECT_NE(r.skipped[0].find("capsule id 'a capsule' names the results of " + folders[0]),
+              std::string::npos)
+        << r.skipped[0];
+  }
 }
 
 TEST_F(FitBatch, AnInterruptWritesWhatIsFinished) {
