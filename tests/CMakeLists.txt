@@ -360,6 +360,16 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/fit_shard_test.py
                    $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/fit_shards)
   capfit_label_tests(LABELS solver TESTS capfit_fit_shards)
+  # From a video to the fit (issue 24, docs/images.md): an Sk and an ES capsule's synthetic
+  # videos at three flow rates, extracted, gathered into one folder and fitted (sk,es, fast)
+  # recover alpha within 0.5 pp, G_s within 5% and the generating law first; a few minutes.
+  if(CAPFIT_WITH_OPENCV)
+    add_test(NAME capfit_extract_fit
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/extract_fit_test.py
+                     $<TARGET_FILE:capfit> ${CMAKE_CURRENT_BINARY_DIR}/extract_fit)
+    set_tests_properties(capfit_extract_fit PROPERTIES TIMEOUT 1200 COST 500)
+    capfit_label_tests(LABELS slow TESTS capfit_extract_fit)
+  endif()
 endif()
 
 capfit_check_test_labels()
