@@ -140,8 +140,12 @@ class Reader {
   }
 
   bool ReadVideo(const std::string& path, const std::string& name) {
+    // FFmpeg (the container formats Debian's OpenCV reads files with), then OpenCV's own MJPEG
+    // AVI reader; not CAP_ANY, whose GStreamer and image-sequence backends print errors on any
+    // file they cannot take and, scanning GStreamer's plugins, leak (LeakSanitizer).
     cv::VideoCapture capture;
-    if (!capture.open(path, cv::CAP_ANY) || !capture.isOpened())
+    if ((!capture.open(path, cv::CAP_FFMPEG) || !capture.isOpened()) &&
+        (!capture.open(path, cv::CAP_OPENCV_MJPEG) || !capture.isOpened()))
       return Fail(ImageReadFailure::kCorrupt,
                   path +
                       ": neither an image nor a video OpenCV opens; expected PNG, TIFF, BMP "

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <Eigen/Cholesky>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -65,10 +66,41 @@ Eigen::Matrix2Xd Normals(const Eigen::Matrix2Xd& curve) {
   return normals;
 }
 
-// The points of `curve` moved onto the line centre along `normals`; those without one dropped.
+// Each point's distance along its normal (`normals`) from the least-squares quadratic, in the
+// frame of its tangent, through the points k + q stride, q = -h .. h (itself included), over the
+// square root of the part of independent noise such a residual keeps (1 - H_kk, H the fit's hat
+// matrix): noise measured about a curve that follows curvature, as a smoothing does not (a
+// Gaussian of 3 px cuts a parachute's rim, radius about 7 px at R = 100 px, by kappa s^2/2 =
+// 0.6 px, and an ellipse's ends by 0.07 px; a quadratic over +-3 px is off that rim by
+// u^4/(8 rho^3) = 0.02 px).
+std::vector<double> LocalQuadraticResiduals(const Eigen::Matrix2Xd& points,
+                                            const Eigen::Matrix2Xd& normals, int h, int stride) {
+  const int n = static_cast<int>(points.cols());
+  std::vector<double> z(n);
+  Eigen::MatrixXd X(2 * h + 1, 3);
+  Eigen::VectorXd v(2 * h + 1);
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector2d normal = normals.col(k), tangent(normal.y(), -normal.x());
+    for (int q = -h; q <= h; ++q) {
+      const Eigen::Vector2d d = points.col(((k + q * stride) % n + n) % n) - points.col(k);
+      const double u = d.dot(tangent);
+      X.row(q + h) << 1.0, u, u * u;
+      v[q + h] = d.dot(normal);
+    }
+    const Eigen::Matrix3d XtX = X.transpose() * X;
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(XtX);
+    const Eigen::Vector3d coefficients = ldlt.solve(X.transpose() * v);
+    const double hat = ldlt.solve(Eigen::Vector3d::UnitX())[0];  // H_kk at u = 0
+    z[k] = -coefficients[0] / std::sqrt(std::max(1.0 - hat, 1e-6));
+  }
+  return z;
+}
+
+// The points of `curve` moved onto the line centre along `normals`; those without one dropped
+// and counted in *missing.
 Eigen::Matrix2Xd Refine(const Eigen::ArrayXXf& darkness, const Eigen::Matrix2Xd& curve,
                         const Eigen::Matrix2Xd& normals, double half_length,
-                        const OutlineOptions& o, double min_peak) {
+                        const OutlineOptions& o, double min_peak, int* missing) {
   const Eigen::ArrayXXf samples = SampleAlong(darkness, curve, normals, half_length, o.step_px);
   Eigen::Matrix2Xd out(2, curve.cols());
   int m = 0;
@@ -77,6 +109,7 @@ Eigen::Matrix2Xd Refine(const Eigen::ArrayXXf& darkness, const Eigen::Matrix2Xd&
         FindLineCentre(samples.row(k).transpose(), half_length, o.step_px, min_peak);
     if (c.found) out.col(m++) = curve.col(k) + c.offset * normals.col(k);
   }
+  *missing = static_cast<int>(curve.cols()) - m;
   return out.leftCols(m);
 }
 
@@ -109,12 +142,14 @@ bool OutlineOptions::IsValid(std::string* error) const {
       !(spacing_px > 0) || !(refine_blur_px >= 0) || !(step_px > 0 && step_px <= 0.5) ||
       !(refine_half_length_px >= 4 * step_px) ||
       !(search_half_length_px >= refine_half_length_px) || !(smooth_px > 0) ||
+      !(noise_half_width_px >= 2 * spacing_px) || !(noise_spacing_px >= spacing_px) ||
       !(outlier_sigmas > 0) || !(max_dropped_fraction >= 0 && max_dropped_fraction < 1)) {
     *error =
         "outline options: expected positive blur, noise_multiple, min_area_px, spacing_px, "
         "smooth_px and outlier_sigmas, peak_fraction, min_object_fraction and "
         "max_dropped_fraction in [0, 1), "
         "step_px in (0, 0.5], search_half_length_px >= refine_half_length_px >= 4 step_px, "
+        "noise_half_width_px >= 2 spacing_px, noise_spacing_px >= spacing_px, "
         "border_margin_px >= 0";
     return false;
   }
@@ -210,13 +245,15 @@ OutlineResult ExtractOutline(const Eigen::ArrayXXf& darkness, const OutlineOptio
   const double min_peak = r.threshold - level;
   const std::vector<double> w = GaussianWeights(o.smooth_px / o.spacing_px);
   Eigen::Matrix2Xd curve = SmoothClosed(ResampleClosed(contour, o.spacing_px), w);
-  const Eigen::Index expected = curve.cols();
+  int missing = 0;
   Eigen::Matrix2Xd points =
-      Refine(refine_image, curve, Normals(curve), o.search_half_length_px, o, min_peak);
+      Refine(refine_image, curve, Normals(curve), o.search_half_length_px, o, min_peak, &missing);
   if (points.cols() >= 8) {
     curve = SmoothClosed(ResampleClosed(points, o.spacing_px), w);
-    points = Refine(refine_image, curve, Normals(curve), o.refine_half_length_px, o, min_peak);
+    points = Refine(refine_image, curve, Normals(curve), o.refine_half_length_px, o, min_peak,
+                    &missing);
   }
+  const Eigen::Index expected = curve.cols();  // the normals of the last pass
   auto too_few = [&](Eigen::Index kept) {
     return kept < 8 || kept < (1 - o.max_dropped_fraction) * expected;
   };
@@ -226,27 +263,31 @@ OutlineResult ExtractOutline(const Eigen::ArrayXXf& darkness, const OutlineOptio
                        "capsule's edge as a dark line all round",
                        points.cols(), expected));
 
-  // 3. Noise about the smooth curve through the points, and outliers.
-  const Eigen::Matrix2Xd smooth = SmoothClosed(points, w);
-  const Eigen::Matrix2Xd normals = Normals(smooth);
-  std::vector<double> residual(points.cols()), absolute(points.cols());
-  for (Eigen::Index k = 0; k < points.cols(); ++k) {
-    residual[k] = (points.col(k) - smooth.col(k)).dot(normals.col(k));
-    absolute[k] = std::abs(residual[k]);
-  }
-  // The smooth curve follows part of the noise: a residual's variance is sigma^2 (1 - 2 w_0 +
-  // sum w^2) for independent points.
-  double sum_w2 = 0;
-  for (double v : w) sum_w2 += v * v;
-  const double followed = 1 - 2 * w[w.size() / 2] + sum_w2;
-  r.sigma_px = 1.4826 * Median(absolute) / std::sqrt(followed);
-  const double limit = o.outlier_sigmas * std::max(r.sigma_px, 0.01);
+  // 3. Noise about local quadratics through each point's neighbours, and outliers. The edge
+  // positions of neighbouring points share pixels (the blur is wider than their spacing), so a
+  // quadratic through the nearest points follows part of their noise: sigma is measured about
+  // quadratics through points noise_spacing_px apart, whose errors are independent, and over
+  // twice that on either side, which a sharp rim (a minority of the points) does not move the
+  // median of; an outlier is a point far from the quadratic through its nearest neighbours, on
+  // the scale of their residuals, so that a rim's points are not outliers.
+  const Eigen::Matrix2Xd normals = Normals(SmoothClosed(points, w));
+  const auto robust_scale = [](const std::vector<double>& z) {
+    std::vector<double> absolute(z.size());
+    for (std::size_t k = 0; k < z.size(); ++k) absolute[k] = std::abs(z[k]);
+    return 1.4826 * Median(absolute);
+  };
+  const int stride = std::max(1, static_cast<int>(std::lround(o.noise_spacing_px / o.spacing_px)));
+  r.sigma_px = robust_scale(LocalQuadraticResiduals(points, normals, 2, stride));
+  const std::vector<double> local = LocalQuadraticResiduals(
+      points, normals, std::max(2, static_cast<int>(std::lround(o.noise_half_width_px / o.spacing_px))),
+      1);
+  const double limit = o.outlier_sigmas * std::max(robust_scale(local), 0.005);
   Eigen::Matrix2Xd kept(2, points.cols());
   int m = 0;
   for (Eigen::Index k = 0; k < points.cols(); ++k)
-    if (absolute[k] <= limit) kept.col(m++) = points.col(k);
+    if (std::abs(local[k]) <= limit) kept.col(m++) = points.col(k);
   r.points = kept.leftCols(m);
-  r.dropped = static_cast<int>(expected - m);
+  r.dropped = static_cast<int>(points.cols() - m) + missing;
   if (too_few(m))
     return fail(OutlineStatus::kRefinementFailed,
                 Format("%.0f of %.0f edge points lie beyond %g sigma of a smooth curve: "

@@ -13,11 +13,14 @@
 //     above half the maximum) within search_half_length_px moves the point onto the line. A
 //     second pass from the refined curve's own normals, within refine_half_length_px, takes out
 //     the first contour's roughness;
-//  3. noise: the refined points' normal residuals about the same points smoothed along the curve
-//     (a Gaussian of smooth_px arc length) give sigma, the edge positions' noise, as 1.4826 MAD
-//     corrected for the part of the noise the smoothing follows; points beyond outlier_sigmas
-//     sigma are dropped. Edge positions of neighbouring points share pixels (the blur is wider
-//     than the spacing), so sigma is that of one point, not of independent samples.
+//  3. noise: the refined points' normal residuals about least-squares quadratics through their
+//     neighbours (which follow an ellipse's ends and a parachute's sharp rim, where a smoothing
+//     would cut them), each divided by the square root of the part of independent noise it
+//     keeps, as 1.4826 MAD: sigma, the edge positions' noise, about quadratics through points
+//     noise_spacing_px apart (neighbouring edge positions share pixels, the blur being wider than
+//     their spacing, and a quadratic through the nearest ones would follow part of their noise);
+//     points beyond outlier_sigmas of the nearest points' own scale, within noise_half_width_px,
+//     are dropped. sigma is that of one point, not of independent samples.
 // Points are in pixels of the original image (x right, y down; pixel (i, j)'s centre at
 // (j + 1/2, i + 1/2)), in contour order.
 #ifndef CAPFIT_DATA_OUTLINE_EXTRACT_H_
@@ -45,8 +48,14 @@ struct OutlineOptions {
   double search_half_length_px = 10.0;
   double refine_half_length_px = 6.0;
   double step_px = 0.25;              // sample spacing along the normals
-  double smooth_px = 3.0;             // Gaussian sigma (arc length) of the smooth curve
-  double outlier_sigmas = 4.0;        // points farther from the smooth curve are dropped
+  double smooth_px = 3.0;             // Gaussian sigma (arc length) of the refined curve
+  // Half-width (arc length) of the local quadratic a point is an outlier from: short enough to
+  // follow a parachute's rim (radius ~7 px at R = 100 px).
+  double noise_half_width_px = 3.0;
+  // Spacing (arc length) of the points sigma is measured with: their edge errors independent
+  // (about twice the blur), data/outline_extract.cc.
+  double noise_spacing_px = 3.0;
+  double outlier_sigmas = 4.0;        // points farther from their local quadratic are dropped
   double max_dropped_fraction = 0.2;  // more dropped points: the outline is not a line
   bool IsValid(std::string* error) const;
 };

@@ -27,13 +27,15 @@ double DistanceToPolygon(const Eigen::Vector2d& q, const Eigen::Matrix2Xd& polyg
   return best;
 }
 
-// Renders one Sk capsule (a/R 0.8, eps 0.04) in `format` into dir; returns truth.json.
-nlohmann::json Render(SynthFormat format, const std::string& dir) {
+// Renders one capsule (Sk C 1 by default; alpha 3%, a/R 0.8) at eps in `format` into dir;
+// returns truth.json.
+nlohmann::json Render(SynthFormat format, const std::string& dir, double eps = 0.04,
+                      const MembraneLaw& law = MakeLaw(LawFamily::kSkalak, 1.0)) {
   SynthOptions o;
-  o.capsule.law = MakeLaw(LawFamily::kSkalak, 1.0);
+  o.capsule.law = law;
   o.capsule.alpha = 0.03;
   o.capsule.size = 0.8;
-  o.eps = {0.04};
+  o.eps = {eps};
   o.preset = "fast";
   o.format = format;
   o.image.render.noise = 0.02;
@@ -45,7 +47,10 @@ nlohmann::json Render(SynthFormat format, const std::string& dir) {
   return nlohmann::json::parse(in);
 }
 
-// The worst frame's RMS distance from the extracted outline to the true one, px.
+// The worst frame's RMS distance from the extracted outline to the true one, px. Each frame's
+// sigma, the edge noise measured from the outline alone, is that RMS to within 25% (the renderer's
+// line centres are exact, so the distance to the truth is the noise; 25% is the spread of the
+// frames' estimates, about 10%, with margin).
 double WorstRms(const nlohmann::json& truth, const std::string& dir, const ExtractOptions& options,
                 ExtractResult* result) {
   const nlohmann::json& profile = truth["profiles"][0];
@@ -66,7 +71,12 @@ double WorstRms(const nlohmann::json& truth, const std::string& dir, const Extra
     for (Eigen::Index k = 0; k < o.points.cols(); ++k)
       sum += std::pow(DistanceToPolygon(o.points.col(k), true_curve), 2);
     const double rms = std::sqrt(sum / o.points.cols());
-    std::printf("%s: outline RMS %.4f px to the true curve\n", result->frames[f].name.c_str(), rms);
+    std::printf("%s: outline RMS %.4f px to the true curve, sigma %.4f px\n",
+                result->frames[f].name.c_str(), rms, o.sigma_px);
+    EXPECT_NEAR(o.sigma_px, rms, 0.25 * rms) << result->frames[f].name;
+    for (Eigen::Index k = 0; k < o.points.cols(); ++k)  // no gap: the points about 1 px apart
+      EXPECT_LT((o.points.col(k) - o.points.col((k + 1) % o.points.cols())).norm(), 2.0)
+          << result->frames[f].name << " point " << k;
     worst = std::max(worst, rms);
   }
   return worst;
@@ -93,6 +103,19 @@ TEST(ExtractSynth, VideoOutlinesAndSteadyShape) {
   EXPECT_NE(r.background.find("median along the axis"), std::string::npos) << r.background;
   EXPECT_EQ(r.accepted, 5);
   EXPECT_TRUE(r.steady.steady()) << r.steady.message;
+}
+
+// A parachute (ES A 2 at eps 0.12, past its transition: a concave rear with a rim of radius about
+// 7 px): its rim's points are the outline's too, not outliers of a smoothing that cuts the rim,
+// so the outline has no gap (the loader refuses one) and lies within the 0.2 px.
+TEST(ExtractSynth, ParachuteRimIsPartOfTheOutline) {
+  ScopedTempDir dir("extract_synth");
+  const nlohmann::json truth =
+      Render(SynthFormat::kPng, dir.path(), 0.12, MakeLaw(LawFamily::kEvansSkalak, 2.0));
+  ExtractResult r;
+  EXPECT_LT(WorstRms(truth, dir.path(), {}, &r), 0.2);
+  ASSERT_EQ(r.frames.size(), 1u);
+  EXPECT_LE(r.frames[0].outline.dropped, 5) << r.frames[0].outline.BriefReport();
 }
 
 }  // namespace
