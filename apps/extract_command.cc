@@ -21,7 +21,14 @@ CLI::App* AddExtractCommand(CLI::App* app, ExtractArgs& a) {
       "(needs OpenCV; docs/images.md)");
   cmd->add_option("frames", a.frames, "Image files (PNG, TIFF, BMP) or a video, in frame order")
       ->required();
-  cmd->add_option("--out", a.out, "The capsule folder to write (created if missing)")->required();
+  cmd->add_option("--out", a.out,
+                  "The capsule folder to write (created if missing; an existing one is written "
+                  "over, unless --append)")
+      ->required();
+  cmd->add_flag("--append", a.append,
+                "Add the frames to the capsule folder --out as more profiles, with this run's "
+                "flow condition (same pixel size and tube; a folder without capsule.toml is "
+                "written as new)");
   cmd->add_option("--background", a.background,
                   "Background image without the capsule (default: the frames' median)");
   cmd->add_option("--background-from", a.background_from,
@@ -85,11 +92,27 @@ int ReadExitCode(capfit::ImageReadFailure failure) {
   }
 }
 
+int WriteExitCode(capfit::ExtractWriteStatus status) {
+  switch (status) {
+    case capfit::ExtractWriteStatus::kOk:
+      return kOk;
+    case capfit::ExtractWriteStatus::kInvalidOptions:
+      return kUsage;
+    case capfit::ExtractWriteStatus::kIoError:
+      return kIoError;
+    case capfit::ExtractWriteStatus::kNotAppendable:
+    case capfit::ExtractWriteStatus::kMismatch:
+      return kInvalidData;
+  }
+  return kInvalidData;
+}
+
 }  // namespace
 
 int RunExtract(const ExtractArgs& a) {
   capfit::ExtractFolderOptions folder;
   folder.out = a.out;
+  folder.append = a.append;
   if (!a.sidecar.empty()) {
     const capfit::SidecarResult s = capfit::ReadExtractSidecar(a.sidecar, &folder);
     if (!s.ok())
@@ -105,7 +128,9 @@ int RunExtract(const ExtractArgs& a) {
   if (!a.id.empty()) folder.id = a.id;
   if (!a.flow_direction.empty()) folder.flow_direction = a.flow_direction == "+x" ? +1 : -1;
   if (const capfit::ExtractWriteResult check = capfit::CheckExtractFolderOptions(folder);
-      !check.ok())
+      !check.ok() && check.status != capfit::ExtractWriteStatus::kInvalidOptions)
+    return Fail(check.message, WriteExitCode(check.status));
+  else if (!check.ok())
     return Fail(
         "the capsule.toml these flags give is not valid (--pixel-size, --flow-rate, "
         "--viscosity, --eps, --sidecar):\n" +
@@ -149,10 +174,14 @@ int RunExtract(const ExtractArgs& a) {
     std::fprintf(stderr, "%s: warning: %s\n", g_command.c_str(), r.steady.message.c_str());
 
   const capfit::ExtractWriteResult w = capfit::WriteExtractedCapsule(r, folder);
-  if (!w.ok())
-    return Fail(w.message, w.status == capfit::ExtractWriteStatus::kIoError ? kIoError : kUsage);
-  std::printf("wrote %d profiles and capsule.toml to %s (check it with capfit import %s)\n",
-              r.accepted, a.out.c_str(), a.out.c_str());
+  if (!w.ok()) return Fail(w.message, WriteExitCode(w.status));
+  if (w.appended)
+    std::printf(
+        "appended %d profiles to %s, capsule.toml updated (check it with capfit import %s)\n",
+        r.accepted, a.out.c_str(), a.out.c_str());
+  else
+    std::printf("wrote %d profiles and capsule.toml to %s (check it with capfit import %s)\n",
+                r.accepted, a.out.c_str(), a.out.c_str());
   return kOk;
 }
 

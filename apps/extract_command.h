@@ -19,6 +19,7 @@ struct ExtractArgs {
   double tube_radius_px = std::numeric_limits<double>::quiet_NaN();
   double axis_px = std::numeric_limits<double>::quiet_NaN();
   double eps = std::numeric_limits<double>::quiet_NaN();
+  bool append = false;  // add the frames to the capsule folder --out as more profiles
 };
 
 CLI::App* AddExtractCommand(CLI::App* app, ExtractArgs& args);

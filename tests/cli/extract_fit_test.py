@@ -8,27 +8,27 @@ For an Sk capsule (C = 1) and an ES capsule (A = 2), both alpha = 3%, a/R = 0.8,
 (synth's --flow Q default, with R = 50 um and mu = 1 Pa s), filmed at three flow rates (eps
 0.02, 0.035 and 0.05, below the parachute), capfit synth renders one MJPG video per flow rate
 (R = 100 px, blur 1.5 px, image noise 2% of the contrast, 3 frames 20 px apart). capfit extract
-measures each video with its pixel size, flow rate and viscosity (one flow condition per run,
-one folder per run); the runs' folders are gathered into one capsule folder, each profile
-keeping its own Q (the merge docs/images.md describes: files renamed qK-frameNNN.csv, the
-[[profile]] entries concatenated, the first run's tube, sigma the RMS over the profiles); the
-runs' tube measurements must agree to 0.05 px for that to hold (they agree to about 0.003 px).
+measures each video with its pixel size, flow rate and viscosity (one flow condition per run),
+the three runs into one capsule folder with --append (the first writes it; the second and third
+add runK-frameNNN.csv profiles, each with its own Q, once their tube agrees with the folder's to
+0.05 px in R and axis); a run with another pixel size is refused (exit 6, the manifest
+unchanged).
 capfit fit --preset fast --laws sk,es, with G_s a fit parameter (the manifest gives Q and mu,
 not eps), must then meet the issue's tolerances: alpha within 0.5 percentage points of 3%, G_s
 within 5% of 0.05 N/m, the generating law ranked first (delta AIC 0, the other law's > 10),
-converged. The bounds are the issue's, not the fit's error bars: measured, the errors are
-within one standard error (Sk alpha 3.054 +- 0.061%, G_s -0.16% +- 0.2%; ES 2.996 +- 0.008%,
-G_s +0.01% +- 0.06%), 0.06 pp in alpha and 0.2% in G_s at most, so the bounds leave an order
-of magnitude of margin. About 3.5 minutes in Release (2 shared cores). Standard library only.
+converged. The bounds are the issue's, not the fit's error bars: measured (sigma 0.038 and
+0.039 px), Sk alpha 3.053 +- 0.026%, G_s -0.16% +- 0.09%; ES 2.996 +- 0.003%, G_s +0.01% +-
+0.02%: 0.06 pp in alpha and 0.2% in G_s at most, about two standard errors, so the bounds leave
+an order of magnitude of margin. About 3 minutes in Release (168 to 199 s, 2 shared cores).
+Standard library only.
 """
 import json
-import math
 import os
 import shutil
 import sys
 import tomllib
 
-from cli_common import fail, runner
+from cli_common import INVALID_DATA, fail, read, runner
 
 CAPFIT, WORK = sys.argv[1], sys.argv[2]
 EPS = "0.02,0.035,0.05"
@@ -36,39 +36,6 @@ LAWS = "sk,es"
 CAPSULES = (("sk", ["--C", "1"]), ("es", ["--A", "2"]))
 ALPHA_PP, GS_REL = 0.5, 0.05  # issue 24's tolerances
 run = runner(CAPFIT)
-
-
-def quantity(q):
-    return '{ value = %r, unit = "%s" }' % (q["value"], q["unit"])
-
-
-def gather(out, runs):
-    """One capsule folder from the extract runs' folders, each profile keeping its flow."""
-    os.makedirs(out)
-    manifests = []
-    for d in runs:
-        with open(os.path.join(d, "capsule.toml"), "rb") as f:
-            manifests.append(tomllib.load(f))
-    first = manifests[0]
-    for m in manifests[1:]:
-        for key in ("R", "axis"):
-            if abs(m["tube"][key] - first["tube"][key]) > 0.05:
-                fail("the runs' tube %s differ: %r and %r px" % (key, first["tube"][key],
-                                                                 m["tube"][key]))
-    lines = ['id = "%s"' % os.path.basename(out), 'source = "capfit extract of %d videos"'
-             % len(runs), 'units = "px"', "pixel_size = " + quantity(first["pixel_size"]),
-             "image_y_down = true", 'flow_direction = "%s"' % first["flow_direction"]]
-    sigma2 = [m["sigma"] ** 2 for m in manifests for _ in m["profile"]]
-    lines += ["sigma = %r" % math.sqrt(sum(sigma2) / len(sigma2)), "", "[tube]",
-              "R = %r" % first["tube"]["R"], "axis = %r" % first["tube"]["axis"]]
-    for k, (d, m) in enumerate(zip(runs, manifests)):
-        for p in m["profile"]:
-            name = "q%d-%s" % (k + 1, p["file"])
-            shutil.copy(os.path.join(d, p["file"]), os.path.join(out, name))
-            lines += ["", "[[profile]]", 'file = "%s"' % name, 'outline = "%s"' % p["outline"],
-                      "Q = " + quantity(p["Q"]), "mu = " + quantity(p["mu"])]
-    with open(os.path.join(out, "capsule.toml"), "w") as f:
-        f.write("\n".join(lines) + "\n")
 
 
 shutil.rmtree(WORK, ignore_errors=True)
@@ -84,19 +51,28 @@ for law, parameter in CAPSULES:
     with open(os.path.join(raw, "images.toml"), "rb") as f:
         images = tomllib.load(f)
     pixel = images["pixel_size"]
-    runs = []
+    capsule = os.path.join(WORK, law)
     for k, video in enumerate(images["profile"]):
-        folder = os.path.join(WORK, "%s-q%d" % (law, k + 1))
         p = run(["extract", os.path.join(raw, video["file"]),
                  "--pixel-size", "%r %s" % (pixel["value"], pixel["unit"]),
                  "--flow-rate", "%r %s" % (video["Q"]["value"], video["Q"]["unit"]),
                  "--viscosity", "%r %s" % (video["mu"]["value"], video["mu"]["unit"]),
-                 "--out", folder])
-        if "one steady shape" not in p.stdout or "wrote 3 profiles" not in p.stdout:
+                 "--append", "--out", capsule])
+        said = "wrote 3 profiles" if k == 0 else "appended 3 profiles"
+        if "one steady shape" not in p.stdout or said not in p.stdout:
             fail("extract of %s:\n%s%s" % (video["file"], p.stdout, p.stderr))
-        runs.append(folder)
-    capsule = os.path.join(WORK, law)
-    gather(capsule, runs)
+    with open(os.path.join(capsule, "capsule.toml"), "rb") as f:
+        manifest = tomllib.load(f)
+    flows = [(p["file"], p["Q"]["value"]) for p in manifest["profile"]]
+    if len(flows) != 9 or len({q for _, q in flows}) != 3 or len({n for n, _ in flows}) != 9:
+        fail("%s: expected 9 profiles at 3 flow rates, found %r" % (capsule, flows))
+    if law == "sk":  # another camera's pixel size: refused, the folder left as it was
+        before = read(os.path.join(capsule, "capsule.toml"))
+        run(["extract", os.path.join(raw, images["profile"][0]["file"]), "--pixel-size",
+             "0.6 um", "--eps", "0.02", "--append", "--out", capsule], expect=INVALID_DATA,
+            says="pixel_size: the folder's")
+        if read(os.path.join(capsule, "capsule.toml")) != before or len(os.listdir(capsule)) != 10:
+            fail("%s: changed by a refused --append: %r" % (capsule, os.listdir(capsule)))
     run(["import", capsule])
     out = os.path.join(WORK, "fit-" + law)
     run(["fit", capsule, "--laws", LAWS, "--preset", "fast", "--jobs", "2", "--quiet",

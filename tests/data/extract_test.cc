@@ -9,11 +9,15 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <vector>
 
 #include "data/extract_folder.h"
 #include "data/extract_sidecar.h"
+#include "data/manifest.h"
 #include "data/measured_capsule_io.h"
 #include "tests/temp_dir.h"
 
@@ -311,6 +315,86 @@ TEST(Extract, WritesACapsuleFolderTheLoaderReads) {
   o.viscosity = {};
   o.flow_rate = {};
   EXPECT_EQ(CheckExtractFolderOptions(o).status, ExtractWriteStatus::kInvalidOptions);
+}
+
+// Two runs of one capsule at two flow conditions: the second appended to the first's folder
+// gives one folder of both runs' profiles, each with its eps, sigma the RMS over them all; a run
+// of another tube is refused, and the folder is left as it was.
+TEST(Extract, AppendsARunAtAnotherFlowCondition) {
+  const Scene scene;
+  const std::vector<GreyImage> frames = MovingCapsule(scene, std::vector<Ellipse>(4));
+  const ExtractResult first = ExtractCapsule(frames, Names(frames.size()), {});
+  ASSERT_TRUE(first.ok()) << first.message;
+  std::vector<Ellipse> other_shape(4);  // shorter: the capsule moves by more than its length
+  for (Ellipse& e : other_shape) e.a = 85;
+  const ExtractResult second = ExtractCapsule(MovingCapsule(scene, other_shape), Names(4), {});
+  ASSERT_TRUE(second.ok()) << second.message;
+  ASSERT_EQ(first.accepted + second.accepted, 8);
+
+  ScopedTempDir dir("extract_test");
+  ExtractFolderOptions o;
+  o.out = dir / "caps";
+  o.pixel_size = {0.5, "um"};
+  o.eps = 0.02;
+  o.append = true;  // no capsule.toml yet: written as new
+  const ExtractWriteResult w1 = WriteExtractedCapsule(first, o);
+  ASSERT_TRUE(w1.ok()) << w1.message;
+  EXPECT_FALSE(w1.appended);
+  o.eps = 0.05;
+  o.pixel_size = {};  // taken from the folder
+  const ExtractWriteResult w2 = WriteExtractedCapsule(second, o);
+  ASSERT_TRUE(w2.ok()) << w2.message;
+  EXPECT_TRUE(w2.appended);
+  ASSERT_EQ(w2.files.size(), 5u);
+  EXPECT_NE(w2.files[0].find("run2-frame001.csv"), std::string::npos) << w2.files[0];
+
+  const CapsuleFolder folder = LoadCapsuleFolder(o.out);
+  ASSERT_TRUE(folder.ok) << (folder.errors.empty() ? "" : folder.errors[0].ToString());
+  ASSERT_EQ(folder.manifest.profiles.size(), 8u);
+  for (std::size_t k = 0; k < 8; ++k) {
+    EXPECT_DOUBLE_EQ(folder.manifest.profiles[k].eps, k < 4 ? 0.02 : 0.05) << k;
+    EXPECT_TRUE(folder.profiles[k].ok) << k;
+  }
+  EXPECT_EQ(folder.manifest.profiles[4].file, "run2-frame001.csv");
+  EXPECT_DOUBLE_EQ(folder.manifest.pixel_size.si, 5e-7);
+  EXPECT_NEAR(folder.manifest.R, first.tube.radius_px, 1e-6);
+  double squares = 0;
+  for (const ExtractResult* r : {&first, &second})
+    for (const FrameOutline& f : r->frames) squares += f.outline.sigma_px * f.outline.sigma_px;
+  EXPECT_NEAR(folder.manifest.sigma, std::sqrt(squares / 8), 1e-8);
+
+  // A third run, of a tube 0.5 px wider and tilted by 0.001 rad more: refused, nothing written.
+  std::string before;
+  {
+    std::ifstream in(o.out + "/capsule.toml");
+    before.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ExtractResult other = first;
+  other.tube.radius_px += 0.5;
+  other.tube.tilt += 1e-3;
+  o.eps = 0.08;
+  const ExtractWriteResult bad = WriteExtractedCapsule(other, o);
+  EXPECT_EQ(bad.status, ExtractWriteStatus::kMismatch);
+  EXPECT_NE(bad.message.find("tube R: the folder's"), std::string::npos) << bad.message;
+  EXPECT_NE(bad.message.find("tube tilt: the folder's"), std::string::npos) << bad.message;
+  EXPECT_EQ(bad.message.find("tube axis"), std::string::npos) << bad.message;
+  std::string after;
+  {
+    std::ifstream in(o.out + "/capsule.toml");
+    after.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  EXPECT_EQ(after, before);
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(o.out)) files += e.is_regular_file();
+  EXPECT_EQ(files, 9);  // 8 profiles and capsule.toml
+
+  // Another pixel size is refused too.
+  o.pixel_size = {0.6, "um"};
+  const ExtractWriteResult size = WriteExtractedCapsule(second, o);
+  EXPECT_EQ(size.status, ExtractWriteStatus::kMismatch);
+  EXPECT_NE(size.message.find("pixel_size: the folder's 0.5 um, this run's 0.6 um"),
+            std::string::npos)
+      << size.message;
 }
 
 TEST(Extract, SidecarGivesPixelSizeAndFlow) {
