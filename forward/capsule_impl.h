@@ -53,12 +53,6 @@ struct Failure {
   }
 };
 
-// A limit (wall time, work) or a stop: a failure after which nothing more is tried.
-inline bool IsStop(SolveFailure f) {
-  return f == SolveFailure::kTimeLimit || f == SolveFailure::kWorkLimit ||
-         f == SolveFailure::kStopped;
-}
-
 // Marks `out` failed for `f`, with `message` (kFold is the one reason that is kNoSteadyState).
 inline void Fail(CapsuleSolution* out, const Failure& f, std::string message) {
   out->status =
@@ -135,7 +129,6 @@ using capsule_internal::Fail;
 using capsule_internal::Failure;
 using capsule_internal::FiniteSolution;
 using capsule_internal::Intermediate;
-using capsule_internal::IsStop;
 using capsule_internal::MakeProblem;
 using capsule_internal::Problem;
 using capsule_internal::Seconds;

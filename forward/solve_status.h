@@ -51,6 +51,13 @@ inline const char* ToString(SolveFailure f) {
   return "stalled";
 }
 
+// A limit (wall time, work) or a stop: a failure after which nothing more is tried, by the
+// solver or by its caller.
+inline bool IsStop(SolveFailure f) {
+  return f == SolveFailure::kTimeLimit || f == SolveFailure::kWorkLimit ||
+         f == SolveFailure::kStopped;
+}
+
 // The inverse of ToString; false for another name.
 inline bool ParseSolveFailure(const std::string& name, SolveFailure* failure) {
   for (int k = 0; k < kSolveFailureKinds; ++k)

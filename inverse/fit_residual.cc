@@ -134,10 +134,8 @@ bool FitResidual::Evaluate(const double* x, double* residuals, std::vector<Profi
       solve(i, start.moved                                   ? start.predicted
                : start.nearest.status == SolveStatus::kSteady ? start.nearest
                                                               : last_[i]);
-      const SolveFailure why = out[i].model.failure;
       if (failure[i].empty() || start.nearest.status != SolveStatus::kSteady ||
-          why == SolveFailure::kTimeLimit || why == SolveFailure::kWorkLimit ||
-          why == SolveFailure::kStopped)
+          IsStop(out[i].model.failure))
         return;
       std::string on_the_way;
       const CapsuleSolution s = Approach(i, start.nearest, p, &on_the_way);
