@@ -82,6 +82,32 @@ std::vector<std::string> ProfileFiles(const ExtractResult& r) {
   return files;
 }
 
+// "capfit extract of FIRST .. LAST", the run's frames.
+std::string RunSource(const ExtractResult& r) {
+  if (r.frames.empty()) return "capfit extract";
+  return "capfit extract of " + r.frames.front().name +
+         (r.frames.size() > 1 ? " .. " + r.frames.back().name : "");
+}
+
+// Writes each accepted frame's profile into `folder` as files[k], in order, adding the paths
+// written to w->files; on failure, kIoError with the message in *w.
+bool WriteProfiles(const ExtractResult& r, const fs::path& folder,
+                   const std::vector<std::string>& files, ExtractWriteResult* w) {
+  std::size_t next = 0;
+  for (const FrameOutline& f : r.frames) {
+    if (!f.outline.ok()) continue;
+    const std::string path = (folder / files[next++]).string();
+    std::string error;
+    if (!WriteFileAtomically(path, ProfileCsv(f, r.tube), &error)) {
+      w->status = ExtractWriteStatus::kIoError;
+      w->message = error;
+      return false;
+    }
+    w->files.push_back(path);
+  }
+  return true;
+}
+
 ExtractWriteResult Failure(ExtractWriteStatus status, const std::string& message) {
   ExtractWriteResult w;
   w.status = status;
@@ -228,10 +254,7 @@ std::string ExtractManifestText(const ExtractResult& r, const ExtractFolderOptio
                                 const std::vector<std::string>& files) {
   const std::string id =
       o.id.empty() ? fs::path(o.out).lexically_normal().filename().string() : o.id;
-  std::string source = o.source;
-  if (source.empty() && !r.frames.empty())
-    source = "capfit extract of " + r.frames.front().name +
-             (r.frames.size() > 1 ? " .. " + r.frames.back().name : "");
+  const std::string source = !o.source.empty() || r.frames.empty() ? o.source : RunSource(r);
   const int direction = o.flow_direction != 0 ? o.flow_direction : r.flow_direction;
   std::string t = std::string("# Written by capfit extract ") + ToolVersion() +
                   " (docs/images.md).\n" + "# Tube: " + r.tube.BriefReport() + "\n";
@@ -392,39 +415,26 @@ ExtractWriteResult AppendExtractedCapsule(const ExtractResult& r, const ExtractF
   if (!replaced)
     return Failure(ExtractWriteStatus::kNotAppendable,
                    "--append: " + manifest_path + ": no 'sigma = ' line before its tables");
-  std::string source = "capfit extract";
-  if (!r.frames.empty())
-    source +=
-        " of " + r.frames.front().name + (r.frames.size() > 1 ? " .. " + r.frames.back().name : "");
-  text += "\n# Run " + std::to_string(run_number) + " (" + source + ", --append): tube " +
+  text += "\n# Run " + std::to_string(run_number) + " (" + RunSource(r) + ", --append): tube " +
           r.tube.BriefReport() + "\n";
   if (!r.steady.message.empty()) text += "# Steady check: " + r.steady.message + "\n";
   text += ProfileEntries(run, files);
   ExtractWriteResult w = CheckText(text, manifest_path);
   if (!w.ok()) return w;
 
-  auto undo = [&w](ExtractWriteResult* result) {
+  // An error seen here removes the profiles written so far: the manifest does not list them.
+  const auto undo = [&w]() {
     std::error_code ignored;
     for (const std::string& path : w.files) fs::remove(path, ignored);
-    result->files.clear();
+    w.files.clear();
+    return w;
   };
-  std::size_t next = 0;
-  for (const FrameOutline& f : r.frames) {
-    if (!f.outline.ok()) continue;
-    const std::string path = (folder / files[next++]).string();
-    std::string error;
-    if (!WriteFileAtomically(path, ProfileCsv(f, r.tube), &error)) {
-      ExtractWriteResult failed = Failure(ExtractWriteStatus::kIoError, error);
-      undo(&failed);
-      return failed;
-    }
-    w.files.push_back(path);
-  }
+  if (!WriteProfiles(r, folder, files, &w)) return undo();
   std::string error;
   if (!WriteFileAtomically(manifest_path, text, &error)) {
-    ExtractWriteResult failed = Failure(ExtractWriteStatus::kIoError, error);
-    undo(&failed);
-    return failed;
+    w.status = ExtractWriteStatus::kIoError;
+    w.message = error;
+    return undo();
   }
   w.files.push_back(manifest_path);
   w.appended = true;
@@ -447,18 +457,7 @@ ExtractWriteResult WriteExtractedCapsule(const ExtractResult& r, const ExtractFo
     w.message = o.out + ": cannot create the folder: " + ec.message();
     return w;
   }
-  std::size_t next = 0;
-  for (const FrameOutline& f : r.frames) {
-    if (!f.outline.ok()) continue;
-    const std::string path = (fs::path(o.out) / files[next++]).string();
-    std::string error;
-    if (!WriteFileAtomically(path, ProfileCsv(f, r.tube), &error)) {
-      w.status = ExtractWriteStatus::kIoError;
-      w.message = error;
-      return w;
-    }
-    w.files.push_back(path);
-  }
+  if (!WriteProfiles(r, o.out, files, &w)) return w;
   std::string error;
   if (!WriteFileAtomically(manifest_path, text, &error)) {
     w.status = ExtractWriteStatus::kIoError;
