@@ -19,10 +19,6 @@
 namespace capfit {
 namespace {
 
-// The model's x origin is at the capsule's mid-length (the solver's gauge); this shift keeps the
-// whole capsule at positive X, and the axis 1.5 R down leaves the lower wall inside the picture.
-constexpr double kXShiftR = 3.0, kAxisR = 1.5;
-
 void SetError(std::string* error, const std::string& text) {
   if (error) *error = text;
 }
@@ -74,9 +70,7 @@ Eigen::Matrix2Xd PixelOutline(const CapsuleSolution& s, const SynthOptions& o, s
       }
     }
   }
-  Eigen::Matrix2Xd px(2, total);
-  px.row(0) = o.pixels_per_R * (p.row(0).array() + kXShiftR).matrix();
-  px.row(1) = o.pixels_per_R * (kAxisR - p.row(1).array()).matrix();  // image y down
+  Eigen::Matrix2Xd px = SynthPixels(p, o.pixels_per_R);
   if (o.round_to_pixels) px = px.array().floor() + 0.5;
   if (o.shuffle) {
     std::vector<Eigen::Index> order(total);
@@ -312,7 +306,7 @@ SynthResult WriteSynthFolder(const SynthOptions& o, const SynthResult& solved) {
       " (the model's truth is in truth.json,\n# which the fit never reads).\n"
       "# Units: lengths in px (pixel_size below); the tube radius R = " +
       Format("%g", o.pixels_per_R) + " px, its axis at y = " +
-      Format("%g", kAxisR * o.pixels_per_R) + " px;\n# image y down, flow towards +x.\n";
+      Format("%g", kSynthAxisR * o.pixels_per_R) + " px;\n# image y down, flow towards +x.\n";
   if (image)
     toml += std::string("# The profiles are ") +
             (o.format == SynthFormat::kVideo ? "videos" : "images") +
@@ -329,7 +323,7 @@ SynthResult WriteSynthFolder(const SynthOptions& o, const SynthResult& solved) {
           "flow_direction = \"+x\"\n";
   if (sigma_px > 0) toml += "sigma = " + Format("%.6g", sigma_px) + "\n";
   toml += "\n[tube]\nR = " + Format("%.12g", o.pixels_per_R) + "\naxis = " +
-          Format("%.12g", kAxisR * o.pixels_per_R) + "\n";
+          Format("%.12g", kSynthAxisR * o.pixels_per_R) + "\n";
 
   nlohmann::json profiles = nlohmann::json::array();
   int written = 0;
@@ -397,8 +391,8 @@ SynthResult WriteSynthFolder(const SynthOptions& o, const SynthResult& solved) {
       {"round_to_pixels", o.round_to_pixels},
       {"shuffled", o.shuffle},
       {"flow", ToString(o.flow)},
-      {"pixel_frame", {{"X_px", "(x + " + Format("%g", kXShiftR) + ") pixels_per_R"},
-                       {"Y_px", "(" + Format("%g", kAxisR) + " - r) pixels_per_R"}}},
+      {"pixel_frame", {{"X_px", "(x + " + Format("%g", kSynthXShiftR) + ") pixels_per_R"},
+                       {"Y_px", "(" + Format("%g", kSynthAxisR) + " - r) pixels_per_R"}}},
       {"profiles", profiles},
       {"units", "lengths in tube radii R (sigma_R, size = a/R), pixels_per_R in px per R; eps = "
                 "mu Q/(pi R^2 G_s); the models' descriptors in the units of capfit solve"}};

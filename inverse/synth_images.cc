@@ -12,9 +12,8 @@
 namespace capfit {
 namespace {
 
-// The picture's frame, as the profile files' (synth.cc): the model's x = 0 at 3 R, the axis
-// 1.5 R from the top, both walls inside a picture 3 R high.
-constexpr double kXShiftR = 3.0, kAxisR = 1.5, kWidthR = 6.0, kHeightR = 3.0;
+// The picture's size, in R: the frame of SynthPixels with both walls inside.
+constexpr double kWidthR = 6.0, kHeightR = 3.0;
 // The outline's points are at most this far apart, in px: a chord of 0.25 px leaves a curve of
 // radius 10 px by 0.25^2 / (8 * 10) < 0.001 px.
 constexpr double kOutlineSpacingPx = 0.25;
@@ -51,7 +50,7 @@ CapsuleImageOptions SynthFrameOptions(const SynthOptions& o, int k, int f) {
   r.width =
       static_cast<int>(std::ceil((kWidthR + (FrameCount(o) - 1) * o.image.frame_step) * P - 1e-9));
   r.height = static_cast<int>(std::ceil(kHeightR * P - 1e-9));
-  r.axis_y = kAxisR * P;
+  r.axis_y = kSynthAxisR * P;
   r.tube_radius = P;
   r.seed = o.seed + 1000 * static_cast<std::uint64_t>(k) + f;
   return r;
@@ -66,14 +65,13 @@ Eigen::Matrix2Xd SynthTrueOutline(const CapsuleSolution& solution, const SynthOp
       std::clamp(static_cast<int>(std::ceil(length * o.pixels_per_R / kOutlineSpacingPx)) + 1,
                  o.points, 100000);
   const Eigen::Matrix2Xd half = SampleModelProfile(solution, n);
-  Eigen::Matrix2Xd px(2, 2 * n - 2);
-  for (Eigen::Index k = 0; k < px.cols(); ++k) {
+  Eigen::Matrix2Xd full(2, 2 * n - 2);
+  for (Eigen::Index k = 0; k < full.cols(); ++k) {
     const bool upper = k < n;  // then the lower side, from the rear pole back to the front
     const Eigen::Index source = upper ? k : 2 * n - 2 - k;
-    px(0, k) = (half(0, source) + kXShiftR) * o.pixels_per_R;
-    px(1, k) = (kAxisR - (upper ? 1 : -1) * half(1, source)) * o.pixels_per_R;
+    full.col(k) << half(0, source), upper ? half(1, source) : -half(1, source);
   }
-  return px;
+  return SynthPixels(full, o.pixels_per_R);
 }
 
 SynthStatus WriteSynthImages(const SynthOptions& o, const CapsuleSolution& solution, int k,

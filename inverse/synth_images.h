@@ -23,6 +23,19 @@ CapsuleImageOptions SynthFrameOptions(const SynthOptions& o, int k, int f);
 // solution in px as in frame 0, its points at most 0.25 px apart.
 Eigen::Matrix2Xd SynthTrueOutline(const CapsuleSolution& solution, const SynthOptions& o);
 
+// The pixel frame of synth's profile files and pictures (synth.h): the model's x origin is at the
+// capsule's mid-length (the solver's gauge), shifted by kSynthXShiftR to keep the whole capsule
+// at positive X, and the axis kSynthAxisR down leaves the lower wall inside the picture.
+inline constexpr double kSynthXShiftR = 3.0, kSynthAxisR = 1.5;
+
+// Model points (x, r) in R, r < 0 below the axis, as pixels of that frame (image y down).
+inline Eigen::Matrix2Xd SynthPixels(const Eigen::Matrix2Xd& model, double pixels_per_R) {
+  Eigen::Matrix2Xd px(2, model.cols());
+  px.row(0) = pixels_per_R * (model.row(0).array() + kSynthXShiftR).matrix();
+  px.row(1) = pixels_per_R * (kSynthAxisR - model.row(1).array()).matrix();
+  return px;
+}
+
 // The manifest of an image folder: capsule.toml's schema under another name.
 inline constexpr const char* kSynthImageManifestName = "images.toml";
 
